@@ -1,0 +1,1 @@
+//! Linear analysis of the assembled system: modes, frequency responses, spectral response.

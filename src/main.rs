@@ -1,0 +1,9 @@
+//! The `railride` command-line program: a thin shell around the library.
+
+mod cli;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    cli::main()
+}

@@ -1,0 +1,18 @@
+//! Errors of the `model` module.
+
+use crate::error::Invalid;
+
+/// Errors of the `model` module.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    /// Invalid input (exit status 2).
+    #[error("{0}")]
+    Invalid(#[from] Invalid),
+}
+
+impl ModelError {
+    /// True when the error is bad input (exit status 2).
+    pub fn is_invalid_input(&self) -> bool {
+        matches!(self, ModelError::Invalid(_))
+    }
+}

@@ -1,0 +1,5 @@
+//! Signal processing: Welch PSD, second-order-section filters, comfort weightings.
+
+mod error;
+
+pub use error::SignalError;

@@ -1,0 +1,135 @@
+//! Recorded signals and the sinks that receive them while a run is produced.
+//!
+//! A run calls [`TraceSink::begin`] once, [`TraceSink::sample`] once per recorded sample (in
+//! increasing time), then [`TraceSink::finish`] (with the run's summary, so that sinks such as MCAP
+//! can append spectra). Sinks never see the integrator; the integrator never sees a file format.
+
+use crate::error::Result;
+use crate::model::system::ChannelGroup;
+
+/// One recorded channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channel {
+    /// Column name in the trace CSV, e.g. `centre_az_m_s2`.
+    pub name: String,
+    /// Group (MCAP topic).
+    pub group: ChannelGroup,
+    /// Field name inside the group, e.g. `centre`.
+    pub field: String,
+    /// Unit, e.g. `m/s^2`.
+    pub unit: &'static str,
+}
+
+/// The channels of a trace, in the order of the values passed to [`TraceSink::sample`].
+/// The comfort-position accelerations come first, one per position, in position order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceLayout {
+    /// The channels.
+    pub channels: Vec<Channel>,
+    /// Comfort positions: name and `x` along the carbody, m. Channel `i` (for `i` below the
+    /// number of positions) is the vertical acceleration at position `i`.
+    pub positions: Vec<(String, f64)>,
+    /// Sample rate of the recorded samples, Hz.
+    pub sample_rate_hz: f64,
+}
+
+/// Parameters of a run, recorded with it (MCAP metadata, CSV headers, JSON).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunInfo {
+    /// Vehicle name (file stem).
+    pub vehicle: String,
+    /// Variant name (`base` for none).
+    pub variant: String,
+    /// Track name (file stem).
+    pub track: String,
+    /// Seed of the track synthesis.
+    pub seed: u64,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Integrator name (`exact` or `newmark`).
+    pub integrator: String,
+    /// Recorded duration after settling, s.
+    pub duration_s: f64,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Path and full text of the vehicle file (attachment).
+    pub vehicle_file: Option<(String, String)>,
+    /// Path and full text of the track file (attachment).
+    pub track_file: Option<(String, String)>,
+}
+
+/// Receives a trace while it is produced.
+pub trait TraceSink {
+    /// Called once, before the first sample.
+    fn begin(&mut self, info: &RunInfo, layout: &TraceLayout) -> Result<()>;
+    /// One sample at simulated time `t_s` (s, from the start of the record); `values` in the
+    /// layout's channel order.
+    fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()>;
+    /// Called once after the last sample.
+    fn finish(&mut self) -> Result<()>;
+}
+
+/// Keeps the whole trace in memory (tests, small runs).
+#[derive(Debug, Clone, Default)]
+pub struct MemorySink {
+    /// Layout given at `begin`.
+    pub layout: Option<TraceLayout>,
+    /// Sample times, s.
+    pub time_s: Vec<f64>,
+    /// One vector per channel.
+    pub values: Vec<Vec<f64>>,
+}
+
+impl MemorySink {
+    /// The recorded values of the channel named `name`.
+    pub fn channel(&self, name: &str) -> Option<&[f64]> {
+        let layout = self.layout.as_ref()?;
+        let i = layout.channels.iter().position(|c| c.name == name)?;
+        Some(&self.values[i])
+    }
+}
+
+impl TraceSink for MemorySink {
+    fn begin(&mut self, _info: &RunInfo, layout: &TraceLayout) -> Result<()> {
+        self.values = vec![Vec::new(); layout.channels.len()];
+        self.time_s.clear();
+        self.layout = Some(layout.clone());
+        Ok(())
+    }
+
+    fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()> {
+        self.time_s.push(t_s);
+        for (column, &v) in self.values.iter_mut().zip(values) {
+            column.push(v);
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Sends every call to each of several sinks.
+pub struct Tee<'a> {
+    sinks: Vec<&'a mut dyn TraceSink>,
+}
+
+impl<'a> Tee<'a> {
+    /// A sink that forwards to all of `sinks`.
+    pub fn new(sinks: Vec<&'a mut dyn TraceSink>) -> Self {
+        Tee { sinks }
+    }
+}
+
+impl TraceSink for Tee<'_> {
+    fn begin(&mut self, info: &RunInfo, layout: &TraceLayout) -> Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.begin(info, layout))
+    }
+    fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.sample(t_s, values))
+    }
+    fn finish(&mut self) -> Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.finish())
+    }
+}

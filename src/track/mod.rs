@@ -1,0 +1,5 @@
+//! Track irregularities: standard PSDs, seeded synthesis, measured profiles, isolated defects.
+
+mod error;
+
+pub use error::TrackError;

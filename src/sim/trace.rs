@@ -65,8 +65,29 @@ pub trait TraceSink {
     /// One sample at simulated time `t_s` (s, from the start of the record); `values` in the
     /// layout's channel order.
     fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()>;
-    /// Called once after the last sample.
-    fn finish(&mut self) -> Result<()>;
+    /// Called once after the last sample, with the run's summary (spectra per position).
+    fn finish(&mut self, summary: &RunSummary) -> Result<()>;
+}
+
+/// One-sided acceleration PSDs at a comfort position (Welch of the recorded trace, or the
+/// spectral method's PSD).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PositionSpectrum {
+    /// Position name, e.g. `centre`.
+    pub position: String,
+    /// Frequencies, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Raw vertical acceleration PSD, (m/s²)²/Hz.
+    pub psd: Vec<f64>,
+    /// EN 12299 Wb-weighted acceleration PSD, (m/s²)²/Hz.
+    pub psd_wb: Vec<f64>,
+}
+
+/// What a run hands its sinks at the end.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunSummary {
+    /// Spectra per comfort position.
+    pub spectra: Vec<PositionSpectrum>,
 }
 
 /// Keeps the whole trace in memory (tests, small runs).
@@ -105,7 +126,7 @@ impl TraceSink for MemorySink {
         Ok(())
     }
 
-    fn finish(&mut self) -> Result<()> {
+    fn finish(&mut self, _summary: &RunSummary) -> Result<()> {
         Ok(())
     }
 }
@@ -129,7 +150,7 @@ impl TraceSink for Tee<'_> {
     fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()> {
         self.sinks.iter_mut().try_for_each(|s| s.sample(t_s, values))
     }
-    fn finish(&mut self) -> Result<()> {
-        self.sinks.iter_mut().try_for_each(|s| s.finish())
+    fn finish(&mut self, summary: &RunSummary) -> Result<()> {
+        self.sinks.iter_mut().try_for_each(|s| s.finish(summary))
     }
 }

@@ -1,0 +1,86 @@
+//! Canonical small systems with known solutions, shared by the integration tests.
+#![allow(dead_code)]
+
+use nalgebra::{DMatrix, DVector};
+use railride::model::system::{ChannelGroup, Coordinate, LinearSystem, OutputDef};
+
+/// A mass on a spring and damper whose base follows the track:
+/// `m ẍ + c ẋ + k x = k η + c η̇`.
+pub fn base_oscillator(m: f64, c: f64, k: f64) -> LinearSystem {
+    system(
+        DMatrix::from_element(1, 1, m),
+        DMatrix::from_element(1, 1, c),
+        DMatrix::from_element(1, 1, k),
+        DMatrix::from_element(1, 1, k),
+        DMatrix::from_element(1, 1, c),
+        vec![0.0],
+    )
+}
+
+/// A two-mass chain ("quarter car"): body `m1` on `k1, c1` over wheel mass `m2` on `k2, c2`
+/// over the track. Coordinates `[z_body, z_wheel]`.
+pub fn quarter_car(m1: f64, k1: f64, c1: f64, m2: f64, k2: f64, c2: f64) -> LinearSystem {
+    let m = DMatrix::from_row_slice(2, 2, &[m1, 0.0, 0.0, m2]);
+    let k = DMatrix::from_row_slice(2, 2, &[k1, -k1, -k1, k1 + k2]);
+    let c = DMatrix::from_row_slice(2, 2, &[c1, -c1, -c1, c1 + c2]);
+    let ed = DMatrix::from_row_slice(2, 1, &[0.0, k2]);
+    let ev = DMatrix::from_row_slice(2, 1, &[0.0, c2]);
+    system(m, c, k, ed, ev, vec![0.0])
+}
+
+/// A system from its matrices (no hysteretic part).
+pub fn system(
+    mass: DMatrix<f64>,
+    damping: DMatrix<f64>,
+    stiffness: DMatrix<f64>,
+    ed: DMatrix<f64>,
+    ev: DMatrix<f64>,
+    offsets: Vec<f64>,
+) -> LinearSystem {
+    let n = mass.nrows();
+    LinearSystem {
+        hysteretic: DMatrix::zeros(n, n),
+        damping_time: damping.clone(),
+        mass,
+        damping,
+        stiffness,
+        track_displacement: ed,
+        track_velocity: ev,
+        wheelset_offsets_m: offsets,
+        coordinates: (0..n)
+            .map(|i| Coordinate::CarbodyMode {
+                index: i,
+                frequency_hz: 0.0,
+            })
+            .collect(),
+    }
+}
+
+/// The acceleration of coordinate `i` as an output.
+pub fn accel_output(sys: &LinearSystem, i: usize) -> OutputDef {
+    let n = sys.dof();
+    let nw = sys.wheelsets();
+    let mut qdd = DVector::zeros(n);
+    qdd[i] = 1.0;
+    OutputDef {
+        name: format!("q{i}_acc"),
+        group: ChannelGroup::CarbodyAcceleration,
+        field: format!("q{i}"),
+        unit: "m/s^2",
+        q: DVector::zeros(n),
+        qd: DVector::zeros(n),
+        qdd,
+        eta: DVector::zeros(nw),
+        etad: DVector::zeros(nw),
+    }
+}
+
+/// The displacement of coordinate `i` as an output.
+pub fn disp_output(sys: &LinearSystem, i: usize) -> OutputDef {
+    let mut o = accel_output(sys, i);
+    o.q = o.qdd.clone();
+    o.qdd = DVector::zeros(sys.dof());
+    o.name = format!("q{i}_disp");
+    o.unit = "m";
+    o
+}

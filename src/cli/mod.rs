@@ -5,8 +5,11 @@ mod design_bars;
 mod frf;
 mod modes;
 mod simulate;
+mod table;
 mod spectrum;
 mod sweep;
+mod sweep_mcap;
+mod sweep_plot;
 mod track;
 
 use std::io::Write;
@@ -43,8 +46,10 @@ pub enum Command {
     Simulate(simulate::Args),
     /// Comfort indices from the spectral (frequency-domain) response.
     Spectrum(spectrum::Args),
-    /// Speeds × variants × seeds, in parallel.
+    /// Speeds × variants × seeds, in parallel (one shard of them with --shard K/N).
     Sweep(sweep::Args),
+    /// Joins the outputs of sweep shards into the unsharded result.
+    Merge(sweep::MergeArgs),
 }
 
 /// Parses the command line, runs the command, prints errors, returns the exit status.
@@ -66,6 +71,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a, cli.json, &mut out),
         Command::Spectrum(a) => spectrum::run(a, cli.json, &mut out),
         Command::Sweep(a) => sweep::run(a, cli.json, &mut out),
+        Command::Merge(a) => sweep::run_merge(a, cli.json, &mut out),
     };
     let _ = out.flush();
     match result {

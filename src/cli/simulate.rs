@@ -1,10 +1,17 @@
-//! `railride simulate`.
+//! `railride simulate`: one time-domain run.
 
 use std::path::PathBuf;
 
-use railride::Result;
+use railride::integrate::IntegratorKind;
+use railride::io::csv::CsvSink;
+use railride::io::mcap::{McapOptions, McapSink};
+use railride::model::VehicleModel;
+use railride::sim::run::{RunOptions, Simulator};
+use railride::sim::trace::TraceSink;
+use railride::track::TrackModel;
+use railride::{Invalid, Result};
 
-use super::Out;
+use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, resolve_data_file};
 
 /// Options of `railride simulate`.
 #[derive(Debug, clap::Args)]
@@ -31,9 +38,15 @@ pub struct Args {
     /// Sample rate, Hz.
     #[arg(long, default_value_t = 1000.0)]
     pub sample_rate: f64,
-    /// Integrator: exact (state-space, first-order hold) or newmark.
+    /// Integrator: exact (state-space, first-order hold) or newmark (HHT-α).
     #[arg(long, default_value = "exact")]
     pub integrator: String,
+    /// HHT-α parameter of the newmark integrator, in [0, 1/3] (0: average acceleration).
+    #[arg(long, default_value_t = 0.0)]
+    pub hht_alpha: f64,
+    /// Settling time simulated and discarded before the record, s (default: automatic).
+    #[arg(long)]
+    pub settle: Option<f64>,
     /// Write the trace to this CSV file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -48,7 +61,114 @@ pub struct Args {
     pub mcap_rate: Option<f64>,
 }
 
+/// Parses `--integrator`.
+pub fn integrator_kind(name: &str, alpha: f64) -> Result<IntegratorKind> {
+    match name {
+        "exact" => Ok(IntegratorKind::Exact),
+        "newmark" => Ok(IntegratorKind::Newmark { alpha }),
+        other => Err(Invalid::option("--integrator", other, "must be one of: exact, newmark").into()),
+    }
+}
+
 /// Runs the command.
-pub fn run(_args: &Args, _json: bool, _out: Out<'_>) -> Result<()> {
-    Err(super::not_yet("simulate"))
+pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
+    let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
+    let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
+    let integrator = integrator_kind(&args.integrator, args.hht_alpha)?;
+    let mut options = RunOptions {
+        speed_kmh: args.speed,
+        duration_s: args.duration.unwrap_or(300.0),
+        sample_rate_hz: args.sample_rate,
+        seed: args.seed,
+        integrator,
+        settle_s: args.settle,
+    };
+    railride::sim::run::check_speed(args.speed)?;
+    if let Some(length) = args.length {
+        if !(length.is_finite() && length > 0.0) {
+            return Err(Invalid::option("--length", length, "must be > 0 m").into());
+        }
+        options.duration_s = length / options.speed_m_s();
+    }
+    options.validate()?;
+    let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
+    let track = TrackModel::load(&track_path)?;
+    let sim = Simulator::new(&vehicle, options.sample_rate_hz, integrator)?;
+
+    // Outputs are opened (and so checked writable) before the run starts.
+    let mut csv = args.csv.as_deref().map(CsvSink::create).transpose()?;
+    let mut mcap = match &args.mcap {
+        Some(path) => Some(McapSink::create(
+            path,
+            McapOptions {
+                rate_hz: args.mcap_rate,
+                topic_prefix: String::new(),
+            },
+            options.sample_rate_hz,
+        )?),
+        None => {
+            if args.mcap_rate.is_some() {
+                return Err(Invalid::option("--mcap-rate", "given", "needs --mcap FILE").into());
+            }
+            None
+        }
+    };
+    let psd_csv = args
+        .psd_csv
+        .as_deref()
+        .map(railride::io::atomic::AtomicFile::create)
+        .transpose()?;
+    let mut sinks: Vec<&mut dyn TraceSink> = Vec::new();
+    if let Some(s) = csv.as_mut() {
+        sinks.push(s);
+    }
+    if let Some(s) = mcap.as_mut() {
+        sinks.push(s);
+    }
+    let mut tee = railride::sim::trace::Tee::new(sinks);
+    let result = sim.run(&track, &options, &mut tee)?;
+    drop(tee);
+    if let Some(s) = csv {
+        s.commit()?;
+    }
+    if let Some(s) = mcap {
+        s.commit()?;
+    }
+    if let Some(file) = psd_csv {
+        let spectra: Vec<_> = result
+            .positions
+            .iter()
+            .filter_map(|p| {
+                Some(railride::sim::trace::PositionSpectrum {
+                    position: p.name.clone(),
+                    frequency_hz: p.comfort.psd.as_ref()?.frequency_hz.clone(),
+                    psd: p.comfort.psd.as_ref()?.density.clone(),
+                    psd_wb: p.comfort.psd_wb.as_ref()?.density.clone(),
+                })
+            })
+            .collect();
+        railride::io::csv::write_psd_csv(file, &spectra)?;
+    }
+    if json {
+        emit_json(out, &serde_json::to_value(&result).expect("result serialises"))
+    } else {
+        let head = format!(
+            "{} ({}) on {} at {} km/h: {} s recorded at {} Hz after {:.1} s settling, {} integrator, seed {}\n\
+             carbody first bending: {}\n\n",
+            result.vehicle,
+            result.variant,
+            result.track,
+            result.speed_kmh,
+            result.duration_s,
+            result.sample_rate_hz,
+            result.settle_s,
+            result.integrator,
+            result.seed,
+            result
+                .carbody_first_bending_hz
+                .map(|f| format!("{f:.2} Hz"))
+                .unwrap_or_else(|| "none (rigid carbody)".into())
+        );
+        emit(out, &(head + &super::table::comfort_table(&result.positions)))
+    }
 }

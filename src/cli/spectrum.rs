@@ -1,10 +1,14 @@
-//! `railride spectrum`.
+//! `railride spectrum`: comfort indices from the spectral response.
 
 use std::path::PathBuf;
 
 use railride::Result;
+use railride::linear::spectrum::SpectralGrid;
+use railride::model::VehicleModel;
+use railride::sim::spectral::spectral_run;
+use railride::track::TrackModel;
 
-use super::Out;
+use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, resolve_data_file};
 
 /// Options of `railride spectrum`.
 #[derive(Debug, clap::Args)]
@@ -25,6 +29,39 @@ pub struct Args {
 }
 
 /// Runs the command.
-pub fn run(_args: &Args, _json: bool, _out: Out<'_>) -> Result<()> {
-    Err(super::not_yet("spectrum"))
+pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
+    railride::sim::run::check_speed(args.speed)?;
+    let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
+    let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
+    let psd_csv = args
+        .psd_csv
+        .as_deref()
+        .map(railride::io::atomic::AtomicFile::create)
+        .transpose()?;
+    let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
+    let track = TrackModel::load(&track_path)?;
+    let result = spectral_run(&vehicle, &track, args.speed, &SpectralGrid::default())?;
+    if let Some(file) = psd_csv {
+        railride::io::csv::write_psd_csv(file, &result.spectra)?;
+    }
+    if json {
+        emit_json(out, &serde_json::to_value(&result).expect("result serialises"))
+    } else {
+        let head = format!(
+            "{} ({}) on {} at {} km/h: spectral method, {} points over {}–{} Hz (a_P95 taken as the rms)\n\
+             carbody first bending: {}\n\n",
+            result.vehicle,
+            result.variant,
+            result.track,
+            result.speed_kmh,
+            result.frequency_points,
+            result.frequency_range_hz.0,
+            result.frequency_range_hz.1,
+            result
+                .carbody_first_bending_hz
+                .map(|f| format!("{f:.2} Hz"))
+                .unwrap_or_else(|| "none (rigid carbody)".into())
+        );
+        emit(out, &(head + &super::table::comfort_table(&result.positions)))
+    }
 }

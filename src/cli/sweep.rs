@@ -1,10 +1,17 @@
-//! `railride sweep`.
+//! `railride sweep` and `railride merge`: speeds × variants × seeds in parallel, sharded
+//! across machines if wanted, compared against the base vehicle.
 
-use std::path::PathBuf;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
 
-use railride::Result;
+use railride::io::atomic::{AtomicFile, write_atomic};
+use railride::io::IoError;
+use railride::sim::sweep::{BASE, Method, Shard, Sweep, SweepOutput, merge, parse_speeds};
+use railride::track::TrackModel;
+use railride::{Invalid, Result};
 
-use super::Out;
+use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, resolve_data_file};
 
 /// Options of `railride sweep`.
 #[derive(Debug, clap::Args)]
@@ -19,30 +26,292 @@ pub struct Args {
     /// Variants: all, or a comma-separated list (base = no variant).
     #[arg(long, default_value = "all")]
     pub variants: String,
-    /// Seeds per speed and variant.
+    /// Seeds per speed and variant (seeds SEED, SEED+1, …).
     #[arg(long, default_value_t = 1)]
     pub seeds: u64,
+    /// First seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// Method: time or spectral.
     #[arg(long, default_value = "time")]
     pub method: String,
+    /// Recorded duration per time-domain run, s.
+    #[arg(long, default_value_t = 300.0)]
+    pub duration: f64,
+    /// Sample rate of time-domain runs, Hz.
+    #[arg(long, default_value_t = 1000.0)]
+    pub sample_rate: f64,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Run only the K-th of N slices of the run list (join the outputs with `railride merge`).
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Write the sweep's JSON document to this file (what `railride merge` reads).
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// Write one row per run and position to this CSV file.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write an SVG plot of comfort against speed (one panel per position).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Also plot the centre Wb-weighted PSD per variant at this speed (km/h) to
+    /// `<plot>-psd.svg`.
+    #[arg(long)]
+    pub psd_speed: Option<f64>,
+    /// Write traces of all runs to this MCAP file (topics prefixed per run).
+    #[arg(long)]
+    pub mcap: Option<PathBuf>,
+    /// Sample rate of what is written to MCAP, Hz (anti-aliased decimation).
+    #[arg(long)]
+    pub mcap_rate: Option<f64>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Options of `railride merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Shard outputs (`railride sweep --shard K/N --output FILE`).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Write the merged JSON document to this file.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
     /// Write one row per run and position to this CSV file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
     /// Write an SVG plot of comfort against speed.
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Write traces of all runs to this MCAP file.
-    #[arg(long)]
-    pub mcap: Option<PathBuf>,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
 }
 
-/// Runs the command.
-pub fn run(_args: &Args, _json: bool, _out: Out<'_>) -> Result<()> {
-    Err(super::not_yet("sweep"))
+/// Runs `railride sweep`.
+pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
+    let speeds = parse_speeds(&args.speeds)?;
+    let method = Method::parse(&args.method)?;
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    if args.seeds == 0 {
+        return Err(Invalid::option("--seeds", 0, "must be ≥ 1").into());
+    }
+    if let Some(j) = args.jobs
+        && j == 0
+    {
+        return Err(Invalid::option("--jobs", 0, "must be ≥ 1").into());
+    }
+    if let Some(s) = args.psd_speed {
+        railride::sim::run::check_speed(s).map_err(|_| Invalid::option("--psd-speed", s, "must be in (0, 500] km/h"))?;
+        if args.plot.is_none() {
+            return Err(Invalid::option("--psd-speed", s, "needs --plot FILE.svg").into());
+        }
+    }
+    let seeds: Vec<u64> = (0..args.seeds).map(|i| args.seed + i).collect();
+    let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
+    let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| Invalid::option("--jobs", args.jobs.unwrap_or(0), format!("cannot start the threads: {e}")))?;
+    // Outputs are checked writable before any run starts.
+    let output = args.output.as_deref().map(AtomicFile::create).transpose()?;
+    let csv = args.csv.as_deref().map(AtomicFile::create).transpose()?;
+    let plot = args.plot.as_deref().map(AtomicFile::create).transpose()?;
+    drop(plot);
+    let track = TrackModel::load(&track_path)?;
+    let sweep = pool.install(|| {
+        Sweep::new(&vehicle_path, track, &args.variants, speeds, seeds, method, args.duration, args.sample_rate)
+    })?;
+    let mcap = super::sweep_mcap::open(args, &sweep)?;
+
+    let total = sweep.plan().runs().len();
+    let todo = shard.map_or(total, |s| s.range(total).len());
+    let bar = progress_bar(todo as u64, args.quiet);
+    let result = pool.install(|| {
+        sweep.run(shard, &|| bar.inc(1), &|key| match &mcap {
+            Some(m) => m.sink_for(&sweep, key),
+            None => Ok(None),
+        })
+    });
+    bar.finish_and_clear();
+    let result = result?;
+    if let Some(m) = mcap {
+        m.commit()?;
+    }
+    finish_outputs(&result, output, csv, args.plot.as_deref())?;
+    if let (Some(plot), Some(speed)) = (&args.plot, args.psd_speed) {
+        let spectra = pool.install(|| sweep.centre_psd_wb(speed))?;
+        super::sweep_plot::psd_plot(&psd_plot_path(plot), &result, speed, &spectra)?;
+    }
+    report(&result, json, out)
+}
+
+/// Runs `railride merge`.
+pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
+    let output = args.output.as_deref().map(AtomicFile::create).transpose()?;
+    let csv = args.csv.as_deref().map(AtomicFile::create).transpose()?;
+    let mut parts = Vec::new();
+    for f in &args.files {
+        let text = std::fs::read_to_string(f).map_err(|e| railride::Error::Read {
+            path: f.clone(),
+            source: e,
+        })?;
+        let part: SweepOutput = serde_json::from_str(&text).map_err(|e| {
+            Invalid::new(f.display().to_string(), "document", format!("line {} column {}", e.line(), e.column()), format!("must be the JSON output of `railride sweep --shard K/N --output FILE` ({e})"))
+        })?;
+        parts.push((f.display().to_string(), part));
+    }
+    let merged = merge(parts)?;
+    finish_outputs(&merged, output, csv, args.plot.as_deref())?;
+    report(&merged, json, out)
+}
+
+fn psd_plot_path(plot: &Path) -> PathBuf {
+    let stem = plot.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    plot.with_file_name(format!("{stem}-psd.svg"))
+}
+
+fn progress_bar(len: u64, quiet: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+fn finish_outputs(result: &SweepOutput, output: Option<AtomicFile>, csv: Option<AtomicFile>, plot: Option<&Path>) -> Result<()> {
+    if let Some(mut file) = output {
+        let text = serde_json::to_string_pretty(result).expect("sweep output serialises");
+        file.write_all(text.as_bytes()).map_err(|e| IoError::write(file.path(), e))?;
+        file.commit()?;
+    }
+    if let Some(mut file) = csv {
+        let text = csv_rows(result);
+        file.write_all(text.as_bytes()).map_err(|e| IoError::write(file.path(), e))?;
+        file.commit()?;
+    }
+    if let Some(path) = plot {
+        super::sweep_plot::comfort_plot(path, result)?;
+    }
+    Ok(())
+}
+
+/// One CSV row per run and position, with the seed mean and spread of `N_MV^Z`.
+pub fn csv_rows(result: &SweepOutput) -> String {
+    let mut s = String::from(
+        "run,variant,speed_kmh,seed,position,x_m,rms_m_s2,rms_wb_m_s2,n_mvz,wz,a_w_iso,carbody_first_bending_hz,n_mvz_seed_mean,n_mvz_seed_sd,n_mvz_change_pct\n",
+    );
+    for r in &result.runs {
+        for p in &r.positions {
+            let cmp = result
+                .comparison
+                .iter()
+                .find(|c| c.variant == r.variant && c.speed_kmh == r.speed_kmh && c.position == p.name);
+            let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                r.run,
+                r.variant,
+                r.speed_kmh,
+                r.seed,
+                p.name,
+                p.x_m,
+                p.rms_m_s2,
+                p.rms_wb_m_s2,
+                p.n_mvz,
+                p.wz,
+                p.a_w_iso,
+                opt(r.carbody_first_bending_hz),
+                opt(cmp.map(|c| c.n_mvz)),
+                opt(cmp.map(|c| c.n_mvz_sd)),
+                opt(cmp.and_then(|c| c.n_mvz_change_pct)),
+            );
+        }
+    }
+    s
+}
+
+fn report(result: &SweepOutput, json: bool, out: Out<'_>) -> Result<()> {
+    if json {
+        return emit_json(out, &serde_json::to_value(result).expect("sweep output serialises"));
+    }
+    let plan = &result.plan;
+    let mut s = String::new();
+    let method = match plan.method {
+        Method::Time => format!("time domain, {} s per run at {} Hz", plan.duration_s, plan.sample_rate_hz),
+        Method::Spectral => "spectral method (a_P95 taken as the rms)".to_string(),
+    };
+    let _ = writeln!(
+        s,
+        "{} on {}: {} runs ({} speeds × {} variants × {} seeds), {}",
+        plan.vehicle,
+        plan.track,
+        result.runs.len(),
+        plan.speeds_kmh.len(),
+        plan.variants.len(),
+        plan.seeds.len(),
+        method
+    );
+    if let Some(sh) = result.shard {
+        let _ = writeln!(s, "shard {}/{} of {} runs (merge the shards for the comparison)", sh.k, sh.n, result.total_runs);
+    }
+    let bending: Vec<String> = plan
+        .variants
+        .iter()
+        .zip(&result.bending_hz)
+        .map(|(v, f)| format!("{v} {}", f.map(|f| format!("{f:.2} Hz")).unwrap_or_else(|| "rigid".into())))
+        .collect();
+    let _ = writeln!(s, "first bending: {}", bending.join(", "));
+    if result.comparison.is_empty() {
+        for r in &result.runs {
+            for p in &r.positions {
+                let _ = writeln!(s, "{:>4} {:<12} {:>6} km/h seed {:<3} {:<12} N_MV^Z {:.3}", r.run, r.variant, r.speed_kmh, r.seed, p.name, p.n_mvz);
+            }
+        }
+        return emit(out, &s);
+    }
+    let positions: Vec<String> = result.runs.first().map(|r| r.positions.iter().map(|p| p.name.clone()).collect()).unwrap_or_default();
+    let has_base = plan.variants.iter().any(|v| v == BASE);
+    for pos in &positions {
+        let _ = writeln!(
+            s,
+            "\nN_MV^Z at {pos}{}",
+            if has_base { " (change against base)" } else { "" }
+        );
+        let _ = write!(s, "{:>7}", "km/h");
+        for v in &plan.variants {
+            let _ = write!(s, " {:>20}", v);
+        }
+        s.push('\n');
+        for &speed in &plan.speeds_kmh {
+            let _ = write!(s, "{:>7}", speed);
+            for v in &plan.variants {
+                let c = result.comparison.iter().find(|c| &c.variant == v && c.speed_kmh == speed && &c.position == pos);
+                let cell = match c {
+                    Some(c) => {
+                        let spread = if c.seeds > 1 { format!("±{:.3}", c.n_mvz_sd) } else { String::new() };
+                        match c.n_mvz_change_pct {
+                            Some(p) if v != BASE => format!("{:.3}{spread} ({:+.1} %)", c.n_mvz, p),
+                            _ => format!("{:.3}{spread}", c.n_mvz),
+                        }
+                    }
+                    None => "-".into(),
+                };
+                let _ = write!(s, " {:>20}", cell);
+            }
+            s.push('\n');
+        }
+    }
+    emit(out, &s)
+}
+
+/// Writes `text` to `path` atomically (for the plot helpers).
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    write_atomic(path, text.as_bytes())
 }

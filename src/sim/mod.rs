@@ -1,6 +1,9 @@
 //! Runs: one time-domain simulation, spectral runs, sweeps.
 
 mod error;
+pub mod run;
+pub mod spectral;
+pub mod sweep;
 pub mod trace;
 
 pub use error::SimError;

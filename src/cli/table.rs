@@ -1,0 +1,33 @@
+//! The human table of comfort results per position, shared by `simulate`, `spectrum` and
+//! `sweep`.
+
+use railride::sim::run::PositionResult;
+
+/// Formats the per-position comfort table.
+pub fn comfort_table(positions: &[PositionResult]) -> String {
+    let mut s = format!(
+        "{:<14} {:>7} {:>10} {:>10} {:>7} {:<19} {:>6} {:<26} {:>9} {}\n",
+        "position", "x [m]", "rms", "rms Wb", "N_MV^Z", "(EN 12299)", "Wz", "(Sperling)", "a_w ISO", "(ISO 2631)"
+    );
+    s.push_str(&format!(
+        "{:<14} {:>7} {:>10} {:>10} {:>7} {:<19} {:>6} {:<26} {:>9}\n",
+        "", "", "[m/s²]", "[m/s²]", "", "", "", "", "[m/s²]"
+    ));
+    for p in positions {
+        let c = &p.comfort;
+        s.push_str(&format!(
+            "{:<14} {:>7.2} {:>10.4} {:>10.4} {:>7.3} {:<19} {:>6.3} {:<26} {:>9.4} {}\n",
+            p.name,
+            p.x_m,
+            c.rms_m_s2,
+            c.rms_wb_m_s2,
+            c.n_mvz,
+            c.n_mvz_scale,
+            c.wz,
+            c.wz_scale,
+            c.a_w_iso,
+            c.a_w_iso_scale
+        ));
+    }
+    s
+}

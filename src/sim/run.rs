@@ -1,0 +1,446 @@
+//! One time-domain run: a vehicle over a synthetic track at a constant speed.
+//!
+//! The leading wheelset starts at distance 0 at `t = −T_settle`; wheelset `j` reads the same
+//! profile `d_j` behind it. The state starts at the static equilibrium on the initial track
+//! elevations; the first `T_settle` seconds (by default seven time constants of the slowest
+//! mode, at least 3 s) are simulated and discarded, then `duration_s` are recorded.
+//! Every recorded sample goes to the comfort accumulators and to the sink; memory does not
+//! grow with the duration beyond the comfort statistics (a 5-s block rms list and Welch sums).
+
+use nalgebra::DVector;
+use serde::Serialize;
+
+use crate::comfort::{ComfortAccumulator, PositionComfort};
+use crate::error::{Invalid, Result};
+use crate::integrate::exact::{Discretisation, ExactIntegrator};
+use crate::integrate::newmark::NewmarkIntegrator;
+use crate::integrate::state_space::StateSpace;
+use crate::integrate::{Integrator, IntegratorKind};
+use crate::model::VehicleModel;
+use crate::model::system::{ChannelGroup, OutputDef};
+use crate::sim::SimError;
+use crate::sim::trace::{Channel, PositionSpectrum, RunInfo, RunSummary, TraceLayout, TraceSink};
+use crate::track::TrackModel;
+
+/// Highest speed accepted, km/h.
+pub const MAX_SPEED_KMH: f64 = 500.0;
+/// Lowest sample rate accepted, Hz: the comfort weightings' pre-warped discretisation stays
+/// within 1.2 % up to 31.5 Hz from 400 Hz on (`docs/comfort.md`).
+pub const MIN_SAMPLE_RATE_HZ: f64 = 400.0;
+/// Memory the track profile of one run may take, bytes.
+pub const MAX_PROFILE_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Options of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOptions {
+    /// Speed, km/h, in (0, 500].
+    pub speed_kmh: f64,
+    /// Recorded duration after settling, s (default 300, the EN 12299 5-minute zone).
+    pub duration_s: f64,
+    /// Sample rate (= integration rate), Hz (default 1000).
+    pub sample_rate_hz: f64,
+    /// Seed of the track synthesis.
+    pub seed: u64,
+    /// Integrator.
+    pub integrator: IntegratorKind,
+    /// Settling time simulated and discarded before the record, s (default: automatic).
+    pub settle_s: Option<f64>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            speed_kmh: 200.0,
+            duration_s: 300.0,
+            sample_rate_hz: 1000.0,
+            seed: 1,
+            integrator: IntegratorKind::Exact,
+            settle_s: None,
+        }
+    }
+}
+
+impl RunOptions {
+    /// Speed, m/s.
+    pub fn speed_m_s(&self) -> f64 {
+        self.speed_kmh / 3.6
+    }
+
+    /// Checks the options that do not depend on the model.
+    pub fn validate(&self) -> Result<()> {
+        check_speed(self.speed_kmh)?;
+        if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
+            return Err(Invalid::option("--duration", self.duration_s, "must be > 0 s").into());
+        }
+        if self.duration_s < 5.0 {
+            return Err(Invalid::option(
+                "--duration",
+                self.duration_s,
+                "must be at least one 5-s comfort block (EN 12299); 300 s is the standard zone",
+            )
+            .into());
+        }
+        if !(self.sample_rate_hz.is_finite() && self.sample_rate_hz > 0.0) {
+            return Err(Invalid::option("--sample-rate", self.sample_rate_hz, "must be > 0 Hz").into());
+        }
+        if let Some(s) = self.settle_s
+            && !(s.is_finite() && s >= 0.0)
+        {
+            return Err(Invalid::option("--settle", s, "must be ≥ 0 s").into());
+        }
+        Ok(())
+    }
+}
+
+/// Checks a speed given in km/h.
+pub fn check_speed(speed_kmh: f64) -> Result<()> {
+    if speed_kmh.is_finite() && speed_kmh > 0.0 && speed_kmh <= MAX_SPEED_KMH {
+        Ok(())
+    } else {
+        Err(Invalid::option("--speed", speed_kmh, format!("must be in (0, {MAX_SPEED_KMH}] km/h")).into())
+    }
+}
+
+/// Comfort results at one position.
+#[derive(Debug, Clone, Serialize)]
+pub struct PositionResult {
+    /// Position name (`centre`, `front-bogie`, …).
+    pub name: String,
+    /// Position along the carbody from its front end, m.
+    pub x_m: f64,
+    /// The indices.
+    #[serde(flatten)]
+    pub comfort: PositionComfort,
+}
+
+/// The result of one run (the JSON of `railride simulate`).
+#[derive(Debug, Clone, Serialize)]
+pub struct RunResult {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Variant name.
+    pub variant: String,
+    /// Track name.
+    pub track: String,
+    /// Seed.
+    pub seed: u64,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Recorded duration, s.
+    pub duration_s: f64,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Integrator name.
+    pub integrator: String,
+    /// Simulated and discarded settling time, s.
+    pub settle_s: f64,
+    /// First symmetric bending frequency of the carbody in the coupled vehicle, Hz.
+    pub carbody_first_bending_hz: Option<f64>,
+    /// Results per comfort position.
+    pub positions: Vec<PositionResult>,
+}
+
+/// A vehicle prepared for runs at one sample rate: the state-space model and its exact
+/// discretisation, computed once and shared read-only by every run (speeds, seeds, threads).
+pub struct Simulator<'a> {
+    vehicle: &'a VehicleModel,
+    outputs: Vec<OutputDef>,
+    ss: StateSpace,
+    disc: Option<Discretisation>,
+    integrator: IntegratorKind,
+    sample_rate_hz: f64,
+    slowest_decay_s: f64,
+}
+
+impl<'a> Simulator<'a> {
+    /// Prepares `vehicle` for runs at `sample_rate_hz` with `integrator`.
+    pub fn new(vehicle: &'a VehicleModel, sample_rate_hz: f64, integrator: IntegratorKind) -> Result<Self> {
+        if !vehicle.has_track_input() {
+            return Err(Invalid::new(
+                vehicle.source_path().display().to_string(),
+                "supports",
+                "ground",
+                "a time-domain run needs a vehicle on wheelsets (this structure stands on ground springs)",
+            )
+            .into());
+        }
+        let needed = required_sample_rate(vehicle);
+        if !(sample_rate_hz >= needed) {
+            return Err(Invalid::option(
+                "--sample-rate",
+                sample_rate_hz,
+                format!(
+                    "must be at least {needed:.0} Hz (twice the highest retained mode, {:.1} Hz, and at least {MIN_SAMPLE_RATE_HZ} Hz for the comfort weightings)",
+                    vehicle.max_frequency_hz()
+                ),
+            )
+            .into());
+        }
+        let outputs = vehicle.outputs();
+        let ss = StateSpace::new(vehicle.system(), &outputs)?;
+        let dt = 1.0 / sample_rate_hz;
+        let disc = match integrator {
+            IntegratorKind::Exact => Some(Discretisation::first_order_hold(&ss.a, &ss.b, dt)),
+            IntegratorKind::Newmark { .. } => None,
+        };
+        let slowest_decay_s = slowest_time_constant(&ss);
+        Ok(Simulator {
+            vehicle,
+            outputs,
+            ss,
+            disc,
+            integrator,
+            sample_rate_hz,
+            slowest_decay_s,
+        })
+    }
+
+    /// The vehicle.
+    pub fn vehicle(&self) -> &VehicleModel {
+        self.vehicle
+    }
+
+    /// The default settling time: seven time constants of the slowest mode (the transient
+    /// falls below 0.1 %), at least 3 s, at most 60 s.
+    pub fn default_settle_s(&self) -> f64 {
+        (7.0 * self.slowest_decay_s).clamp(3.0, 60.0)
+    }
+
+    /// The layout of the traces this simulator records.
+    pub fn layout(&self) -> TraceLayout {
+        let mut channels: Vec<Channel> = self
+            .outputs
+            .iter()
+            .map(|o| Channel {
+                name: o.name.clone(),
+                group: o.group,
+                field: o.field.clone(),
+                unit: o.unit,
+            })
+            .collect();
+        for j in 0..self.ss.wheelsets() {
+            channels.push(Channel {
+                name: format!("ws{}_eta_m", j + 1),
+                group: ChannelGroup::TrackInput,
+                field: format!("ws{}_eta_m", j + 1),
+                unit: "m",
+            });
+        }
+        for j in 0..self.ss.wheelsets() {
+            channels.push(Channel {
+                name: format!("ws{}_slope", j + 1),
+                group: ChannelGroup::TrackInput,
+                field: format!("ws{}_slope", j + 1),
+                unit: "1",
+            });
+        }
+        let positions = self.vehicle.positions();
+        for p in positions {
+            channels.push(Channel {
+                name: format!("{}_az_wb_m_s2", p.name),
+                group: ChannelGroup::CarbodyAcceleration,
+                field: format!("{}_wb", p.name),
+                unit: "m/s^2",
+            });
+        }
+        for p in positions {
+            channels.push(Channel {
+                name: format!("{}_cc_m_s2", p.name),
+                group: ChannelGroup::ComfortContinuous,
+                field: p.name.clone(),
+                unit: "m/s^2",
+            });
+        }
+        TraceLayout {
+            channels,
+            positions: positions.iter().map(|p| (p.name.clone(), p.x_m)).collect(),
+            sample_rate_hz: self.sample_rate_hz,
+        }
+    }
+
+    /// Runs over `track` with `options`, sending every recorded sample to `sink`.
+    pub fn run(&self, track: &TrackModel, options: &RunOptions, sink: &mut dyn TraceSink) -> Result<RunResult> {
+        options.validate()?;
+        if options.sample_rate_hz != self.sample_rate_hz || options.integrator != self.integrator {
+            return Err(Invalid::option(
+                "--sample-rate",
+                options.sample_rate_hz,
+                "the simulator was prepared for another sample rate or integrator",
+            )
+            .into());
+        }
+        let fs = self.sample_rate_hz;
+        let dt = 1.0 / fs;
+        let v = options.speed_m_s();
+        let settle_s = options.settle_s.unwrap_or_else(|| self.default_settle_s());
+        let n_settle = (settle_s * fs).ceil() as usize;
+        let n_record = (options.duration_s * fs).round() as usize;
+        let offsets = &self.vehicle.system().wheelset_offsets_m;
+        let nw = offsets.len();
+        let max_offset = offsets.iter().copied().fold(0.0, f64::max);
+        let travel = v * (n_settle + n_record) as f64 * dt;
+        let start = -max_offset - 1.0;
+        let length = travel + max_offset + 2.0;
+        check_profile_memory(length)?;
+        let profile = track.synthesise(start, length, options.seed, None)?;
+
+        let mut u = vec![0.0; 2 * nw];
+        let input_at = |k: usize, u: &mut [f64]| {
+            let s = v * k as f64 * dt;
+            for (j, d) in offsets.iter().enumerate() {
+                u[j] = profile.elevation(s - d);
+                u[nw + j] = v * profile.slope(s - d);
+            }
+        };
+        let mut integ: Box<dyn Integrator> = match (&self.disc, self.integrator) {
+            (Some(disc), _) => Box::new(ExactIntegrator::from_parts(self.ss.clone(), disc.clone())),
+            (None, IntegratorKind::Newmark { alpha }) => {
+                Box::new(NewmarkIntegrator::new(self.vehicle.system(), &self.outputs, dt, alpha)?)
+            }
+            (None, IntegratorKind::Exact) => unreachable!("exact integrator always has a discretisation"),
+        };
+        input_at(0, &mut u);
+        let q0 = self.static_equilibrium(&u[..nw]);
+        integ.set_state(q0.as_slice(), &vec![0.0; q0.len()], &u);
+
+        let layout = self.layout();
+        let info = RunInfo {
+            vehicle: self.vehicle.name().to_string(),
+            variant: self.vehicle.variant().to_string(),
+            track: track.name().to_string(),
+            seed: options.seed,
+            speed_kmh: options.speed_kmh,
+            integrator: self.integrator.name().to_string(),
+            duration_s: n_record as f64 * dt,
+            sample_rate_hz: fs,
+            vehicle_file: Some((
+                self.vehicle.source_path().display().to_string(),
+                self.vehicle.source_text().to_string(),
+            )),
+            track_file: Some((track.source_path().display().to_string(), track.source_text().to_string())),
+        };
+        sink.begin(&info, &layout)?;
+
+        let positions = self.vehicle.positions();
+        let np = positions.len();
+        let n_out = self.outputs.len();
+        let mut comfort: Vec<ComfortAccumulator> = (0..np)
+            .map(|_| ComfortAccumulator::new(fs))
+            .collect::<Result<_>>()?;
+        let mut values = vec![0.0; layout.channels.len()];
+        for k in 1..=(n_settle + n_record) {
+            input_at(k, &mut u);
+            integ.step(&u);
+            if k <= n_settle {
+                if k % 1024 == 0 && !integ.is_finite() {
+                    return Err(SimError::NonFinite {
+                        time_s: (k as f64 - n_settle as f64) * dt,
+                        quantity: "state".into(),
+                    }
+                    .into());
+                }
+                continue;
+            }
+            let t = (k - n_settle - 1) as f64 * dt;
+            integ.outputs(&mut values[..n_out]);
+            for j in 0..nw {
+                values[n_out + j] = u[j];
+                values[n_out + nw + j] = u[nw + j] / v;
+            }
+            let base = n_out + 2 * nw;
+            for (i, acc) in comfort.iter_mut().enumerate() {
+                values[base + i] = acc.push(values[i]);
+                values[base + np + i] = acc.continuous_comfort().unwrap_or(f64::NAN);
+            }
+            if let Some(i) = values[..base + np].iter().position(|x| !x.is_finite()) {
+                return Err(SimError::NonFinite {
+                    time_s: t,
+                    quantity: layout.channels[i].name.clone(),
+                }
+                .into());
+            }
+            sink.sample(t, &values)?;
+        }
+
+        let mut results = Vec::with_capacity(np);
+        let mut spectra = Vec::with_capacity(np);
+        for (p, acc) in positions.iter().zip(&comfort) {
+            let c = acc.finish()?;
+            if let (Some(psd), Some(psd_wb)) = (&c.psd, &c.psd_wb) {
+                spectra.push(PositionSpectrum {
+                    position: p.name.clone(),
+                    frequency_hz: psd.frequency_hz.clone(),
+                    psd: psd.density.clone(),
+                    psd_wb: psd_wb.density.clone(),
+                });
+            }
+            results.push(PositionResult {
+                name: p.name.clone(),
+                x_m: p.x_m,
+                comfort: c,
+            });
+        }
+        sink.finish(&RunSummary { spectra })?;
+        Ok(RunResult {
+            vehicle: info.vehicle,
+            variant: info.variant,
+            track: info.track,
+            seed: options.seed,
+            speed_kmh: options.speed_kmh,
+            duration_s: info.duration_s,
+            sample_rate_hz: fs,
+            integrator: info.integrator,
+            settle_s: n_settle as f64 * dt,
+            carbody_first_bending_hz: self.vehicle.carbody_first_bending_hz(),
+            positions: results,
+        })
+    }
+
+    /// Static equilibrium `K q = E_d η` on the initial elevations (zero if `K` is singular).
+    fn static_equilibrium(&self, eta: &[f64]) -> DVector<f64> {
+        let sys = self.vehicle.system();
+        let n = sys.dof();
+        let rhs = &sys.track_displacement * DVector::from_column_slice(eta);
+        match sys.stiffness.clone().cholesky() {
+            Some(ch) => ch.solve(&rhs),
+            None => DVector::zeros(n),
+        }
+    }
+}
+
+/// The sample rate a vehicle needs: twice its highest retained natural frequency, and at least
+/// [`MIN_SAMPLE_RATE_HZ`].
+pub fn required_sample_rate(vehicle: &VehicleModel) -> f64 {
+    (2.0 * vehicle.max_frequency_hz()).max(MIN_SAMPLE_RATE_HZ)
+}
+
+/// The slowest decay time constant `1/min|Re λ|` of the state matrix, s.
+fn slowest_time_constant(ss: &StateSpace) -> f64 {
+    let eig = ss.a.clone().complex_eigenvalues();
+    let slowest = eig
+        .iter()
+        .map(|l| -l.re)
+        .filter(|r| *r > 1e-9)
+        .fold(f64::INFINITY, f64::min);
+    if slowest.is_finite() { 1.0 / slowest } else { 1.0 }
+}
+
+/// Refuses, before running, a profile that would not fit in memory.
+fn check_profile_memory(length_m: f64) -> Result<()> {
+    // The synthesis holds the profile and its FFT buffers: about 32 bytes per sample at the
+    // finest default spacing (0.05 m).
+    let bytes = length_m / 0.05 * 32.0;
+    if bytes > MAX_PROFILE_BYTES {
+        return Err(Invalid::option(
+            "--duration",
+            format!("{length_m:.0} m of track"),
+            format!(
+                "needs about {:.1} GiB for the track profile, more than the {:.0} GiB allowed: shorten the run",
+                bytes / 1024f64.powi(3),
+                MAX_PROFILE_BYTES / 1024f64.powi(3)
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}

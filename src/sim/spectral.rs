@@ -1,0 +1,90 @@
+//! The spectral method at the run level: comfort indices from the acceleration PSD of the
+//! frequency response (no randomness), in the same shape as a time-domain run.
+
+use serde::Serialize;
+
+use crate::comfort;
+use crate::error::Result;
+use crate::linear::spectrum::{SpectralGrid, acceleration_psd};
+use crate::model::VehicleModel;
+use crate::sim::run::{PositionResult, check_speed};
+use crate::sim::trace::PositionSpectrum;
+use crate::track::TrackModel;
+
+/// The result of `railride spectrum` (and of a spectral sweep run).
+#[derive(Debug, Clone, Serialize)]
+pub struct SpectralResult {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Variant name.
+    pub variant: String,
+    /// Track name.
+    pub track: String,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Always `spectral`.
+    pub method: &'static str,
+    /// Frequency range integrated, Hz.
+    pub frequency_range_hz: (f64, f64),
+    /// Number of frequency points.
+    pub frequency_points: usize,
+    /// First symmetric bending frequency of the carbody in the coupled vehicle, Hz.
+    pub carbody_first_bending_hz: Option<f64>,
+    /// Results per comfort position (`a_P95` taken as the rms: flagged in each).
+    pub positions: Vec<PositionResult>,
+    /// The PSDs per position (not in the JSON; `--psd-csv` writes them).
+    #[serde(skip)]
+    pub spectra: Vec<PositionSpectrum>,
+}
+
+/// Runs the spectral method for `vehicle` on `track` at `speed_kmh`.
+pub fn spectral_run(
+    vehicle: &VehicleModel,
+    track: &TrackModel,
+    speed_kmh: f64,
+    grid: &SpectralGrid,
+) -> Result<SpectralResult> {
+    check_speed(speed_kmh)?;
+    let v = speed_kmh / 3.6;
+    let max_offset = vehicle
+        .system()
+        .wheelset_offsets_m
+        .iter()
+        .copied()
+        .fold(0.0, f64::max);
+    let freq = grid.frequencies(v, max_offset)?;
+    let psd = acceleration_psd(vehicle, track, v, &freq)?;
+    let mut positions = Vec::new();
+    let mut spectra = Vec::new();
+    for (p, g) in vehicle.positions().iter().zip(psd) {
+        let c = comfort::from_psd(&freq, &g)?;
+        let psd_wb = c
+            .psd_wb
+            .as_ref()
+            .map(|w| w.density.clone())
+            .unwrap_or_default();
+        spectra.push(PositionSpectrum {
+            position: p.name.clone(),
+            frequency_hz: freq.clone(),
+            psd: g,
+            psd_wb,
+        });
+        positions.push(PositionResult {
+            name: p.name.clone(),
+            x_m: p.x_m,
+            comfort: c,
+        });
+    }
+    Ok(SpectralResult {
+        vehicle: vehicle.name().to_string(),
+        variant: vehicle.variant().to_string(),
+        track: track.name().to_string(),
+        speed_kmh,
+        method: "spectral",
+        frequency_range_hz: (grid.f_min_hz, grid.f_max_hz),
+        frequency_points: freq.len(),
+        carbody_first_bending_hz: vehicle.carbody_first_bending_hz(),
+        positions,
+        spectra,
+    })
+}

@@ -1,0 +1,594 @@
+//! Sweeps: speeds × variants × seeds, run in parallel, compared against the base vehicle.
+//!
+//! The run list has a fixed order (variant, then speed, then seed), each run is independent
+//! and seeded by its own seed, and results are collected in list order: the numbers are
+//! bit-identical for any thread count and any sharding. A shard `K/N` runs the K-th of N
+//! contiguous slices of the list; [`merge`] joins shard outputs into exactly the unsharded
+//! result.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Invalid, Result};
+use crate::linear::spectrum::SpectralGrid;
+use crate::model::VehicleModel;
+use crate::sim::run::{MAX_SPEED_KMH, PositionResult, RunOptions, Simulator};
+use crate::sim::spectral::spectral_run;
+use crate::sim::trace::{PositionSpectrum, TraceSink};
+use crate::track::TrackModel;
+
+/// The name of the vehicle without a variant.
+pub const BASE: &str = "base";
+
+/// How each run is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Time-domain simulation (5-s block statistics).
+    Time,
+    /// Spectral response (`a_P95` taken as the rms).
+    Spectral,
+}
+
+impl Method {
+    /// Parses `time` or `spectral`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "time" => Ok(Method::Time),
+            "spectral" => Ok(Method::Spectral),
+            other => Err(Invalid::option("--method", other, "must be one of: time, spectral").into()),
+        }
+    }
+}
+
+/// Parses a speed range `A:B:STEP` (km/h, inclusive of B when it falls on the grid).
+pub fn parse_speeds(text: &str) -> Result<Vec<f64>> {
+    let bad = |rule: &str| Invalid::option("--speeds", text, rule.to_string());
+    let parts: Vec<&str> = text.split(':').collect();
+    let nums: Vec<f64> = parts
+        .iter()
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| bad("must be A:B:STEP (km/h numbers), or a single speed"))?;
+    let (a, b, step) = match nums.as_slice() {
+        [a] => (*a, *a, 1.0),
+        [a, b, step] => (*a, *b, *step),
+        _ => return Err(bad("must be A:B:STEP (km/h numbers), or a single speed").into()),
+    };
+    if !(a.is_finite() && b.is_finite() && step.is_finite()) {
+        return Err(bad("must be finite numbers").into());
+    }
+    if step <= 0.0 {
+        return Err(bad("STEP must be > 0 km/h").into());
+    }
+    if a <= 0.0 {
+        return Err(bad("speeds must be > 0 km/h").into());
+    }
+    if b < a {
+        return Err(bad("empty range: B must be ≥ A").into());
+    }
+    if b > MAX_SPEED_KMH {
+        return Err(bad(&format!("speeds must not exceed {MAX_SPEED_KMH} km/h")).into());
+    }
+    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
+    Ok((0..n).map(|i| a + i as f64 * step).collect())
+}
+
+/// A sweep's definition: everything that determines its results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPlan {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Track name.
+    pub track: String,
+    /// Speeds, km/h.
+    pub speeds_kmh: Vec<f64>,
+    /// Variants (`base` for the vehicle without variant).
+    pub variants: Vec<String>,
+    /// Seeds used for each speed and variant.
+    pub seeds: Vec<u64>,
+    /// Method.
+    pub method: Method,
+    /// Recorded duration per run, s (time method).
+    pub duration_s: f64,
+    /// Sample rate, Hz (time method).
+    pub sample_rate_hz: f64,
+}
+
+/// One run of the list.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunKey {
+    /// Index in the full run list.
+    pub index: usize,
+    /// Index into `variants`.
+    pub variant: usize,
+    /// Index into `speeds_kmh`.
+    pub speed: usize,
+    /// Index into `seeds`.
+    pub seed: usize,
+}
+
+impl SweepPlan {
+    /// The full run list, variant-major, then speed, then seed.
+    pub fn runs(&self) -> Vec<RunKey> {
+        let mut keys = Vec::new();
+        for v in 0..self.variants.len() {
+            for s in 0..self.speeds_kmh.len() {
+                for k in 0..self.seeds.len() {
+                    keys.push(RunKey {
+                        index: keys.len(),
+                        variant: v,
+                        speed: s,
+                        seed: k,
+                    });
+                }
+            }
+        }
+        keys
+    }
+}
+
+/// Which slice of the run list to run: shard `k` (1-based) of `n`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1-based shard number.
+    pub k: usize,
+    /// Number of shards.
+    pub n: usize,
+}
+
+impl Shard {
+    /// Parses `K/N` with `1 ≤ K ≤ N`.
+    pub fn parse(text: &str) -> Result<Self> {
+        let bad = || Invalid::option("--shard", text, "must be K/N with whole numbers 1 ≤ K ≤ N");
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
+        if k == 0 || n == 0 || k > n {
+            return Err(bad().into());
+        }
+        Ok(Shard { k, n })
+    }
+
+    /// The contiguous slice of `total` runs this shard covers.
+    pub fn range(&self, total: usize) -> std::ops::Range<usize> {
+        let lo = total * (self.k - 1) / self.n;
+        let hi = total * self.k / self.n;
+        lo..hi
+    }
+}
+
+/// One run of a sweep: the fields of `railride simulate`'s JSON (or `spectrum`'s).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepRun {
+    /// Index of the run in the full list.
+    pub run: usize,
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Variant.
+    pub variant: String,
+    /// Track name.
+    pub track: String,
+    /// Seed (0 for the spectral method, which has no randomness).
+    pub seed: u64,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Method.
+    pub method: Method,
+    /// Recorded duration, s (0 for the spectral method).
+    pub duration_s: f64,
+    /// Sample rate, Hz (0 for the spectral method).
+    pub sample_rate_hz: f64,
+    /// The variant's first carbody bending frequency, Hz.
+    pub carbody_first_bending_hz: Option<f64>,
+    /// Indices per comfort position.
+    pub positions: Vec<SweepPosition>,
+}
+
+/// Comfort indices at one position of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPosition {
+    /// Position name.
+    pub name: String,
+    /// Position along the carbody, m.
+    pub x_m: f64,
+    /// Unweighted rms vertical acceleration, m/s².
+    pub rms_m_s2: f64,
+    /// Wb-weighted rms, m/s².
+    pub rms_wb_m_s2: f64,
+    /// EN 12299 vertical mean comfort `N_MV^Z`.
+    pub n_mvz: f64,
+    /// Its scale's words.
+    pub n_mvz_scale: String,
+    /// 95th percentile of the 5-s Wb rms values, m/s² (the rms for the spectral method).
+    pub a_zp95_wb_m_s2: f64,
+    /// True when `a_zp95_wb_m_s2` is the rms (spectral method), not a percentile.
+    pub p95_from_rms: bool,
+    /// Sperling ride comfort index `Wz`.
+    pub wz: f64,
+    /// Its scale's words.
+    pub wz_scale: String,
+    /// ISO 2631-1 Wk-weighted rms `a_w`, m/s².
+    pub a_w_iso: f64,
+    /// Its scale's words.
+    pub a_w_iso_scale: String,
+}
+
+impl SweepPosition {
+    fn from_result(p: PositionResult) -> Self {
+        let c = p.comfort;
+        SweepPosition {
+            name: p.name,
+            x_m: p.x_m,
+            rms_m_s2: c.rms_m_s2,
+            rms_wb_m_s2: c.rms_wb_m_s2,
+            n_mvz: c.n_mvz,
+            n_mvz_scale: c.n_mvz_scale.to_string(),
+            a_zp95_wb_m_s2: c.a_zp95_wb_m_s2,
+            p95_from_rms: c.p95_from_rms,
+            wz: c.wz,
+            wz_scale: c.wz_scale.to_string(),
+            a_w_iso: c.a_w_iso,
+            a_w_iso_scale: c.a_w_iso_scale.to_string(),
+        }
+    }
+}
+
+/// Per position, speed and variant: the seed mean and spread of each index, and its change
+/// against the base vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// Variant.
+    pub variant: String,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Position.
+    pub position: String,
+    /// Number of seeds averaged.
+    pub seeds: usize,
+    /// Mean `N_MV^Z` over seeds.
+    pub n_mvz: f64,
+    /// Sample standard deviation of `N_MV^Z` over seeds (0 for one seed).
+    pub n_mvz_sd: f64,
+    /// Mean Wb-weighted rms, m/s².
+    pub rms_wb_m_s2: f64,
+    /// Mean Sperling `Wz`.
+    pub wz: f64,
+    /// Mean ISO `a_w`, m/s².
+    pub a_w_iso: f64,
+    /// Change of `N_MV^Z` against the base vehicle, % (None without a base in the sweep).
+    pub n_mvz_change_pct: Option<f64>,
+    /// Change of the Wb-weighted rms against the base, %.
+    pub rms_wb_change_pct: Option<f64>,
+    /// Change of `Wz` against the base, %.
+    pub wz_change_pct: Option<f64>,
+    /// Change of `a_w` against the base, %.
+    pub a_w_iso_change_pct: Option<f64>,
+}
+
+/// The output of a sweep (or of one shard of it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepOutput {
+    /// The sweep's definition.
+    pub plan: SweepPlan,
+    /// The shard this output covers (None: the whole sweep).
+    pub shard: Option<Shard>,
+    /// Runs in the full list.
+    pub total_runs: usize,
+    /// First bending frequency per variant (same order as `plan.variants`), Hz.
+    pub bending_hz: Vec<Option<f64>>,
+    /// The runs, in run-list order.
+    pub runs: Vec<SweepRun>,
+    /// Seed-averaged comparison against the base (whole sweeps only; empty for a shard).
+    pub comparison: Vec<Comparison>,
+}
+
+/// Everything a sweep needs, loaded and validated.
+pub struct Sweep {
+    plan: SweepPlan,
+    models: Vec<VehicleModel>,
+    track: TrackModel,
+}
+
+impl Sweep {
+    /// Loads the variants of `vehicle_path` named in `variants` (`all`, or a comma list with
+    /// `base` for the vehicle itself) and the track.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        vehicle_path: &std::path::Path,
+        track: TrackModel,
+        variants: &str,
+        speeds_kmh: Vec<f64>,
+        seeds: Vec<u64>,
+        method: Method,
+        duration_s: f64,
+        sample_rate_hz: f64,
+    ) -> Result<Self> {
+        let available = VehicleModel::variant_names(vehicle_path)?;
+        let names: Vec<String> = if variants.trim() == "all" {
+            std::iter::once(BASE.to_string()).chain(available.iter().cloned()).collect()
+        } else {
+            variants.split(',').map(|s| s.trim().to_string()).collect()
+        };
+        if names.is_empty() || names.iter().any(|n| n.is_empty()) {
+            return Err(Invalid::option("--variants", variants, "must be `all` or a comma-separated list of names").into());
+        }
+        for n in &names {
+            if n != BASE && !available.contains(n) {
+                return Err(Invalid::option(
+                    "--variants",
+                    n,
+                    format!("unknown variant; valid: {BASE}, {}", available.join(", ")),
+                )
+                .into());
+            }
+        }
+        if seeds.is_empty() {
+            return Err(Invalid::option("--seeds", 0, "must be ≥ 1").into());
+        }
+        let models = names
+            .par_iter()
+            .map(|n| VehicleModel::load(vehicle_path, (n != BASE).then_some(n.as_str())))
+            .collect::<Result<Vec<_>>>()?;
+        let plan = SweepPlan {
+            vehicle: models[0].name().to_string(),
+            track: track.name().to_string(),
+            speeds_kmh,
+            variants: names,
+            seeds,
+            method,
+            duration_s,
+            sample_rate_hz,
+        };
+        Ok(Sweep { plan, models, track })
+    }
+
+    /// The plan.
+    pub fn plan(&self) -> &SweepPlan {
+        &self.plan
+    }
+
+    /// The vehicle model of each variant.
+    pub fn models(&self) -> &[VehicleModel] {
+        &self.models
+    }
+
+    /// The track.
+    pub fn track(&self) -> &TrackModel {
+        &self.track
+    }
+
+    /// Runs the sweep (or one shard) on the current rayon pool. `progress` is called once per
+    /// finished run. `sink_for` may return a sink for a run (MCAP): it is called once per run
+    /// from the worker that computes it.
+    pub fn run(
+        &self,
+        shard: Option<Shard>,
+        progress: &(dyn Fn() + Sync),
+        sink_for: &(dyn Fn(&RunKey) -> Result<Option<Box<dyn TraceSink + Send>>> + Sync),
+    ) -> Result<SweepOutput> {
+        let keys = self.plan.runs();
+        let total = keys.len();
+        let range = shard.map_or(0..total, |s| s.range(total));
+        let simulators = match self.plan.method {
+            Method::Time => Some(
+                self.models
+                    .par_iter()
+                    .map(|m| Simulator::new(m, self.plan.sample_rate_hz, crate::integrate::IntegratorKind::Exact))
+                    .collect::<Result<Vec<_>>>()?,
+            ),
+            Method::Spectral => None,
+        };
+        let runs: Vec<SweepRun> = keys[range]
+            .par_iter()
+            .map(|key| {
+                let run = self.run_one(key, simulators.as_deref(), sink_for)?;
+                progress();
+                Ok(run)
+            })
+            .collect::<Result<_>>()?;
+        let bending_hz = self.models.iter().map(|m| m.carbody_first_bending_hz()).collect();
+        let comparison = if shard.is_none() { compare(&self.plan, &runs) } else { Vec::new() };
+        Ok(SweepOutput {
+            plan: self.plan.clone(),
+            shard,
+            total_runs: total,
+            bending_hz,
+            runs,
+            comparison,
+        })
+    }
+
+    fn run_one(
+        &self,
+        key: &RunKey,
+        simulators: Option<&[Simulator<'_>]>,
+        sink_for: &(dyn Fn(&RunKey) -> Result<Option<Box<dyn TraceSink + Send>>> + Sync),
+    ) -> Result<SweepRun> {
+        let model = &self.models[key.variant];
+        let speed = self.plan.speeds_kmh[key.speed];
+        let (seed, duration_s, sample_rate_hz, positions): (u64, f64, f64, Vec<PositionResult>) = match simulators {
+            Some(sims) => {
+                let seed = self.plan.seeds[key.seed];
+                let options = RunOptions {
+                    speed_kmh: speed,
+                    duration_s: self.plan.duration_s,
+                    sample_rate_hz: self.plan.sample_rate_hz,
+                    seed,
+                    integrator: crate::integrate::IntegratorKind::Exact,
+                    settle_s: None,
+                };
+                let mut sink = sink_for(key)?;
+                let result = match sink.as_mut() {
+                    Some(s) => sims[key.variant].run(&self.track, &options, s.as_mut())?,
+                    None => sims[key.variant].run(&self.track, &options, &mut NullSink)?,
+                };
+                (seed, result.duration_s, result.sample_rate_hz, result.positions)
+            }
+            None => (
+                0,
+                0.0,
+                0.0,
+                spectral_run(model, &self.track, speed, &SpectralGrid::default())?.positions,
+            ),
+        };
+        Ok(SweepRun {
+            run: key.index,
+            vehicle: self.plan.vehicle.clone(),
+            variant: self.plan.variants[key.variant].clone(),
+            track: self.plan.track.clone(),
+            seed,
+            speed_kmh: speed,
+            method: self.plan.method,
+            duration_s,
+            sample_rate_hz,
+            carbody_first_bending_hz: model.carbody_first_bending_hz(),
+            positions: positions.into_iter().map(SweepPosition::from_result).collect(),
+        })
+    }
+
+    /// The centre (first position) Wb-weighted PSD of each variant at `speed_kmh`, from the
+    /// spectral method (the expected PSD, free of the record's randomness).
+    pub fn centre_psd_wb(&self, speed_kmh: f64) -> Result<Vec<(String, PositionSpectrum)>> {
+        self.models
+            .par_iter()
+            .zip(&self.plan.variants)
+            .map(|(m, name)| {
+                let r = spectral_run(m, &self.track, speed_kmh, &SpectralGrid::default())?;
+                let centre = r.spectra.into_iter().next().ok_or_else(|| {
+                    Invalid::new(m.source_path().display().to_string(), "positions", "none", "needs at least one comfort position")
+                })?;
+                Ok((name.clone(), centre))
+            })
+            .collect()
+    }
+}
+
+/// A sink that drops everything (runs whose traces nobody keeps).
+pub struct NullSink;
+
+impl TraceSink for NullSink {
+    fn begin(&mut self, _: &crate::sim::trace::RunInfo, _: &crate::sim::trace::TraceLayout) -> Result<()> {
+        Ok(())
+    }
+    fn sample(&mut self, _: f64, _: &[f64]) -> Result<()> {
+        Ok(())
+    }
+    fn finish(&mut self, _: &crate::sim::trace::RunSummary) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Seed means, spreads and changes against the base, per variant, speed and position, in plan
+/// order.
+pub fn compare(plan: &SweepPlan, runs: &[SweepRun]) -> Vec<Comparison> {
+    let mut out = Vec::new();
+    let positions: Vec<String> = runs
+        .first()
+        .map(|r| r.positions.iter().map(|p| p.name.clone()).collect())
+        .unwrap_or_default();
+    let stats = |variant: &str, speed: f64, position: &str| {
+        let sel: Vec<&SweepPosition> = runs
+            .iter()
+            .filter(|r| r.variant == variant && r.speed_kmh == speed)
+            .flat_map(|r| r.positions.iter().filter(|p| p.name == position))
+            .collect();
+        let n = sel.len() as f64;
+        let mean = |f: &dyn Fn(&SweepPosition) -> f64| sel.iter().map(|r| f(r)).sum::<f64>() / n;
+        let nm = mean(&|r| r.n_mvz);
+        let sd = if sel.len() > 1 {
+            (sel.iter().map(|r| (r.n_mvz - nm).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            0.0
+        };
+        (sel.len(), nm, sd, mean(&|r| r.rms_wb_m_s2), mean(&|r| r.wz), mean(&|r| r.a_w_iso))
+    };
+    let pct = |x: f64, base: f64| Some(100.0 * (x - base) / base);
+    let has_base = plan.variants.iter().any(|v| v == BASE);
+    for variant in &plan.variants {
+        for &speed in &plan.speeds_kmh {
+            for position in &positions {
+                let (count, n_mvz, n_mvz_sd, rms_wb, wz, a_w) = stats(variant, speed, position);
+                if count == 0 {
+                    continue;
+                }
+                let base = has_base.then(|| stats(BASE, speed, position));
+                out.push(Comparison {
+                    variant: variant.clone(),
+                    speed_kmh: speed,
+                    position: position.clone(),
+                    seeds: count,
+                    n_mvz,
+                    n_mvz_sd,
+                    rms_wb_m_s2: rms_wb,
+                    wz,
+                    a_w_iso: a_w,
+                    n_mvz_change_pct: base.and_then(|b| pct(n_mvz, b.1)),
+                    rms_wb_change_pct: base.and_then(|b| pct(rms_wb, b.3)),
+                    wz_change_pct: base.and_then(|b| pct(wz, b.4)),
+                    a_w_iso_change_pct: base.and_then(|b| pct(a_w, b.5)),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Joins shard outputs into the unsharded result. Every shard must belong to the same sweep
+/// (same plan and shard count) and together they must cover each run exactly once.
+pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
+    let Some((first_name, first)) = parts.first() else {
+        return Err(Invalid::option("merge", "no files", "needs at least one shard output").into());
+    };
+    let n = first.shard.map(|s| s.n);
+    let mut seen = vec![false; first.total_runs];
+    let mut runs = Vec::new();
+    for (name, part) in &parts {
+        if part.plan != first.plan || part.total_runs != first.total_runs {
+            return Err(Invalid::new(
+                name.clone(),
+                "plan",
+                "differs",
+                format!("shards of different sweeps cannot be merged (compare with {first_name})"),
+            )
+            .into());
+        }
+        let Some(shard) = part.shard else {
+            return Err(Invalid::new(name.clone(), "shard", "none", "is a whole sweep, not a shard").into());
+        };
+        if Some(shard.n) != n {
+            return Err(Invalid::new(
+                name.clone(),
+                "shard",
+                format!("{}/{}", shard.k, shard.n),
+                format!("all shards must split the sweep the same way (as {first_name})"),
+            )
+            .into());
+        }
+        for r in shard.range(part.total_runs) {
+            if seen[r] {
+                return Err(Invalid::new(name.clone(), "shard", format!("{}/{}", shard.k, shard.n), "is given twice").into());
+            }
+            seen[r] = true;
+        }
+        runs.extend(part.runs.iter().cloned());
+    }
+    if let Some(missing) = seen.iter().position(|s| !s) {
+        return Err(Invalid::option(
+            "merge",
+            format!("run {missing}"),
+            "is in no shard: give every shard K/N of the sweep",
+        )
+        .into());
+    }
+    runs.sort_by_key(|r| r.run);
+    let comparison = compare(&first.plan, &runs);
+    Ok(SweepOutput {
+        plan: first.plan.clone(),
+        shard: None,
+        total_runs: first.total_runs,
+        bending_hz: first.bending_hz.clone(),
+        runs,
+        comparison,
+    })
+}

@@ -1,1 +1,5 @@
 //! Linear analysis of the assembled system: modes, frequency responses, spectral response.
+
+pub mod eigen;
+pub mod frf;
+pub mod modes;

@@ -8,6 +8,9 @@ pub enum ModelError {
     /// Invalid input (exit status 2).
     #[error("{0}")]
     Invalid(#[from] Invalid),
+    /// A numerical step failed (an eigenproblem or a linear solve).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
 }
 
 impl ModelError {

@@ -1,0 +1,181 @@
+//! Bar design: the effective axial stiffness per bar (and the solid bar diameter) that puts the
+//! first symmetric bending frequency of the coupled system at a target, by bisection on the
+//! model. The frequency rises monotonically with the bar stiffness toward the limit of rigid
+//! bars at the given geometry (rigid anchors: `θ(x1) = θ(x2)`; elastic anchors: `k_eff = k_a/2`).
+
+use std::path::Path;
+
+use super::ModelError;
+use super::params::{self, CarbodyParams, VehicleParams};
+use super::vehicle::{build, read_spec};
+use crate::error::{Invalid, Result};
+
+/// Relative tolerance of the bisection on the frequency (0.01 %, inside the 0.1 % asked).
+pub const FREQUENCY_TOLERANCE: f64 = 1e-4;
+
+/// The result of a bar design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BarDesign {
+    /// Target first bending frequency, Hz.
+    pub target_hz: f64,
+    /// First bending frequency reached, Hz.
+    pub achieved_hz: f64,
+    /// Effective axial stiffness per bar (bar and anchorages in series), N/m.
+    pub effective_stiffness_n_m: f64,
+    /// Axial stiffness of the bar alone, N/m (`None` when the anchorages cannot reach it).
+    pub axial_stiffness_n_m: Option<f64>,
+    /// Solid diameter of the bar, m (Young's modulus of the file, or steel).
+    pub diameter_m: Option<f64>,
+    /// Young's modulus used for the diameter, Pa.
+    pub youngs_modulus_pa: f64,
+    /// First bending frequency with bars of zero stiffness (their masses kept), Hz.
+    pub zero_stiffness_hz: f64,
+    /// First bending frequency with rigid bars at this geometry and anchorage, Hz.
+    pub limit_hz: f64,
+    /// Model evaluations of the bisection.
+    pub evaluations: usize,
+}
+
+/// First symmetric bending frequency (Hz) with an effective stiffness `k` per bar (N/m).
+pub fn first_bending_at(p: &VehicleParams, k: f64) -> Result<f64> {
+    let mut q = p.clone();
+    if let Some(b) = q.bars.as_mut() {
+        b.effective_stiffness_n_m = k;
+        b.target_bending_hz = None;
+    }
+    build(&q)?.first_bending_hz.ok_or_else(|| {
+        ModelError::Numerical("no mode dominated by symmetric carbody bending".into()).into()
+    })
+}
+
+/// Sizes the bars of `p` for `target_hz`. `source` and `field` name the target in errors.
+pub fn size_bars(
+    p: &VehicleParams,
+    target_hz: f64,
+    source: &str,
+    field: &str,
+) -> Result<BarDesign> {
+    let bad = |value: f64, rule: String| -> crate::Error {
+        Invalid::new(source, field, value, rule).into()
+    };
+    if !(target_hz.is_finite() && target_hz > 0.0) {
+        return Err(bad(target_hz, "must be a finite frequency > 0 Hz".into()));
+    }
+    let Some(bars) = p.bars.as_ref() else {
+        return Err(bad(
+            target_hz,
+            "the vehicle (variant) has no bars to size".into(),
+        ));
+    };
+    let CarbodyParams::Beam(beam) = &p.carbody else {
+        return Err(bad(
+            target_hz,
+            "bars can only be sized on a flexible carbody".into(),
+        ));
+    };
+    // Stiffness scale: the bar coupling equal to the beam's rotational stiffness over the span.
+    let ei_mean = beam
+        .segments
+        .iter()
+        .map(|s| s.bending_stiffness_n_m2 * (s.to_m - s.from_m))
+        .sum::<f64>()
+        / beam.length_m;
+    let k_ref =
+        ei_mean / ((bars.x2_m - bars.x1_m) * bars.offset_m * bars.offset_m * f64::from(bars.count));
+    let k_max = bars.max_effective_stiffness();
+    let k_of = |u: f64| {
+        if u >= 1.0 {
+            f64::INFINITY
+        } else {
+            k_ref * u / (1.0 - u)
+        }
+    };
+    let u_max = if k_max.is_finite() {
+        k_max / (k_max + k_ref)
+    } else {
+        1.0
+    };
+    let f_lo = first_bending_at(p, 0.0)?;
+    let f_hi = first_bending_at(p, k_of(u_max))?;
+    let mut evaluations = 2;
+    let limit_text = if k_max.is_finite() {
+        format!(
+            "the {f_hi:.4} Hz that rigid bars on these anchorages ({:.4e} N/m per end) reach",
+            bars.anchor_stiffness_n_m
+        )
+    } else {
+        format!("the {f_hi:.4} Hz that rigid bars on rigid anchors at this geometry reach")
+    };
+    if target_hz > f_hi * (1.0 + FREQUENCY_TOLERANCE) {
+        return Err(bad(target_hz, format!("target is above {limit_text}")));
+    }
+    if target_hz < f_lo * (1.0 - FREQUENCY_TOLERANCE) {
+        return Err(bad(
+            target_hz,
+            format!("target is below the {f_lo:.4} Hz of the carbody with bars of zero stiffness"),
+        ));
+    }
+    let (mut lo, mut hi) = (0.0, u_max);
+    let (mut u, mut f) = if (target_hz - f_hi).abs() <= FREQUENCY_TOLERANCE * target_hz {
+        (u_max, f_hi)
+    } else {
+        (0.0, f_lo)
+    };
+    while (f - target_hz).abs() > FREQUENCY_TOLERANCE * target_hz && evaluations < 200 {
+        u = 0.5 * (lo + hi);
+        f = first_bending_at(p, k_of(u))?;
+        evaluations += 1;
+        if f < target_hz { lo = u } else { hi = u }
+    }
+    let k_eff = k_of(u);
+    let axial = bars.bar_stiffness_for(k_eff);
+    Ok(BarDesign {
+        target_hz,
+        achieved_hz: f,
+        effective_stiffness_n_m: k_eff,
+        axial_stiffness_n_m: axial,
+        diameter_m: axial
+            .filter(|k| k.is_finite())
+            .map(|k| bars.diameter_for(k)),
+        youngs_modulus_pa: bars.youngs_modulus_pa,
+        zero_stiffness_hz: f_lo,
+        limit_hz: f_hi,
+        evaluations,
+    })
+}
+
+/// `railride design-bars`: sizes the bars of `variant` (default: the first variant with bars,
+/// else the base vehicle) of the file at `path` for `target_hz`.
+pub fn design_bars(
+    path: &Path,
+    variant: Option<&str>,
+    target_hz: f64,
+) -> Result<(String, BarDesign)> {
+    let (_, spec) = read_spec(path)?;
+    let source = path.display().to_string();
+    let chosen = match variant {
+        Some(v) => v.to_string(),
+        None => spec
+            .variant
+            .iter()
+            .find(|v| v.bars.is_some() || (!v.remove_bars && spec.bars.is_some()))
+            .map(|v| v.name.clone())
+            .or_else(|| spec.bars.as_ref().map(|_| "base".to_string()))
+            .ok_or_else(|| {
+                Invalid::new(
+                    source.as_str(),
+                    "bars",
+                    "none",
+                    "the file has no bars in any variant to size",
+                )
+            })?,
+    };
+    let mut p = params::resolve(&spec, Some(&chosen), &source)?;
+    if let Some(b) = p.bars.as_mut() {
+        b.target_bending_hz = None;
+    }
+    Ok((
+        chosen,
+        size_bars(&p, target_hz, "command line", "--target-frequency")?,
+    ))
+}

@@ -1,0 +1,266 @@
+//! The vehicle file as written (`vehicles/*.toml`): serde types mirroring the file, unknown keys
+//! rejected. SI units; a non-SI unit is named in its key. Validation and conversion to the
+//! physical parameters happen in [`super::params`]; the format is documented for users in
+//! `vehicles/README.md`.
+
+use serde::Deserialize;
+
+/// A vehicle file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Free text (where the numbers come from is in the file's header comment).
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The carbody.
+    pub carbody: CarbodySpec,
+    /// Anti-bending bars of the base vehicle (none when absent).
+    #[serde(default)]
+    pub bars: Option<BarsSpec>,
+    /// Two bogies with suspensions (a running vehicle).
+    #[serde(default)]
+    pub bogies: Option<BogiesSpec>,
+    /// Springs from the carbody to the ground (a laboratory structure), instead of bogies.
+    #[serde(default)]
+    pub ground_spring: Vec<GroundSpringSpec>,
+    /// Comfort positions in addition to the defaults.
+    #[serde(default)]
+    pub position: Vec<PositionSpec>,
+    /// Variants: overrides of the base vehicle.
+    #[serde(default)]
+    pub variant: Vec<VariantSpec>,
+}
+
+/// The carbody: a free–free beam, or a rigid body.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarbodySpec {
+    /// Length `L`, m.
+    pub length_m: f64,
+    /// A rigid carbody (mass and pitch inertia only).
+    #[serde(default)]
+    pub rigid: bool,
+    /// Total mass, kg (uniform beam; or the rigid body's mass).
+    #[serde(default)]
+    pub mass_kg: Option<f64>,
+    /// Pitch inertia about the centre of mass, kg·m² (rigid carbody only).
+    #[serde(default)]
+    pub pitch_inertia_kg_m2: Option<f64>,
+    /// Mass per length, kg/m (uniform beam; alternative to `mass_kg`).
+    #[serde(default)]
+    pub mass_per_length_kg_m: Option<f64>,
+    /// Bending stiffness `EI`, N·m² (uniform beam).
+    #[serde(default)]
+    pub bending_stiffness_n_m2: Option<f64>,
+    /// Shear stiffness `κGA`, N: given → Timoshenko elements (rotary inertia neglected).
+    #[serde(default)]
+    pub shear_stiffness_n: Option<f64>,
+    /// Beam segments with their own properties (cover `[0, L]` in order).
+    #[serde(default)]
+    pub segment: Vec<SegmentSpec>,
+    /// Point masses (equipment).
+    #[serde(default)]
+    pub point_mass: Vec<PointMassSpec>,
+    /// Number of finite elements along the carbody (default 40).
+    #[serde(default)]
+    pub elements: Option<usize>,
+    /// Highest free–free elastic mode retained, Hz (default 300).
+    #[serde(default)]
+    pub mode_cutoff_hz: Option<f64>,
+    /// Damping ratio of every elastic mode without its own value (default 0.02).
+    #[serde(default)]
+    pub modal_damping_default: Option<f64>,
+    /// Damping ratios of the elastic modes in order of frequency.
+    #[serde(default)]
+    pub modal_damping: Option<Vec<f64>>,
+    /// Damping ratios of the symmetric bending modes in order (take precedence).
+    #[serde(default)]
+    pub modal_damping_symmetric: Option<Vec<f64>>,
+    /// Damping ratios of the antisymmetric bending modes in order (take precedence).
+    #[serde(default)]
+    pub modal_damping_antisymmetric: Option<Vec<f64>>,
+    /// Damping ratios of the bars' local modes in order (take precedence).
+    #[serde(default)]
+    pub modal_damping_bar: Option<Vec<f64>>,
+}
+
+/// A beam segment `[from_m, to_m]` with its own section properties.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentSpec {
+    /// Start, m from the front end.
+    pub from_m: f64,
+    /// End, m from the front end.
+    pub to_m: f64,
+    /// Mass per length, kg/m (default: the carbody's uniform value).
+    #[serde(default)]
+    pub mass_per_length_kg_m: Option<f64>,
+    /// Bending stiffness, N·m² (default: the carbody's uniform value).
+    #[serde(default)]
+    pub bending_stiffness_n_m2: Option<f64>,
+    /// Shear stiffness `κGA`, N (default: the carbody's value, if any).
+    #[serde(default)]
+    pub shear_stiffness_n: Option<f64>,
+}
+
+/// A point mass on the carbody.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointMassSpec {
+    /// Position, m from the front end.
+    pub x_m: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Optional name.
+    #[serde(default)]
+    pub name: Option<String>,
+}
+
+/// The anti-bending bar system.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BarsSpec {
+    /// Number of identical bars (e.g. 2, one near each side).
+    pub count: u32,
+    /// Front anchor section, m from the front end.
+    pub x1_m: f64,
+    /// Rear anchor section, m from the front end (`x1 < x2`).
+    pub x2_m: f64,
+    /// Offset of the bar axes below the neutral axis, m (> 0).
+    pub offset_m: f64,
+    /// Young's modulus of the bar material, Pa (with `diameter_m`, or to report a diameter).
+    #[serde(default)]
+    pub youngs_modulus_pa: Option<f64>,
+    /// Solid bar diameter, m (sizing option 1, needs `youngs_modulus_pa`).
+    #[serde(default)]
+    pub diameter_m: Option<f64>,
+    /// Axial stiffness of one bar `E·A/(x2 − x1)`, N/m (sizing option 2).
+    #[serde(default)]
+    pub axial_stiffness_n_m: Option<f64>,
+    /// Target first bending frequency, Hz (sizing option 3: the axial stiffness is solved for).
+    #[serde(default)]
+    pub target_bending_hz: Option<f64>,
+    /// Anchorage stiffness at each bar end, N/m, in series with the bar (rigid when absent).
+    #[serde(default)]
+    pub anchor_stiffness_n_m: Option<f64>,
+    /// Bar material density, kg/m³ (bar mass `count·ρ·A·(x2 − x1)`).
+    #[serde(default)]
+    pub density_kg_m3: Option<f64>,
+    /// Total mass of the bar system (bars and anchor supports), kg, lumped half at each anchor
+    /// section (less the bars' own mass when they are beams).
+    #[serde(default)]
+    pub system_mass_kg: Option<f64>,
+    /// Loss factor of the bars (hysteretic), default 0.
+    #[serde(default)]
+    pub loss_factor: Option<f64>,
+    /// Model each bar as a beam with its own bending modes.
+    #[serde(default)]
+    pub beam: Option<BarBeamSpec>,
+}
+
+/// The bar as a beam, clamped to the carbody at the anchor sections.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BarBeamSpec {
+    /// Number of elements along the bar (default 8).
+    #[serde(default)]
+    pub elements: Option<usize>,
+}
+
+/// Two bogies, their suspensions and wheelsets.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BogiesSpec {
+    /// Distance between the bogie pivots `2a_c`, m (pivots at `L/2 ∓ a_c`).
+    pub pivot_distance_m: f64,
+    /// Bogie wheelbase `2a_b`, m.
+    pub wheelbase_m: f64,
+    /// Bogie frame mass, kg.
+    pub frame_mass_kg: f64,
+    /// Bogie frame pitch inertia, kg·m².
+    pub frame_pitch_inertia_kg_m2: f64,
+    /// Secondary vertical stiffness per bogie (both sides together), N/m.
+    pub secondary_stiffness_n_m: f64,
+    /// Secondary vertical damping per bogie (both sides together), N·s/m.
+    pub secondary_damping_n_s_m: f64,
+    /// Primary vertical stiffness per wheelset (both sides together), N/m.
+    pub primary_stiffness_n_m: f64,
+    /// Primary vertical damping per wheelset (both sides together), N·s/m.
+    pub primary_damping_n_s_m: f64,
+    /// Wheelset mass, kg (with `contact_stiffness_n_m`: elastic contact; else rigid on track).
+    #[serde(default)]
+    pub wheelset_mass_kg: Option<f64>,
+    /// Linearised wheel–rail contact stiffness per wheelset (two wheels), N/m.
+    #[serde(default)]
+    pub contact_stiffness_n_m: Option<f64>,
+}
+
+/// A spring from the carbody to the ground.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundSpringSpec {
+    /// Position, m from the front end.
+    pub x_m: f64,
+    /// Stiffness, N/m.
+    pub stiffness_n_m: f64,
+    /// Loss factor (hysteretic), default 0.
+    #[serde(default)]
+    pub loss_factor: Option<f64>,
+    /// Viscous damping, N·s/m, default 0.
+    #[serde(default)]
+    pub damping_n_s_m: Option<f64>,
+}
+
+/// A named comfort position.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PositionSpec {
+    /// Name, e.g. `quarter`.
+    pub name: String,
+    /// Position, m from the front end.
+    pub x_m: f64,
+}
+
+/// A variant: overrides of the base vehicle.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantSpec {
+    /// Variant name (`--variant NAME`).
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Add (or replace) the bar system.
+    #[serde(default)]
+    pub bars: Option<BarsSpec>,
+    /// Remove the bar system.
+    #[serde(default)]
+    pub remove_bars: bool,
+    /// Resize the bars: solid diameter, m.
+    #[serde(default)]
+    pub bars_diameter_m: Option<f64>,
+    /// Resize the bars: axial stiffness per bar, N/m.
+    #[serde(default)]
+    pub bars_axial_stiffness_n_m: Option<f64>,
+    /// Resize the bars for a target first bending frequency, Hz.
+    #[serde(default)]
+    pub bars_target_bending_hz: Option<f64>,
+    /// A rigid carbody (mass and pitch inertia from the beam's mass distribution).
+    #[serde(default)]
+    pub rigid_carbody: bool,
+    /// Override of `carbody.modal_damping_default`.
+    #[serde(default)]
+    pub modal_damping_default: Option<f64>,
+    /// Override of `carbody.modal_damping`.
+    #[serde(default)]
+    pub modal_damping: Option<Vec<f64>>,
+    /// Override of `carbody.modal_damping_symmetric`.
+    #[serde(default)]
+    pub modal_damping_symmetric: Option<Vec<f64>>,
+    /// Override of `carbody.modal_damping_antisymmetric`.
+    #[serde(default)]
+    pub modal_damping_antisymmetric: Option<Vec<f64>>,
+    /// Override of `carbody.modal_damping_bar`.
+    #[serde(default)]
+    pub modal_damping_bar: Option<Vec<f64>>,
+}

@@ -3,8 +3,10 @@
 use std::path::PathBuf;
 
 use railride::Result;
+use railride::model::design_bars;
+use serde_json::json;
 
-use super::Out;
+use super::{Out, emit, emit_json};
 
 /// Options of `railride design-bars`.
 #[derive(Debug, clap::Args)]
@@ -20,6 +22,58 @@ pub struct Args {
 }
 
 /// Runs the command.
-pub fn run(_args: &Args, _json: bool, _out: Out<'_>) -> Result<()> {
-    Err(super::not_yet("design-bars"))
+pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
+    let (variant, d) = design_bars(
+        &args.vehicle,
+        args.variant.as_deref(),
+        args.target_frequency,
+    )?;
+    let name = args
+        .vehicle
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    if json {
+        return emit_json(
+            out,
+            &json!({
+                "vehicle": name,
+                "variant": variant,
+                "target_frequency_hz": d.target_hz,
+                "achieved_frequency_hz": d.achieved_hz,
+                "effective_stiffness_n_m": d.effective_stiffness_n_m,
+                "bar_axial_stiffness_n_m": d.axial_stiffness_n_m,
+                "steel_diameter_m": d.diameter_m,
+                "youngs_modulus_pa": d.youngs_modulus_pa,
+                "zero_stiffness_frequency_hz": d.zero_stiffness_hz,
+                "rigid_bar_limit_hz": d.limit_hz,
+                "evaluations": d.evaluations,
+            }),
+        );
+    }
+    let mut text = format!(
+        "vehicle {name}, bar geometry of variant {variant}: target first bending {} Hz\n",
+        d.target_hz
+    );
+    text.push_str(&format!(
+        "  reached                          {:.4} Hz\n",
+        d.achieved_hz
+    ));
+    text.push_str(&format!(
+        "  effective axial stiffness / bar  {:.6e} N/m\n",
+        d.effective_stiffness_n_m
+    ));
+    if let (Some(k), Some(dm)) = (d.axial_stiffness_n_m, d.diameter_m) {
+        text.push_str(&format!("  bar axial stiffness / bar        {k:.6e} N/m\n"));
+        text.push_str(&format!(
+            "  solid bar diameter               {:.2} mm (E = {:.0} GPa)\n",
+            dm * 1e3,
+            d.youngs_modulus_pa / 1e9
+        ));
+    }
+    text.push_str(&format!(
+        "  range at this geometry           {:.4} Hz (zero stiffness) to {:.4} Hz (rigid bars)\n",
+        d.zero_stiffness_hz, d.limit_hz
+    ));
+    emit(out, &text)
 }

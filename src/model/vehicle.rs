@@ -132,8 +132,18 @@ impl VehicleModel {
     /// Reads, parses, validates and builds `path` with `variant` (`None` or `base`: the base
     /// vehicle). An unknown variant is invalid input listing the valid ones.
     pub fn load(path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
-        let (text, spec) = read_spec(path)?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        VehicleModel::from_text(text, path, variant)
+    }
+
+    /// Parses, validates and builds vehicle-file text as if read from `path` (which names the
+    /// file in errors and gives the model its name).
+    pub fn from_text(text: String, path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
         let source = path.display().to_string();
+        let spec = parse_spec(&text, &source)?;
         // Every variant must be valid, whichever is built.
         for v in &spec.variant {
             params::resolve(&spec, Some(&v.name), &source)?;

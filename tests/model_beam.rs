@@ -203,7 +203,9 @@ fn simply_supported_timoshenko_with_shear() {
             e160[n - 1]
         );
         assert!(e160[n - 1].abs() < 1e-4, "mode {n}: {}", e160[n - 1]);
-        let ratio = e80[n - 1] / e160[n - 1];
+        // Ratio from 40 → 80 elements: at 160 the first mode's error (5e-7) nears the round-off
+        // of the eigensolver (~1e-7 for λ_max/λ_1 ~ 1e10).
+        let ratio = e40[n - 1] / e80[n - 1];
         assert!(
             (3.5..4.5).contains(&ratio),
             "mode {n}: convergence ratio {ratio}"

@@ -13,6 +13,14 @@ pub fn generalized_symmetric(
     if n == 0 {
         return Some((Vec::new(), DMatrix::zeros(0, 0)));
     }
+    // Jacobi scaling by the mass diagonal balances translation and rotation DOFs (better
+    // conditioned reduction): K' = D K D, M' = D M D, φ = D φ'.
+    if m.diagonal().iter().any(|&d| !(d > 0.0 && d.is_finite())) {
+        return None;
+    }
+    let dvec = m.diagonal().map(|d| 1.0 / d.sqrt());
+    let scale = |a: &DMatrix<f64>| DMatrix::from_fn(n, n, |i, j| a[(i, j)] * dvec[i] * dvec[j]);
+    let (k, m) = (&scale(k), &scale(m));
     let chol = nalgebra::Cholesky::new(symmetrize(m))?;
     let l = chol.l();
     // A = L⁻¹ K L⁻ᵀ
@@ -27,7 +35,7 @@ pub fn generalized_symmetric(
     for (c, &i) in order.iter().enumerate() {
         values.push(eig.eigenvalues[i]);
         let y: DVector<f64> = eig.eigenvectors.column(i).into_owned();
-        let phi = lt.solve_upper_triangular(&y)?;
+        let phi = lt.solve_upper_triangular(&y)?.component_mul(&dvec);
         vectors.set_column(c, &phi);
     }
     Some((values, vectors))

@@ -1,0 +1,263 @@
+//! `--check`: a synthesised profile against its target PSD (`reference/track.md` §5).
+//!
+//! Welch PSD of the profile (fs = 1/Δx samples per metre, periodic Hann, nperseg = 2¹⁴ or less
+//! for short records, 50 % overlap) → one-sided P in m²/(cycle/m) → `S_Ω = P/2π`. Per
+//! one-third-octave wavelength band (centres 10^(j/10) m), the sum of P/2π over the Welch bins in
+//! the band against the sum of the target S(2πn) at the same bins. A band is *judged* when it
+//! holds ≥ 10 Welch bins and lies inside [1.3·λ_min, λ_max/1.3] (window leakage at the edges).
+//! Isolated defects are left out: the check is of the random part.
+
+use std::f64::consts::PI;
+
+use rustfft::FftPlannerScalar;
+use rustfft::num_complex::Complex64;
+
+use super::model::TrackModel;
+use super::profile::Profile;
+use crate::error::{Invalid, Result};
+
+/// Segment length of the Welch estimate for long records, samples.
+pub const NPERSEG: usize = 1 << 14;
+/// Fewest Welch bins for a band to be judged.
+pub const MIN_BINS: usize = 10;
+/// Bands closer than this factor to the band edges are not judged.
+pub const EDGE_FACTOR: f64 = 1.3;
+
+/// One one-third-octave wavelength band.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CheckBand {
+    /// Nominal centre wavelength, m.
+    pub lambda_centre_m: f64,
+    /// Shortest wavelength of the band, m.
+    pub lambda_lo_m: f64,
+    /// Longest wavelength of the band, m.
+    pub lambda_hi_m: f64,
+    /// Welch bins in the band.
+    pub bins: usize,
+    /// Mean Welch PSD over the band's bins, m²/(rad/m).
+    pub welch_m2_per_rad_per_m: f64,
+    /// Mean target PSD over the same bins, m²/(rad/m).
+    pub target_m2_per_rad_per_m: f64,
+    /// Welch / target.
+    pub ratio: f64,
+    /// Whether the band counts (≥ [`MIN_BINS`] bins, away from the band edges).
+    pub judged: bool,
+}
+
+/// The check of one profile.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CheckReport {
+    /// Samples checked (the requested length).
+    pub samples: usize,
+    /// Welch segment length, samples.
+    pub nperseg: usize,
+    /// Welch segments averaged.
+    pub segments: usize,
+    /// Variance of the checked samples (mean removed), m².
+    pub variance_m2: f64,
+    /// Target variance ∫_band S dΩ, m².
+    pub target_variance_m2: f64,
+    /// variance / target.
+    pub variance_ratio: f64,
+    /// The bands, short wavelengths first.
+    pub bands: Vec<CheckBand>,
+    /// Smallest ratio over the judged bands (NaN when none).
+    pub ratio_min: f64,
+    /// Largest ratio over the judged bands (NaN when none).
+    pub ratio_max: f64,
+}
+
+/// Checks the first `length_m` of `profile` (its random part) against the track's target PSD.
+pub fn check(track: &TrackModel, profile: &Profile, length_m: f64) -> Result<CheckReport> {
+    let target_variance = track.band_variance_m2().ok_or_else(|| {
+        Invalid::option(
+            "--check",
+            track.name(),
+            "needs a track given by a PSD (a measured profile has no target)",
+        )
+    })?;
+    let dx = profile.spacing_m();
+    let all = profile.irregularity_samples();
+    let n = ((length_m / dx + 1e-9).floor() as usize + 1).min(all.len());
+    let x = &all[..n];
+    if n < 64 {
+        return Err(Invalid::option(
+            "--length",
+            length_m,
+            format!("--check needs ≥ 64 samples (has {n})"),
+        )
+        .into());
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let variance = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n as f64;
+
+    // ≥ 4 segments for short records.
+    let nperseg = NPERSEG.min(prev_power_of_two(n / 4).max(16));
+    let fs = 1.0 / dx;
+    let (freqs, p) = welch_density(x, fs, nperseg, nperseg / 2);
+    let segments = (n - nperseg / 2) / (nperseg - nperseg / 2);
+
+    let (lmin, lmax) = track.band_m();
+    let mut bands = Vec::new();
+    let j_lo = (10.0 * lmin.log10()).floor() as i32 - 1;
+    let j_hi = (10.0 * lmax.log10()).ceil() as i32 + 1;
+    for j in j_lo..=j_hi {
+        let centre = 10f64.powf(j as f64 / 10.0);
+        let (lo, hi) = (centre * 10f64.powf(-0.05), centre * 10f64.powf(0.05));
+        if hi < lmin || lo > lmax {
+            continue;
+        }
+        // Bins with wavelength in [lo, hi): n = 1/λ in (1/hi, 1/lo].
+        let (mut sp, mut st, mut bins) = (0.0, 0.0, 0usize);
+        for (f, pv) in freqs.iter().zip(&p) {
+            if *f > 1.0 / hi && *f <= 1.0 / lo {
+                sp += pv / (2.0 * PI);
+                st += track.psd_spatial(2.0 * PI * f).unwrap_or(0.0);
+                bins += 1;
+            }
+        }
+        if bins == 0 {
+            continue;
+        }
+        let judged = bins >= MIN_BINS && lo >= EDGE_FACTOR * lmin && hi <= lmax / EDGE_FACTOR;
+        bands.push(CheckBand {
+            lambda_centre_m: centre,
+            lambda_lo_m: lo,
+            lambda_hi_m: hi,
+            bins,
+            welch_m2_per_rad_per_m: sp / bins as f64,
+            target_m2_per_rad_per_m: st / bins as f64,
+            ratio: sp / st,
+            judged,
+        });
+    }
+    let judged = bands.iter().filter(|b| b.judged).map(|b| b.ratio);
+    let ratio_min = judged.clone().fold(f64::NAN, f64::min);
+    let ratio_max = judged.fold(f64::NAN, f64::max);
+    Ok(CheckReport {
+        samples: n,
+        nperseg,
+        segments,
+        variance_m2: variance,
+        target_variance_m2: target_variance,
+        variance_ratio: variance / target_variance,
+        bands,
+        ratio_min,
+        ratio_max,
+    })
+}
+
+fn prev_power_of_two(n: usize) -> usize {
+    if n == 0 {
+        0
+    } else {
+        1 << (usize::BITS - 1 - n.leading_zeros())
+    }
+}
+
+// TODO(lead): replace with signal::welch once merged
+/// Welch PSD exactly as `scipy.signal.welch(x, fs, window='hann', nperseg, noverlap)` with the
+/// other arguments at their defaults: periodic Hann, constant detrend per segment, density
+/// scaling `1/(fs·Σw²)`, one-sided (bins 1 … nfft/2−1 doubled for even nperseg), mean over
+/// segments; trailing samples that do not fill a segment are dropped. Returns (f in Hz, P in
+/// x²/Hz). Requires 2 ≤ nperseg ≤ x.len() and noverlap < nperseg.
+fn welch_density(x: &[f64], fs: f64, nperseg: usize, noverlap: usize) -> (Vec<f64>, Vec<f64>) {
+    let hop = nperseg - noverlap;
+    let segments = (x.len() - noverlap) / hop;
+    let w: Vec<f64> = (0..nperseg)
+        .map(|m| 0.5 - 0.5 * (2.0 * PI * m as f64 / nperseg as f64).cos())
+        .collect();
+    let scale = 1.0 / (fs * w.iter().map(|v| v * v).sum::<f64>());
+    let bins = nperseg / 2 + 1;
+    let fft = FftPlannerScalar::<f64>::new().plan_fft_forward(nperseg);
+    let mut buf = vec![Complex64::new(0.0, 0.0); nperseg];
+    let mut p = vec![0.0; bins];
+    for k in 0..segments {
+        let seg = &x[k * hop..k * hop + nperseg];
+        let mean = seg.iter().sum::<f64>() / nperseg as f64;
+        for ((b, s), wm) in buf.iter_mut().zip(seg).zip(&w) {
+            *b = Complex64::new((s - mean) * wm, 0.0);
+        }
+        fft.process(&mut buf);
+        for (pi, b) in p.iter_mut().zip(&buf) {
+            *pi += b.norm_sqr() * scale;
+        }
+    }
+    let last_doubled = if nperseg.is_multiple_of(2) { bins - 1 } else { bins };
+    for (i, pi) in p.iter_mut().enumerate() {
+        *pi /= segments as f64;
+        if i >= 1 && i < last_doubled {
+            *pi *= 2.0;
+        }
+    }
+    let freqs = (0..bins).map(|i| i as f64 * fs / nperseg as f64).collect();
+    (freqs, p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Welch: equals scipy.signal.welch on the deterministic test vector to 1e-10 relative.
+    #[test]
+    fn welch_matches_scipy_test_vector() {
+        // Vector and values from reference/welch.md / reference-values.json block
+        // `c_welch_test_vector` (scipy 1.17.1): fs = 50, hann, nperseg 64, noverlap 32.
+        let x: Vec<f64> = (0..1000i64)
+            .map(|n| {
+                let nf = n as f64;
+                (0.3 * nf).sin()
+                    + 0.5 * (1.7 * nf + 0.2).sin()
+                    + 0.1 * ((7919 * n) % 101) as f64 / 101.0
+            })
+            .collect();
+        let expected = [
+            0.00021860975478853994,
+            4.960871917870819e-05,
+            0.08976935163466893,
+            0.4251159933806011,
+            0.12546438512301256,
+            5.214946481359685e-05,
+            5.647231443602912e-06,
+            2.9402380400942427e-06,
+            4.3797612308446055e-06,
+            4.02999974414934e-06,
+            9.778734759233262e-06,
+            2.8517657434046823e-05,
+            0.0001088575350536406,
+            4.7965293267286214e-05,
+            5.3676252068025645e-05,
+            8.880739679811527e-05,
+            0.008175878918985297,
+            0.09369884166421455,
+            0.057237262006711816,
+            0.0007952456214235564,
+            3.123019515313016e-05,
+            6.704480495324484e-06,
+            7.06434499606294e-06,
+            8.759174622534177e-06,
+            2.7907799966929327e-05,
+            0.00012364475658234027,
+            0.0004329901515929338,
+            0.00010743543724048083,
+            1.2841280916066814e-05,
+            4.809420404756559e-06,
+            4.713867217743737e-06,
+            2.7236132975988696e-06,
+            1.7557696502110785e-06,
+        ];
+        let (f, p) = welch_density(&x, 50.0, 64, 32);
+        assert_eq!(p.len(), 33);
+        assert!((f[1] - 0.78125).abs() < 1e-15);
+        // An FFT in f64 differs from scipy's by ≤ 8e-14 per bin (welch.md): 1e-10 is generous.
+        for (i, (got, want)) in p.iter().zip(expected).enumerate() {
+            assert!(
+                ((got - want) / want).abs() < 1e-10,
+                "bin {i}: {got} vs {want}"
+            );
+        }
+        let df = 50.0 / 64.0;
+        let total: f64 = p.iter().sum::<f64>() * df;
+        assert!((total - 0.626331645844042).abs() < 1e-12, "{total}");
+    }
+}

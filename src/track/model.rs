@@ -1,0 +1,621 @@
+//! The validated track: a band-limited PSD (or a measured profile) plus isolated defects.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use super::defect::{Defect, DefectShape};
+use super::measured::MeasuredProfile;
+use super::profile::{Extension, Profile};
+use super::psd::{
+    FRA_A_V_CM2, FRA_OMEGA_C, ORE_A_V_HIGH, ORE_A_V_LOW, ORE_OMEGA_C, ORE_OMEGA_R, Psd,
+};
+use super::spec::{DefectSpec, PSD_TYPES, PsdSpec, TrackSpec};
+use super::synth;
+use crate::error::{Error, Invalid, Result};
+
+/// Default shortest wavelength of the band, m.
+pub const DEFAULT_LAMBDA_MIN_M: f64 = 1.0;
+/// Default longest wavelength of the band, m.
+pub const DEFAULT_LAMBDA_MAX_M: f64 = 150.0;
+/// Default grid spacing as a fraction of the shortest wavelength (10 samples per λ_min).
+pub const DEFAULT_SAMPLES_PER_LAMBDA_MIN: f64 = 10.0;
+/// Coarsest grid allowed: this many samples per shortest wavelength.
+pub const MIN_SAMPLES_PER_LAMBDA_MIN: f64 = 4.0;
+/// The synthesis period is at least this many longest wavelengths (resolution of the band's
+/// long-wavelength end), whatever the requested length.
+pub const MIN_PERIOD_IN_LAMBDA_MAX: f64 = 10.0;
+
+/// What drives the profile.
+#[derive(Debug, Clone)]
+pub enum Excitation {
+    /// A one-sided PSD synthesised over a wavelength band.
+    Random {
+        /// The spectrum (not band-limited).
+        psd: Psd,
+        /// Shortest wavelength λ_min, m.
+        lambda_min_m: f64,
+        /// Longest wavelength λ_max, m.
+        lambda_max_m: f64,
+    },
+    /// A measured profile, resampled to the run's grid.
+    Measured {
+        /// The CSV it came from.
+        file: PathBuf,
+        /// Its rows.
+        profile: MeasuredProfile,
+    },
+}
+
+/// A validated track: immutable, SI, `Send + Sync`, shared read-only by parallel runs.
+#[derive(Debug, Clone)]
+pub struct TrackModel {
+    name: String,
+    source_path: PathBuf,
+    source_text: String,
+    description: Option<String>,
+    excitation: Excitation,
+    defects: Vec<Defect>,
+}
+
+impl TrackModel {
+    /// Reads and validates a track file (`tracks/NAME.toml`).
+    pub fn load(path: &Path) -> Result<TrackModel> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        TrackModel::parse(&text, path)
+    }
+
+    /// Parses and validates track-file text; `path` names it (stem = track name) and anchors a
+    /// measured profile's relative CSV path.
+    pub fn parse(text: &str, path: &Path) -> Result<TrackModel> {
+        let src = path.display().to_string();
+        // Unknown PSD type: list the valid ones (serde's message would too, less plainly).
+        if let Ok(table) = text.parse::<toml::Table>()
+            && let Some(ty) = table
+                .get("psd")
+                .and_then(|p| p.as_table())
+                .and_then(|p| p.get("type"))
+            && !ty.as_str().is_some_and(|t| PSD_TYPES.contains(&t))
+        {
+            return Err(Invalid::new(
+                src,
+                "psd.type",
+                ty,
+                format!("must be one of: {}", PSD_TYPES.join(", ")),
+            )
+            .into());
+        }
+        let spec: TrackSpec = toml::from_str(text).map_err(|e| {
+            let (line, snippet) = match e.span() {
+                Some(span) => {
+                    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+                    let s = text.get(span).unwrap_or("").trim();
+                    let s: String = s.chars().take(60).collect();
+                    (format!("line {line}"), format!("`{s}`"))
+                }
+                None => ("(file)".to_string(), "-".to_string()),
+            };
+            Invalid::new(src.clone(), line, snippet, e.message().trim().to_string())
+        })?;
+        TrackModel::from_spec(&spec, path, text)
+    }
+
+    /// Validates a parsed spec. `path` names the track and anchors relative paths; `text` is kept
+    /// as [`source_text`](Self::source_text).
+    pub fn from_spec(spec: &TrackSpec, path: &Path, text: &str) -> Result<TrackModel> {
+        let src = path.display().to_string();
+        let bad = |field: &str, value: &dyn std::fmt::Display, rule: &str| -> Error {
+            Invalid::new(src.clone(), field, value, rule).into()
+        };
+        let positive = |field: &str, v: f64| -> Result<f64> {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(bad(field, &v, "must be finite and > 0"))
+            }
+        };
+        let excitation = match (&spec.psd, &spec.profile) {
+            (Some(_), Some(_)) => {
+                return Err(bad(
+                    "psd, profile",
+                    &"both",
+                    "give exactly one of [psd] and [profile]",
+                ));
+            }
+            (None, None) => {
+                return Err(bad(
+                    "psd",
+                    &"missing",
+                    "give exactly one of [psd] and [profile]",
+                ));
+            }
+            (Some(psd), None) => {
+                let psd = psd_model(psd, &src)?;
+                let band = spec.band.as_ref();
+                let lmin = band
+                    .and_then(|b| b.lambda_min_m)
+                    .unwrap_or(DEFAULT_LAMBDA_MIN_M);
+                let lmax = band
+                    .and_then(|b| b.lambda_max_m)
+                    .unwrap_or(DEFAULT_LAMBDA_MAX_M);
+                positive("band.lambda_min_m", lmin)?;
+                positive("band.lambda_max_m", lmax)?;
+                if lmin >= lmax {
+                    return Err(bad(
+                        "band.lambda_min_m",
+                        &lmin,
+                        &format!("must be < band.lambda_max_m = {lmax}"),
+                    ));
+                }
+                if let Psd::Tabulated { ln_omega, .. } = &psd {
+                    let (o_lo, o_hi) = (ln_omega[0].exp(), ln_omega[ln_omega.len() - 1].exp());
+                    let (b_lo, b_hi) = (2.0 * PI / lmax, 2.0 * PI / lmin);
+                    if b_lo < o_lo * (1.0 - 1e-12) || b_hi > o_hi * (1.0 + 1e-12) {
+                        return Err(bad(
+                            "band",
+                            &format!("{lmin}–{lmax} m (Ω {b_lo:.6}–{b_hi:.6} rad/m)"),
+                            &format!("must lie inside the table (Ω {o_lo:.6}–{o_hi:.6} rad/m)"),
+                        ));
+                    }
+                }
+                Excitation::Random {
+                    psd,
+                    lambda_min_m: lmin,
+                    lambda_max_m: lmax,
+                }
+            }
+            (None, Some(m)) => {
+                if spec.band.is_some() {
+                    return Err(bad(
+                        "band",
+                        &"given",
+                        "a measured profile is used as measured: remove [band]",
+                    ));
+                }
+                let scale = match m.elevation_unit.as_deref() {
+                    None | Some("m") => 1.0,
+                    Some("mm") => 1e-3,
+                    Some(other) => {
+                        return Err(bad("profile.elevation_unit", &other, "must be `m` or `mm`"));
+                    }
+                };
+                let file = path.parent().unwrap_or(Path::new("")).join(&m.file);
+                let profile = MeasuredProfile::read(&file, scale)?;
+                Excitation::Measured { file, profile }
+            }
+        };
+        let defects = spec
+            .defect
+            .iter()
+            .enumerate()
+            .map(|(i, d)| defect_model(d, i, &src))
+            .collect::<Result<Vec<_>>>()?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "track".to_string());
+        Ok(TrackModel {
+            name,
+            source_path: path.to_path_buf(),
+            source_text: text.to_string(),
+            description: spec.description.clone(),
+            excitation,
+            defects,
+        })
+    }
+
+    /// The track name: the file stem, e.g. `ore-b176-low`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The file it was read from.
+    pub fn source_path(&self) -> &Path {
+        &self.source_path
+    }
+
+    /// The file's text, as read (attached to MCAP outputs).
+    pub fn source_text(&self) -> &str {
+        &self.source_text
+    }
+
+    /// The file's `description`, if any.
+    pub fn description(&self) -> Option<&str> {
+        self.description.as_deref()
+    }
+
+    /// What drives the profile.
+    pub fn excitation(&self) -> &Excitation {
+        &self.excitation
+    }
+
+    /// The isolated defects.
+    pub fn defects(&self) -> &[Defect] {
+        &self.defects
+    }
+
+    /// The PSD (not band-limited); `None` for a measured profile.
+    pub fn psd(&self) -> Option<&Psd> {
+        match &self.excitation {
+            Excitation::Random { psd, .. } => Some(psd),
+            Excitation::Measured { .. } => None,
+        }
+    }
+
+    /// A short human label: the PSD and band, or the measured file.
+    pub fn label(&self) -> String {
+        match &self.excitation {
+            Excitation::Random {
+                psd,
+                lambda_min_m,
+                lambda_max_m,
+            } => format!("{}, band {lambda_min_m}–{lambda_max_m} m", psd.label()),
+            Excitation::Measured { file, profile } => format!(
+                "measured profile {} ({} rows, {}–{} m)",
+                file.display(),
+                profile.x_m.len(),
+                profile.start_m(),
+                profile.end_m()
+            ),
+        }
+    }
+
+    /// The wavelength band (λ_min, λ_max), m. For a measured profile: (2 × its mean row spacing,
+    /// its length), the band the record can resolve.
+    pub fn band_m(&self) -> (f64, f64) {
+        match &self.excitation {
+            Excitation::Random {
+                lambda_min_m,
+                lambda_max_m,
+                ..
+            } => (*lambda_min_m, *lambda_max_m),
+            Excitation::Measured { profile, .. } => (
+                2.0 * profile.mean_spacing_m(),
+                profile.end_m() - profile.start_m(),
+            ),
+        }
+    }
+
+    /// The band as spatial angular frequencies (Ω_lo, Ω_hi) = (2π/λ_max, 2π/λ_min), rad/m.
+    pub fn band_rad_per_m(&self) -> (f64, f64) {
+        let (lmin, lmax) = self.band_m();
+        (2.0 * PI / lmax, 2.0 * PI / lmin)
+    }
+
+    /// One-sided spatial PSD S(Ω), m²/(rad/m), band-limited (0 outside the band, band edges
+    /// included); `None` for a measured profile.
+    pub fn psd_spatial(&self, omega_rad_per_m: f64) -> Option<f64> {
+        let psd = self.psd()?;
+        let (lo, hi) = self.band_rad_per_m();
+        Some(if omega_rad_per_m >= lo && omega_rad_per_m <= hi {
+            psd.spatial(omega_rad_per_m)
+        } else {
+            0.0
+        })
+    }
+
+    /// One-sided time PSD at speed v: G(f) = 2π·S(2πf/v)/v, m²/Hz (band-limited); `None` for a
+    /// measured profile.
+    pub fn psd_time(&self, frequency_hz: f64, speed_m_s: f64) -> Option<f64> {
+        let s = self.psd_spatial(2.0 * PI * frequency_hz / speed_m_s)?;
+        Some(super::psd::time_psd_per_hz(s, speed_m_s))
+    }
+
+    /// Target variance over the band, ∫ S dΩ (numerical), m²; `None` for a measured profile.
+    pub fn band_variance_m2(&self) -> Option<f64> {
+        let psd = self.psd()?;
+        let (lo, hi) = self.band_rad_per_m();
+        Some(psd.band_variance(lo, hi))
+    }
+
+    /// Default grid spacing, m: λ_min/10 for a PSD, the mean row spacing for a measured profile.
+    pub fn default_spacing_m(&self) -> f64 {
+        match &self.excitation {
+            Excitation::Random { lambda_min_m, .. } => {
+                lambda_min_m / DEFAULT_SAMPLES_PER_LAMBDA_MIN
+            }
+            Excitation::Measured { profile, .. } => profile.mean_spacing_m(),
+        }
+    }
+
+    /// A profile covering at least `[start_m, start_m + length_m]`, m (the simulator starts at
+    /// −max wheelset offset). A PSD track is synthesised with `seed` (see [`synth`](super::synth))
+    /// on a periodic grid of N = 2^p points, `N·Δx ≥ max(length, 10·λ_max)`; a measured profile
+    /// is resampled (its first elevation held before its first row; it must reach
+    /// `start + length`). `spacing_m` defaults to [`default_spacing_m`](Self::default_spacing_m).
+    pub fn synthesise(
+        &self,
+        start_m: f64,
+        length_m: f64,
+        seed: u64,
+        spacing_m: Option<f64>,
+    ) -> Result<Profile> {
+        if !start_m.is_finite() {
+            return Err(Invalid::option("start_m", start_m, "must be finite").into());
+        }
+        if !(length_m.is_finite() && length_m > 0.0) {
+            return Err(Invalid::option("length_m", length_m, "must be finite and > 0").into());
+        }
+        let spacing = spacing_m.unwrap_or_else(|| self.default_spacing_m());
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(Invalid::option("spacing_m", spacing, "must be finite and > 0").into());
+        }
+        match &self.excitation {
+            Excitation::Random {
+                lambda_min_m,
+                lambda_max_m,
+                ..
+            } => {
+                let coarsest = lambda_min_m / MIN_SAMPLES_PER_LAMBDA_MIN;
+                if spacing > coarsest {
+                    return Err(Invalid::option(
+                        "spacing_m",
+                        spacing,
+                        format!(
+                            "too coarse for the band: must be ≤ λ_min/{MIN_SAMPLES_PER_LAMBDA_MIN} = {coarsest} m"
+                        ),
+                    )
+                    .into());
+                }
+                let period = length_m.max(MIN_PERIOD_IN_LAMBDA_MAX * lambda_max_m);
+                let n = synth::grid_points(period, spacing);
+                if n > synth::MAX_POINTS {
+                    return Err(Invalid::option(
+                        "length_m / spacing_m",
+                        format!("{length_m} m / {spacing} m"),
+                        format!("needs more than {} grid points", synth::MAX_POINTS),
+                    )
+                    .into());
+                }
+                let psd = |o: f64| self.psd_spatial(o).unwrap_or(0.0);
+                let (z, m) = synth::random_phase_series(psd, n, spacing, seed);
+                if z.iter().chain(&m).any(|v| !v.is_finite()) {
+                    return Err(Invalid::new(
+                        self.source_path.display().to_string(),
+                        "psd",
+                        self.label(),
+                        "gives a non-finite profile",
+                    )
+                    .into());
+                }
+                Ok(Profile::new(
+                    start_m,
+                    spacing,
+                    z,
+                    m,
+                    self.defects.clone(),
+                    Extension::Periodic,
+                ))
+            }
+            Excitation::Measured { file, profile } => {
+                let span = profile.end_m() - profile.start_m();
+                if spacing > span {
+                    return Err(Invalid::option(
+                        "spacing_m",
+                        spacing,
+                        format!("must be ≤ the measured profile's length {span} m"),
+                    )
+                    .into());
+                }
+                if span / spacing > synth::MAX_POINTS as f64 {
+                    return Err(Invalid::option(
+                        "spacing_m",
+                        spacing,
+                        format!("needs more than {} grid points", synth::MAX_POINTS),
+                    )
+                    .into());
+                }
+                let end = start_m + length_m;
+                if end > profile.end_m() + 1e-9 * span.max(1.0) {
+                    return Err(Invalid::new(
+                        file.display().to_string(),
+                        "rows",
+                        format!("{}–{} m", profile.start_m(), profile.end_m()),
+                        format!("the measured profile must reach the end of the run, {end} m"),
+                    )
+                    .into());
+                }
+                let (z, m) = profile.resample(spacing);
+                Ok(Profile::new(
+                    profile.start_m(),
+                    spacing,
+                    z,
+                    m,
+                    self.defects.clone(),
+                    Extension::Hold,
+                ))
+            }
+        }
+    }
+}
+
+/// Validates a `[psd]` table.
+fn psd_model(spec: &PsdSpec, src: &str) -> Result<Psd> {
+    let bad = |field: &str, value: &dyn std::fmt::Display, rule: &str| -> Error {
+        Invalid::new(src, field, value, rule).into()
+    };
+    let positive = |field: &str, v: f64| -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(bad(field, &v, "must be finite and > 0"))
+        }
+    };
+    match spec {
+        PsdSpec::OreB176 {
+            level,
+            a_v_m_rad,
+            omega_c_rad_per_m,
+            omega_r_rad_per_m,
+        } => {
+            let a = match (level.as_deref(), a_v_m_rad) {
+                (Some(_), Some(_)) => {
+                    return Err(bad(
+                        "psd.a_v_m_rad",
+                        &"given with psd.level",
+                        "give one of level and a_v_m_rad",
+                    ));
+                }
+                (None, None) => {
+                    return Err(bad(
+                        "psd.level",
+                        &"missing",
+                        "give `low`, `high` or psd.a_v_m_rad",
+                    ));
+                }
+                (Some("low"), None) => ORE_A_V_LOW,
+                (Some("high"), None) => ORE_A_V_HIGH,
+                (Some(other), None) => {
+                    return Err(bad("psd.level", &other, "must be `low` or `high`"));
+                }
+                (None, Some(a)) => positive("psd.a_v_m_rad", *a)?,
+            };
+            let oc = positive(
+                "psd.omega_c_rad_per_m",
+                omega_c_rad_per_m.unwrap_or(ORE_OMEGA_C),
+            )?;
+            let or = positive(
+                "psd.omega_r_rad_per_m",
+                omega_r_rad_per_m.unwrap_or(ORE_OMEGA_R),
+            )?;
+            if or >= oc {
+                return Err(bad(
+                    "psd.omega_r_rad_per_m",
+                    &or,
+                    &format!("must be < psd.omega_c_rad_per_m = {oc}"),
+                ));
+            }
+            Ok(Psd::OreB176 {
+                a_v_m_rad: a,
+                omega_c_rad_per_m: oc,
+                omega_r_rad_per_m: or,
+            })
+        }
+        PsdSpec::Fra {
+            class,
+            a_v_cm2_rad_per_m,
+            omega_c_rad_per_m,
+        } => {
+            let a = match (class, a_v_cm2_rad_per_m) {
+                (Some(_), Some(_)) => {
+                    return Err(bad(
+                        "psd.a_v_cm2_rad_per_m",
+                        &"given with psd.class",
+                        "give one of class and a_v_cm2_rad_per_m",
+                    ));
+                }
+                (None, None) => {
+                    return Err(bad(
+                        "psd.class",
+                        &"missing",
+                        "give a class 1–6 or psd.a_v_cm2_rad_per_m",
+                    ));
+                }
+                (Some(c), None) => match usize::try_from(*c)
+                    .ok()
+                    .and_then(|c| FRA_A_V_CM2.get(c.wrapping_sub(1)))
+                {
+                    Some(a) => *a,
+                    None => return Err(bad("psd.class", c, "must be 1, 2, 3, 4, 5 or 6")),
+                },
+                (None, Some(a)) => positive("psd.a_v_cm2_rad_per_m", *a)?,
+            };
+            let oc = positive(
+                "psd.omega_c_rad_per_m",
+                omega_c_rad_per_m.unwrap_or(FRA_OMEGA_C),
+            )?;
+            Ok(Psd::Fra {
+                a_v_cm2_rad_per_m: a,
+                omega_c_rad_per_m: oc,
+            })
+        }
+        PsdSpec::Tbt3352 {} => Ok(Psd::Tbt3352),
+        PsdSpec::Tabulated {
+            omega_rad_per_m,
+            s_m2_per_rad_per_m,
+            n_cycle_per_m,
+            s_m2_per_cycle_per_m,
+        } => {
+            let (w, s, wname, sname, to_omega, to_s_omega) = match (
+                omega_rad_per_m,
+                s_m2_per_rad_per_m,
+                n_cycle_per_m,
+                s_m2_per_cycle_per_m,
+            ) {
+                (Some(w), Some(s), None, None) => (
+                    w,
+                    s,
+                    "psd.omega_rad_per_m",
+                    "psd.s_m2_per_rad_per_m",
+                    1.0,
+                    1.0,
+                ),
+                (None, None, Some(w), Some(s)) => (
+                    w,
+                    s,
+                    "psd.n_cycle_per_m",
+                    "psd.s_m2_per_cycle_per_m",
+                    2.0 * PI,
+                    1.0 / (2.0 * PI),
+                ),
+                _ => {
+                    return Err(bad(
+                        "psd",
+                        &"tabulated",
+                        "give omega_rad_per_m with s_m2_per_rad_per_m, or n_cycle_per_m with s_m2_per_cycle_per_m",
+                    ));
+                }
+            };
+            if w.len() != s.len() || w.len() < 2 {
+                return Err(bad(
+                    sname,
+                    &format!("{} values for {} wavenumbers", s.len(), w.len()),
+                    "needs as many values as wavenumbers, at least 2",
+                ));
+            }
+            for (i, &x) in w.iter().enumerate() {
+                positive(&format!("{wname}[{i}]"), x)?;
+                if i > 0 && x <= w[i - 1] {
+                    return Err(bad(&format!("{wname}[{i}]"), &x, "must increase strictly"));
+                }
+            }
+            for (i, &v) in s.iter().enumerate() {
+                positive(&format!("{sname}[{i}]"), v)?;
+            }
+            Ok(Psd::Tabulated {
+                ln_omega: w.iter().map(|x| (x * to_omega).ln()).collect(),
+                ln_s: s.iter().map(|v| (v * to_s_omega).ln()).collect(),
+            })
+        }
+    }
+}
+
+/// Validates one `[[defect]]`.
+fn defect_model(spec: &DefectSpec, index: usize, src: &str) -> Result<Defect> {
+    let field = |name: &str| format!("defect[{index}].{name}");
+    let shape = match spec.shape.as_str() {
+        "dip" => DefectShape::Dip,
+        "bump" => DefectShape::Bump,
+        other => {
+            return Err(Invalid::new(src, field("shape"), other, "must be `dip` or `bump`").into());
+        }
+    };
+    if !spec.position_m.is_finite() {
+        return Err(
+            Invalid::new(src, field("position_m"), spec.position_m, "must be finite").into(),
+        );
+    }
+    for (name, v) in [("length_m", spec.length_m), ("depth_m", spec.depth_m)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Invalid::new(src, field(name), v, "must be finite and > 0").into());
+        }
+    }
+    Ok(Defect {
+        shape,
+        position_m: spec.position_m,
+        length_m: spec.length_m,
+        depth_m: spec.depth_m,
+    })
+}

@@ -1,0 +1,193 @@
+//! A sampled track profile and its evaluation at any distance.
+//!
+//! **Interpolation.** Between grid nodes the profile is the cubic Hermite interpolant of the node
+//! elevations `z_i` and node slopes `m_i`; [`Profile::slope`] is the exact derivative of that
+//! cubic, so elevation and slope are consistent (integrating the slope gives the elevation back)
+//! and both are continuous (C¹). For a synthesised profile `m_i` is the exact derivative of the
+//! random-phase Fourier series (from the FFT), so the interpolant reproduces the series with an
+//! error ≈ (Ω·Δx)⁴/384 of the line amplitude — 4·10⁻⁴ at 10 samples per shortest wavelength. For
+//! a measured profile `m_i` are central differences of the resampled elevations (a Catmull–Rom
+//! spline). Isolated defects are added analytically, with their exact slopes.
+//!
+//! The integrator samples [`Profile::elevation`] at its own time steps (≤ 0.083 m apart at
+//! 300 km/h and 1 kHz) and holds it linearly in time; with the default grid (λ_min/10) the
+//! Hermite cubic is resolved far below that hold's own error.
+
+use super::defect::Defect;
+
+/// How the profile continues outside its grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Extension {
+    /// Synthesised: the Fourier series is periodic with period `N·Δx`; evaluation wraps.
+    Periodic,
+    /// Measured: the first (last) elevation is held, with zero slope, before (after) the grid.
+    Hold,
+}
+
+/// A profile on a regular grid `x_i = start + i·Δx`, i = 0 … N−1. Immutable, `Send + Sync`.
+#[derive(Debug, Clone)]
+pub struct Profile {
+    start_m: f64,
+    spacing_m: f64,
+    /// Random (or measured) part at the nodes, m.
+    base: Vec<f64>,
+    /// Its slope at the nodes, m/m.
+    base_slope: Vec<f64>,
+    /// Base plus defects at the nodes, m.
+    samples: Vec<f64>,
+    defects: Vec<Defect>,
+    extension: Extension,
+}
+
+impl Profile {
+    /// A profile from node values and node slopes (same length ≥ 2), spacing `spacing_m` > 0.
+    pub(crate) fn new(
+        start_m: f64,
+        spacing_m: f64,
+        base: Vec<f64>,
+        base_slope: Vec<f64>,
+        defects: Vec<Defect>,
+        extension: Extension,
+    ) -> Profile {
+        debug_assert_eq!(base.len(), base_slope.len());
+        debug_assert!(base.len() >= 2 && spacing_m > 0.0);
+        let samples = base
+            .iter()
+            .enumerate()
+            .map(|(i, z)| {
+                let x = start_m + i as f64 * spacing_m;
+                z + defects.iter().map(|d| d.elevation(x)).sum::<f64>()
+            })
+            .collect();
+        Profile {
+            start_m,
+            spacing_m,
+            base,
+            base_slope,
+            samples,
+            defects,
+            extension,
+        }
+    }
+
+    /// Grid spacing Δx, m.
+    pub fn spacing_m(&self) -> f64 {
+        self.spacing_m
+    }
+
+    /// Distance of the first node, m.
+    pub fn start_m(&self) -> f64 {
+        self.start_m
+    }
+
+    /// End of the covered range, m: `start + N·Δx` for a periodic (synthesised) profile, whose
+    /// value there equals the first node's; the last node's distance for a measured one.
+    pub fn end_m(&self) -> f64 {
+        let n = self.base.len();
+        match self.extension {
+            Extension::Periodic => self.start_m + n as f64 * self.spacing_m,
+            Extension::Hold => self.start_m + (n - 1) as f64 * self.spacing_m,
+        }
+    }
+
+    /// Elevations at the nodes `x_i = start + i·Δx` (defects included), m.
+    pub fn samples(&self) -> &[f64] {
+        &self.samples
+    }
+
+    /// Elevations at the nodes without the isolated defects (the random or measured part), m.
+    pub fn irregularity_samples(&self) -> &[f64] {
+        &self.base
+    }
+
+    /// Slopes at the nodes without the defects, m/m.
+    pub fn irregularity_slopes(&self) -> &[f64] {
+        &self.base_slope
+    }
+
+    /// The isolated defects superposed on the profile.
+    pub fn defects(&self) -> &[Defect] {
+        &self.defects
+    }
+
+    /// How the profile continues outside its grid.
+    pub fn extension(&self) -> Extension {
+        self.extension
+    }
+
+    /// Elevation η(s), m, at distance `s_m` (cubic Hermite between nodes, plus defects).
+    pub fn elevation(&self, s_m: f64) -> f64 {
+        let base = match self.locate(s_m) {
+            Located::Inside { i, j, t } => {
+                let h = self.spacing_m;
+                let t2 = t * t;
+                let t3 = t2 * t;
+                (2.0 * t3 - 3.0 * t2 + 1.0) * self.base[i]
+                    + (t3 - 2.0 * t2 + t) * h * self.base_slope[i]
+                    + (-2.0 * t3 + 3.0 * t2) * self.base[j]
+                    + (t3 - t2) * h * self.base_slope[j]
+            }
+            Located::Held(i) => self.base[i],
+        };
+        base + self.defects.iter().map(|d| d.elevation(s_m)).sum::<f64>()
+    }
+
+    /// Slope dη/ds, m/m, at distance `s_m`: the exact derivative of [`elevation`](Self::elevation).
+    pub fn slope(&self, s_m: f64) -> f64 {
+        let base = match self.locate(s_m) {
+            Located::Inside { i, j, t } => {
+                let h = self.spacing_m;
+                let t2 = t * t;
+                ((6.0 * t2 - 6.0 * t) * self.base[i]
+                    + (3.0 * t2 - 4.0 * t + 1.0) * h * self.base_slope[i]
+                    + (-6.0 * t2 + 6.0 * t) * self.base[j]
+                    + (3.0 * t2 - 2.0 * t) * h * self.base_slope[j])
+                    / h
+            }
+            Located::Held(_) => 0.0,
+        };
+        base + self.defects.iter().map(|d| d.slope(s_m)).sum::<f64>()
+    }
+
+    /// The interval holding `s`: nodes i, j and the local coordinate t ∈ [0, 1].
+    fn locate(&self, s_m: f64) -> Located {
+        let n = self.base.len();
+        let u = (s_m - self.start_m) / self.spacing_m;
+        match self.extension {
+            Extension::Periodic => {
+                let nf = n as f64;
+                let mut w = u.rem_euclid(nf);
+                if !w.is_finite() {
+                    w = 0.0;
+                }
+                // `rem_euclid` may round up to exactly n.
+                let i = (w.floor() as usize).min(n - 1);
+                let t = (w - i as f64).clamp(0.0, 1.0);
+                Located::Inside {
+                    i,
+                    j: (i + 1) % n,
+                    t,
+                }
+            }
+            Extension::Hold => {
+                if u < 0.0 || u.is_nan() {
+                    return Located::Held(0);
+                }
+                if u > (n - 1) as f64 {
+                    return Located::Held(n - 1);
+                }
+                let i = (u.floor() as usize).min(n - 2);
+                Located::Inside {
+                    i,
+                    j: i + 1,
+                    t: (u - i as f64).min(1.0),
+                }
+            }
+        }
+    }
+}
+
+enum Located {
+    Inside { i: usize, j: usize, t: f64 },
+    Held(usize),
+}

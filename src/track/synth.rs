@@ -1,0 +1,79 @@
+//! Random-phase inverse-FFT synthesis of a band-limited profile (`reference/track.md` §4b).
+//!
+//! On a grid of N points (N a power of two), Δx apart, the lines are Ω_k = k·ΔΩ,
+//! ΔΩ = 2π/(N·Δx), with amplitudes `a_k = sqrt(2·S(Ω_k)·ΔΩ)` (S one-sided, band-limited: 0
+//! outside the band) and phases φ_k uniform on [0, 2π):
+//! `z(x) = Σ_k a_k·cos(Ω_k·(x − x₀) + φ_k)`, exactly periodic over N·Δx; its variance over one
+//! period is `Σ a_k²/2 ≈ ∫_band S dΩ`. The slope `dz/dx = −Σ a_k Ω_k sin(·)` comes from the same
+//! transform: both real sequences are packed into one complex inverse FFT
+//! (`Y_k = X_k + i·D_k`, `D_k = iΩ_k·X_k`), so `Re y = z`, `Im y = dz/dx`.
+//!
+//! **Portability.** Phases come from ChaCha20 (`rand_chacha`, a specified, value-stable stream),
+//! seeded with the little-endian bytes of the seed, converted to [0, 1) as `(u64 >> 11)·2⁻⁵³`
+//! by this code (not by a library whose conversion may change). The FFT is rustfft's *scalar*
+//! planner: realfft (and rustfft's default planner) pick AVX/SSE/NEON code paths at run time,
+//! whose rounding differs from machine to machine. Single-threaded: the thread count cannot
+//! change a bit.
+
+use std::f64::consts::PI;
+
+use rand_chacha::ChaCha20Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
+use rustfft::FftPlannerScalar;
+use rustfft::num_complex::Complex64;
+
+/// Most grid points a synthesis may use (2²⁵ ≈ 33.5 million, ≈ 1 GB of working memory).
+pub const MAX_POINTS: usize = 1 << 25;
+
+/// The phase generator for `seed`: ChaCha20 keyed by the seed's little-endian bytes.
+pub fn phase_rng(seed: u64) -> ChaCha20Rng {
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    ChaCha20Rng::from_seed(key)
+}
+
+/// A uniform number in [0, 1) from the top 53 bits of the next `u64`.
+pub fn unit_uniform(rng: &mut ChaCha20Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Grid size: the smallest power of two with `N·Δx ≥ min_period_m` (and N ≥ 16).
+pub fn grid_points(min_period_m: f64, spacing_m: f64) -> usize {
+    let needed = (min_period_m / spacing_m).ceil().max(16.0);
+    if needed >= MAX_POINTS as f64 {
+        // Callers check against MAX_POINTS; saturate rather than overflow.
+        return usize::MAX;
+    }
+    (needed as usize).next_power_of_two()
+}
+
+/// Node elevations (m) and slopes (m/m) of one period of the random-phase series on `n` points
+/// (a power of two) spaced `spacing_m`, for the band-limited one-sided PSD `psd` (m²/(rad/m) at
+/// Ω in rad/m). Phases are drawn for every line k = 1 … N/2−1 in order, in band or not, so a
+/// change of band keeps the phases of the lines it keeps.
+pub fn random_phase_series(
+    psd: impl Fn(f64) -> f64,
+    n: usize,
+    spacing_m: f64,
+    seed: u64,
+) -> (Vec<f64>, Vec<f64>) {
+    debug_assert!(n >= 4 && n.is_power_of_two());
+    let d_omega = 2.0 * PI / (n as f64 * spacing_m);
+    let mut rng = phase_rng(seed);
+    let mut y = vec![Complex64::new(0.0, 0.0); n];
+    for k in 1..n / 2 {
+        let phi = 2.0 * PI * unit_uniform(&mut rng);
+        let omega = k as f64 * d_omega;
+        let s = psd(omega);
+        if s > 0.0 {
+            let a = (2.0 * s * d_omega).sqrt();
+            // Unnormalised inverse: X_k = (a_k/2)·e^{iφ_k} gives z_n = Σ a_k cos(2πkn/N + φ_k).
+            let x = Complex64::from_polar(0.5 * a, phi);
+            y[k] = x * (1.0 - omega);
+            y[n - k] = x.conj() * (1.0 + omega);
+        }
+    }
+    let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(n);
+    fft.process(&mut y);
+    y.into_iter().map(|c| (c.re, c.im)).unzip()
+}

@@ -183,7 +183,11 @@ fn welch_density(x: &[f64], fs: f64, nperseg: usize, noverlap: usize) -> (Vec<f6
             *pi += b.norm_sqr() * scale;
         }
     }
-    let last_doubled = if nperseg.is_multiple_of(2) { bins - 1 } else { bins };
+    let last_doubled = if nperseg.is_multiple_of(2) {
+        bins - 1
+    } else {
+        bins
+    };
     for (i, pi) in p.iter_mut().enumerate() {
         *pi /= segments as f64;
         if i >= 1 && i < last_doubled {

@@ -322,7 +322,8 @@ impl TrackModel {
 
     /// A profile covering at least `[start_m, start_m + length_m]`, m (the simulator starts at
     /// −max wheelset offset). A PSD track is synthesised with `seed` (see [`synth`](super::synth))
-    /// on a periodic grid of N = 2^p points, `N·Δx ≥ max(length, 10·λ_max)`; a measured profile
+    /// on a periodic grid of N points (the smallest even 2^a·3^b·5^c with
+    /// `N·Δx ≥ max(length, 10·λ_max)`, so a run spans about one period); a measured profile
     /// is resampled (its first elevation held before its first row; it must reach
     /// `start + length`). `spacing_m` defaults to [`default_spacing_m`](Self::default_spacing_m).
     pub fn synthesise(
@@ -344,9 +345,9 @@ impl TrackModel {
         }
         match &self.excitation {
             Excitation::Random {
+                psd,
                 lambda_min_m,
                 lambda_max_m,
-                ..
             } => {
                 let coarsest = lambda_min_m / MIN_SAMPLES_PER_LAMBDA_MIN;
                 if spacing > coarsest {
@@ -369,8 +370,13 @@ impl TrackModel {
                     )
                     .into());
                 }
-                let psd = |o: f64| self.psd_spatial(o).unwrap_or(0.0);
-                let (z, m) = synth::random_phase_series(psd, n, spacing, seed);
+                let (z, m) = synth::random_phase_series(
+                    |o| psd.spatial(o),
+                    self.band_rad_per_m(),
+                    n,
+                    spacing,
+                    seed,
+                );
                 if z.iter().chain(&m).any(|v| !v.is_finite()) {
                     return Err(Invalid::new(
                         self.source_path.display().to_string(),

@@ -1,10 +1,12 @@
 //! Random-phase inverse-FFT synthesis of a band-limited profile (`reference/track.md` §4b).
 //!
-//! On a grid of N points (N a power of two), Δx apart, the lines are Ω_k = k·ΔΩ,
-//! ΔΩ = 2π/(N·Δx), with amplitudes `a_k = sqrt(2·S(Ω_k)·ΔΩ)` (S one-sided, band-limited: 0
-//! outside the band) and phases φ_k uniform on [0, 2π):
+//! On a grid of N points (N even, 5-smooth: [`grid_points`]), Δx apart, the lines are Ω_k = k·ΔΩ,
+//! ΔΩ = 2π/(N·Δx), with amplitudes `a_k = sqrt(2·S(Ω_k)·w_k)` (S one-sided) and phases φ_k
+//! uniform on [0, 2π). The weight `w_k` is the part of the line's cell [Ω_k − ΔΩ/2, Ω_k + ΔΩ/2]
+//! inside the band — ΔΩ inside, a fraction at the two band edges, 0 outside — so `Σ a_k²/2` is
+//! the midpoint rule for `∫_band S dΩ` without the half-line excess of closed band ends:
 //! `z(x) = Σ_k a_k·cos(Ω_k·(x − x₀) + φ_k)`, exactly periodic over N·Δx; its variance over one
-//! period is `Σ a_k²/2 ≈ ∫_band S dΩ`. The slope `dz/dx = −Σ a_k Ω_k sin(·)` comes from the same
+//! period is `Σ a_k²/2 ≈ ∫_band S dΩ` (to O(ΔΩ²)). The slope `dz/dx = −Σ a_k Ω_k sin(·)` comes from the same
 //! transform: both real sequences are packed into one complex inverse FFT
 //! (`Y_k = X_k + i·D_k`, `D_k = iΩ_k·X_k`), so `Re y = z`, `Im y = dz/dx`.
 //!
@@ -37,36 +39,56 @@ pub fn unit_uniform(rng: &mut ChaCha20Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
-/// Grid size: the smallest power of two with `N·Δx ≥ min_period_m` (and N ≥ 16).
+/// Grid size: the smallest even 5-smooth integer N = 2^a·3^b·5^c (a ≥ 1, N ≥ 16) with
+/// `N·Δx ≥ min_period_m` — within a few per cent of the request, so that a record of the
+/// requested length spans (nearly) one whole period and its variance is that of the lines;
+/// 5-smooth sizes keep the FFT fast. `usize::MAX` beyond [`MAX_POINTS`].
 pub fn grid_points(min_period_m: f64, spacing_m: f64) -> usize {
     let needed = (min_period_m / spacing_m).ceil().max(16.0);
-    if needed >= MAX_POINTS as f64 {
-        // Callers check against MAX_POINTS; saturate rather than overflow.
+    if needed.is_nan() || needed > MAX_POINTS as f64 {
         return usize::MAX;
     }
-    (needed as usize).next_power_of_two()
+    let needed = needed as usize;
+    let mut best = usize::MAX;
+    let mut p5 = 1usize;
+    while p5 < 2 * needed {
+        let mut p35 = p5;
+        while p35 < 2 * needed {
+            let mut n = 2 * p35;
+            while n < needed {
+                n *= 2;
+            }
+            best = best.min(n);
+            p35 *= 3;
+        }
+        p5 *= 5;
+    }
+    best
 }
 
 /// Node elevations (m) and slopes (m/m) of one period of the random-phase series on `n` points
-/// (a power of two) spaced `spacing_m`, for the band-limited one-sided PSD `psd` (m²/(rad/m) at
-/// Ω in rad/m). Phases are drawn for every line k = 1 … N/2−1 in order, in band or not, so a
+/// (even) spaced `spacing_m`, for the one-sided PSD `psd` (m²/(rad/m) at Ω in rad/m) over the
+/// band `[omega_lo, omega_hi]` (rad/m). Phases are drawn for every line k = 1 … N/2−1 in order, in band or not, so a
 /// change of band keeps the phases of the lines it keeps.
 pub fn random_phase_series(
     psd: impl Fn(f64) -> f64,
+    (omega_lo, omega_hi): (f64, f64),
     n: usize,
     spacing_m: f64,
     seed: u64,
 ) -> (Vec<f64>, Vec<f64>) {
-    debug_assert!(n >= 4 && n.is_power_of_two());
+    debug_assert!(n >= 4 && n.is_multiple_of(2));
     let d_omega = 2.0 * PI / (n as f64 * spacing_m);
     let mut rng = phase_rng(seed);
     let mut y = vec![Complex64::new(0.0, 0.0); n];
     for k in 1..n / 2 {
         let phi = 2.0 * PI * unit_uniform(&mut rng);
         let omega = k as f64 * d_omega;
-        let s = psd(omega);
+        let w = ((omega + 0.5 * d_omega).min(omega_hi) - (omega - 0.5 * d_omega).max(omega_lo))
+            .max(0.0);
+        let s = if w > 0.0 { psd(omega) } else { 0.0 };
         if s > 0.0 {
-            let a = (2.0 * s * d_omega).sqrt();
+            let a = (2.0 * s * w).sqrt();
             // Unnormalised inverse: X_k = (a_k/2)·e^{iφ_k} gives z_n = Σ a_k cos(2πkn/N + φ_k).
             let x = Complex64::from_polar(0.5 * a, phi);
             y[k] = x * (1.0 - omega);

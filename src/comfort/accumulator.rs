@@ -1,0 +1,240 @@
+//! Streaming comfort evaluation of one position's vertical acceleration trace.
+
+use crate::comfort::stats::{quantile_linear, sperling_wz_lines, sperling_wz_rms};
+use crate::comfort::{
+    ComfortError, P95, PositionComfort, SPECTRAL_BAND_HZ, block_len, comfort_welch_segment,
+    en12299_scale, iso2631_scale, sperling_comfort_scale,
+};
+use crate::error::Invalid;
+use crate::signal::{SosFilter, Weighting, WelchAccumulator};
+
+/// Streaming comfort evaluation at one position: push acceleration samples (m/s²) as they are
+/// produced; memory is bounded (the list of 5-s block rms values, a 5-s ring of squared Wb
+/// samples for `Cc(t)`, and two Welch accumulators of one 5-s segment each).
+#[derive(Debug, Clone)]
+pub struct ComfortAccumulator {
+    fs_hz: f64,
+    source: String,
+    wb: SosFilter,
+    wk: SosFilter,
+    bs: SosFilter,
+    n: u64,
+    sum_sq: f64,
+    sum_sq_wb: f64,
+    sum_sq_wk: f64,
+    sum_sq_bs: f64,
+    block_len: usize,
+    block_sum: f64,
+    block_fill: usize,
+    blocks: Vec<f64>,
+    ring: Vec<f64>,
+    ring_pos: usize,
+    ring_sum: f64,
+    ring_full: bool,
+    cc_max_sq: f64,
+    welch_raw: WelchAccumulator,
+    welch_wb: WelchAccumulator,
+    first_nonfinite: Option<(u64, f64)>,
+}
+
+fn invalid(
+    source: &str,
+    field: &str,
+    value: impl std::fmt::Display,
+    rule: impl Into<String>,
+) -> crate::Error {
+    ComfortError::from(Invalid::new(source, field, value, rule)).into()
+}
+
+impl ComfortAccumulator {
+    /// A new evaluation at sample rate `fs_hz` (Hz).
+    ///
+    /// Errors when the rate is not finite and positive or too low for a weighting (every
+    /// section of Wb, Wk and B_S must lie below Nyquist: `fs > 200 Hz`).
+    pub fn new(fs_hz: f64) -> crate::Result<Self> {
+        let source = "comfort".to_string();
+        if !(fs_hz.is_finite() && fs_hz > 0.0) {
+            return Err(invalid(
+                &source,
+                "fs_hz",
+                fs_hz,
+                "sample rate must be finite and > 0",
+            ));
+        }
+        let wb = Weighting::EnWb.digital(fs_hz)?;
+        let wk = Weighting::IsoWk.digital(fs_hz)?;
+        let bs = Weighting::SperlingBs.digital(fs_hz)?;
+        let n_block = block_len(fs_hz);
+        let (nperseg, noverlap) = comfort_welch_segment(fs_hz);
+        Ok(ComfortAccumulator {
+            fs_hz,
+            source,
+            wb,
+            wk,
+            bs,
+            n: 0,
+            sum_sq: 0.0,
+            sum_sq_wb: 0.0,
+            sum_sq_wk: 0.0,
+            sum_sq_bs: 0.0,
+            block_len: n_block,
+            block_sum: 0.0,
+            block_fill: 0,
+            blocks: Vec::new(),
+            ring: vec![0.0; n_block],
+            ring_pos: 0,
+            ring_sum: 0.0,
+            ring_full: false,
+            cc_max_sq: 0.0,
+            welch_raw: WelchAccumulator::new(fs_hz, nperseg, noverlap)?,
+            welch_wb: WelchAccumulator::new(fs_hz, nperseg, noverlap)?,
+            first_nonfinite: None,
+        })
+    }
+
+    /// Name the position (or file) in error messages, e.g. `comfort at centre`.
+    pub fn with_source(mut self, source: impl Into<String>) -> Self {
+        self.source = source.into();
+        self
+    }
+
+    /// Sample rate, Hz.
+    pub fn fs_hz(&self) -> f64 {
+        self.fs_hz
+    }
+
+    /// Samples pushed so far.
+    pub fn count(&self) -> u64 {
+        self.n
+    }
+
+    /// Samples in one 5-s block.
+    pub fn block_len(&self) -> usize {
+        self.block_len
+    }
+
+    /// Add one vertical acceleration sample (m/s²); returns the current EN 12299 Wb-weighted
+    /// sample (m/s²). A non-finite sample is not filtered (NaN is returned) and makes
+    /// [`finish`](Self::finish) fail.
+    pub fn push(&mut self, a_m_s2: f64) -> f64 {
+        if !a_m_s2.is_finite() {
+            if self.first_nonfinite.is_none() {
+                self.first_nonfinite = Some((self.n, a_m_s2));
+            }
+            return f64::NAN;
+        }
+        let a = a_m_s2;
+        let wb = self.wb.process(a);
+        let wk = self.wk.process(a);
+        let bs = self.bs.process(a);
+        self.n += 1;
+        self.sum_sq += a * a;
+        let wb2 = wb * wb;
+        self.sum_sq_wb += wb2;
+        self.sum_sq_wk += wk * wk;
+        self.sum_sq_bs += bs * bs;
+
+        // Consecutive 5-s blocks.
+        self.block_sum += wb2;
+        self.block_fill += 1;
+        if self.block_fill == self.block_len {
+            self.blocks
+                .push((self.block_sum / self.block_len as f64).sqrt());
+            self.block_sum = 0.0;
+            self.block_fill = 0;
+        }
+
+        // 5-s moving window for Cc(t); the running sum is recomputed exactly once per window
+        // to keep rounding from drifting.
+        self.ring_sum += wb2 - self.ring[self.ring_pos];
+        self.ring[self.ring_pos] = wb2;
+        self.ring_pos += 1;
+        if self.ring_pos == self.block_len {
+            self.ring_pos = 0;
+            self.ring_full = true;
+            self.ring_sum = self.ring.iter().sum();
+        }
+        if self.ring_full && self.ring_sum > self.cc_max_sq {
+            self.cc_max_sq = self.ring_sum;
+        }
+
+        self.welch_raw.push(a);
+        self.welch_wb.push(wb);
+        wb
+    }
+
+    /// Current continuous comfort `Cc(t)`: rms of the Wb-weighted signal over the last 5 s,
+    /// m/s²; `None` before 5 s of samples.
+    pub fn continuous_comfort(&self) -> Option<f64> {
+        self.ring_full
+            .then(|| (self.ring_sum.max(0.0) / self.block_len as f64).sqrt())
+    }
+
+    /// The indices of the samples pushed so far.
+    ///
+    /// Errors when a sample was not finite or the record is shorter than one 5-s block.
+    pub fn finish(&self) -> crate::Result<PositionComfort> {
+        if let Some((i, v)) = self.first_nonfinite {
+            return Err(invalid(
+                &self.source,
+                &format!("a_m_s2[{i}]"),
+                v,
+                "acceleration samples must be finite",
+            ));
+        }
+        if self.blocks.is_empty() {
+            return Err(invalid(
+                &self.source,
+                "a_m_s2",
+                format!("{} samples ({:.3} s)", self.n, self.n as f64 / self.fs_hz),
+                format!(
+                    "record must hold at least one 5-s comfort block ({} samples at {} Hz)",
+                    self.block_len, self.fs_hz
+                ),
+            ));
+        }
+        let n = self.n as f64;
+        let rms = (self.sum_sq / n).sqrt();
+        let rms_wb = (self.sum_sq_wb / n).sqrt();
+        let a_w = (self.sum_sq_wk / n).sqrt();
+        let rms_bs = (self.sum_sq_bs / n).sqrt();
+        let p95 = quantile_linear(&self.blocks, P95).expect("at least one block");
+        let n_mvz = 6.0 * p95;
+        let wz = sperling_wz_rms(rms_bs);
+        let psd = self.welch_raw.finish()?;
+        let psd_wb = self.welch_wb.finish()?;
+        let (lo, hi) = SPECTRAL_BAND_HZ;
+        let wz_lines = sperling_wz_lines(&psd.frequency_hz, &psd.density, lo, hi);
+        Ok(PositionComfort {
+            method: "time",
+            rms_m_s2: rms,
+            rms_wb_m_s2: rms_wb,
+            n_mvz,
+            n_mvz_scale: en12299_scale(n_mvz),
+            a_zp95_wb_m_s2: p95,
+            p95_from_rms: false,
+            a_w_iso: a_w,
+            a_w_iso_scale: iso2631_scale(a_w),
+            wz,
+            wz_scale: sperling_comfort_scale(wz),
+            wz_lines,
+            rms_bs_m_s2: rms_bs,
+            duration_s: Some(n / self.fs_hz),
+            n_blocks: self.blocks.len(),
+            cc_max_m_s2: Some((self.cc_max_sq / self.block_len as f64).sqrt()),
+            block_rms_wb_m_s2: self.blocks.clone(),
+            psd: Some(psd),
+            psd_wb: Some(psd_wb),
+        })
+    }
+}
+
+/// Comfort indices of a whole vertical acceleration record `a_m_s2` (m/s²) sampled at `fs_hz`
+/// (Hz): [`ComfortAccumulator`] run over the slice.
+pub fn evaluate(a_m_s2: &[f64], fs_hz: f64) -> crate::Result<PositionComfort> {
+    let mut acc = ComfortAccumulator::new(fs_hz)?;
+    for &a in a_m_s2 {
+        acc.push(a);
+    }
+    acc.finish()
+}

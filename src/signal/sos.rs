@@ -1,0 +1,243 @@
+//! Second-order sections: analog prototypes, their pre-warped bilinear discretisation, and the
+//! causal digital cascade that filters time signals sample by sample.
+//!
+//! An analog section is `H(s) = (b0 + b1·s + b2·s²) / (a0 + a1·s + a2·s²)` with `s` in rad/s
+//! (a first-order section has `b2 = a2 = 0`). It is discretised by the bilinear transform
+//! `s = k·(1 − z⁻¹)/(1 + z⁻¹)` with `k = ω0 / tan(ω0 / (2·fs))`, which makes the digital response
+//! exact at the section's own natural frequency `ω0` ("pre-warping"); `ω0 = 0` means plain
+//! bilinear (`k = 2·fs`). A first-order section is mapped with `(1 + z⁻¹)`, not `(1 + z⁻¹)²`, so
+//! that no pole–zero pair is placed on the unit circle at `z = −1`.
+
+use realfft::num_complex::Complex64;
+
+use crate::error::Invalid;
+use crate::signal::SignalError;
+
+/// One analog section `(b0 + b1·s + b2·s²) / (a0 + a1·s + a2·s²)`, `s` in rad/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnalogSection {
+    /// Numerator coefficients `[b0, b1, b2]` (ascending powers of `s`, `s` in rad/s).
+    pub b: [f64; 3],
+    /// Denominator coefficients `[a0, a1, a2]` (ascending powers of `s`, `s` in rad/s).
+    pub a: [f64; 3],
+    /// Pre-warping frequency, rad/s: the section's natural frequency (0: plain bilinear).
+    pub prewarp_rad_s: f64,
+}
+
+impl AnalogSection {
+    /// Complex response at `s` (rad/s).
+    pub fn response(&self, s: Complex64) -> Complex64 {
+        let num = self.b[0] + s * (self.b[1] + s * self.b[2]);
+        let den = self.a[0] + s * (self.a[1] + s * self.a[2]);
+        num / den
+    }
+
+    /// True when the section is first order (`b2 = a2 = 0`).
+    pub fn is_first_order(&self) -> bool {
+        self.a[2] == 0.0 && self.b[2] == 0.0
+    }
+}
+
+/// An analog weighting as a gain times a cascade of sections.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalogSos {
+    /// Overall gain (dimensionless).
+    pub gain: f64,
+    /// The sections, in cascade order.
+    pub sections: Vec<AnalogSection>,
+}
+
+impl AnalogSos {
+    /// Complex response at frequency `f_hz` (Hz), `s = j·2π·f`.
+    pub fn response(&self, f_hz: f64) -> Complex64 {
+        let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
+        self.sections
+            .iter()
+            .fold(Complex64::new(self.gain, 0.0), |h, sec| h * sec.response(s))
+    }
+
+    /// Highest pre-warping frequency of the sections, Hz.
+    pub fn max_prewarp_hz(&self) -> f64 {
+        self.sections
+            .iter()
+            .map(|s| s.prewarp_rad_s / (2.0 * std::f64::consts::PI))
+            .fold(0.0, f64::max)
+    }
+
+    /// Pre-warped bilinear discretisation, section by section, at sample rate `fs_hz`.
+    ///
+    /// Errors when `fs_hz` is not finite and positive, or when a section's pre-warping frequency
+    /// is at or above the Nyquist frequency (it cannot be pre-warped there, and the weighting's
+    /// band is not resolved).
+    pub fn bilinear(&self, fs_hz: f64, what: &str) -> Result<SosFilter, SignalError> {
+        if !(fs_hz.is_finite() && fs_hz > 0.0) {
+            return Err(
+                Invalid::new(what, "fs_hz", fs_hz, "sample rate must be finite and > 0").into(),
+            );
+        }
+        let nyquist_rad_s = std::f64::consts::PI * fs_hz;
+        let mut biquads = Vec::with_capacity(self.sections.len());
+        for sec in &self.sections {
+            let w0 = sec.prewarp_rad_s;
+            if w0 >= nyquist_rad_s {
+                return Err(Invalid::new(
+                    what,
+                    "fs_hz",
+                    fs_hz,
+                    format!(
+                        "sample rate must exceed {:.6} Hz (twice the highest section frequency \
+                         {:.6} Hz of this weighting)",
+                        w0 / std::f64::consts::PI,
+                        w0 / (2.0 * std::f64::consts::PI)
+                    ),
+                )
+                .into());
+            }
+            let k = if w0 > 0.0 {
+                w0 / (w0 / (2.0 * fs_hz)).tan()
+            } else {
+                2.0 * fs_hz
+            };
+            biquads.push(Biquad::bilinear(sec, k));
+        }
+        Ok(SosFilter::new(self.gain, biquads, fs_hz))
+    }
+}
+
+/// One digital biquad `(b0 + b1 z⁻¹ + b2 z⁻²) / (1 + a1 z⁻¹ + a2 z⁻²)` with its state
+/// (transposed direct form II).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Biquad {
+    /// Numerator `[b0, b1, b2]`.
+    pub b: [f64; 3],
+    /// Denominator `[a1, a2]` (`a0 = 1`).
+    pub a: [f64; 2],
+    s1: f64,
+    s2: f64,
+}
+
+impl Biquad {
+    /// A biquad from normalised coefficients (`a0 = 1`), state at rest.
+    pub fn new(b: [f64; 3], a: [f64; 2]) -> Self {
+        Biquad {
+            b,
+            a,
+            s1: 0.0,
+            s2: 0.0,
+        }
+    }
+
+    /// Bilinear map of an analog section with `s = k (1 − z⁻¹)/(1 + z⁻¹)`.
+    fn bilinear(sec: &AnalogSection, k: f64) -> Self {
+        let [b0, b1, b2] = sec.b;
+        let [a0, a1, a2] = sec.a;
+        let (nb, na) = if sec.is_first_order() {
+            // Multiply through by (1 + z⁻¹).
+            (
+                [b0 + b1 * k, b0 - b1 * k, 0.0],
+                [a0 + a1 * k, a0 - a1 * k, 0.0],
+            )
+        } else {
+            // Multiply through by (1 + z⁻¹)².
+            let kk = k * k;
+            (
+                [
+                    b0 + b1 * k + b2 * kk,
+                    2.0 * (b0 - b2 * kk),
+                    b0 - b1 * k + b2 * kk,
+                ],
+                [
+                    a0 + a1 * k + a2 * kk,
+                    2.0 * (a0 - a2 * kk),
+                    a0 - a1 * k + a2 * kk,
+                ],
+            )
+        };
+        let n = na[0];
+        Biquad::new([nb[0] / n, nb[1] / n, nb[2] / n], [na[1] / n, na[2] / n])
+    }
+
+    /// One sample through the section.
+    #[inline]
+    pub fn process(&mut self, x: f64) -> f64 {
+        let y = self.b[0] * x + self.s1;
+        self.s1 = self.b[1] * x - self.a[0] * y + self.s2;
+        self.s2 = self.b[2] * x - self.a[1] * y;
+        y
+    }
+
+    /// Complex response at `z⁻¹ = e^{−jθ}`.
+    fn response(&self, zinv: Complex64) -> Complex64 {
+        let num = self.b[0] + zinv * (self.b[1] + zinv * self.b[2]);
+        let den = 1.0 + zinv * (self.a[0] + zinv * self.a[1]);
+        num / den
+    }
+}
+
+/// A causal digital filter: gain times a cascade of biquads, at a fixed sample rate.
+///
+/// `process` allocates nothing; `Clone` gives an independent filter with the same state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SosFilter {
+    gain: f64,
+    sections: Vec<Biquad>,
+    fs_hz: f64,
+}
+
+impl SosFilter {
+    /// A filter from its gain, biquads and sample rate (Hz).
+    pub fn new(gain: f64, sections: Vec<Biquad>, fs_hz: f64) -> Self {
+        SosFilter {
+            gain,
+            sections,
+            fs_hz,
+        }
+    }
+
+    /// Sample rate, Hz.
+    pub fn fs_hz(&self) -> f64 {
+        self.fs_hz
+    }
+
+    /// Overall gain.
+    pub fn gain(&self) -> f64 {
+        self.gain
+    }
+
+    /// The biquads, in cascade order.
+    pub fn sections(&self) -> &[Biquad] {
+        &self.sections
+    }
+
+    /// One sample through the cascade (same unit in and out, scaled by the weighting).
+    #[inline]
+    pub fn process(&mut self, x: f64) -> f64 {
+        let mut y = self.gain * x;
+        for s in &mut self.sections {
+            y = s.process(y);
+        }
+        y
+    }
+
+    /// Filter a slice causally from the current state (like `scipy.signal.sosfilt`).
+    pub fn process_slice(&mut self, x: &[f64]) -> Vec<f64> {
+        x.iter().map(|&v| self.process(v)).collect()
+    }
+
+    /// Zero the state (filter at rest).
+    pub fn reset(&mut self) {
+        for s in &mut self.sections {
+            s.s1 = 0.0;
+            s.s2 = 0.0;
+        }
+    }
+
+    /// Complex frequency response of the digital filter at `f_hz` (Hz).
+    pub fn response(&self, f_hz: f64) -> Complex64 {
+        let theta = 2.0 * std::f64::consts::PI * f_hz / self.fs_hz;
+        let zinv = Complex64::new(theta.cos(), -theta.sin());
+        self.sections
+            .iter()
+            .fold(Complex64::new(self.gain, 0.0), |h, s| h * s.response(zinv))
+    }
+}

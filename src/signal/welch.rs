@@ -1,0 +1,250 @@
+//! Welch power spectral density, numerically the same as `scipy.signal.welch` with its defaults
+//! (periodic Hann window, `detrend='constant'`, `scaling='density'`, `average='mean'`,
+//! one-sided, `nfft = nperseg`) for a given `nperseg` and `noverlap`.
+//!
+//! Algorithm (scipy `_spectral_py.py`): `hop = nperseg − noverlap`; segment `k` is
+//! `x[k·hop .. k·hop + nperseg]`, `K = (N − noverlap) / hop` segments, trailing samples that do
+//! not fill a segment are dropped. Each segment has its mean removed, is multiplied by
+//! `w[m] = 0.5 − 0.5·cos(2πm/nperseg)`, transformed with a real FFT, and `|X|²/(fs·Σw²)` is
+//! averaged over segments; bins `1 .. nperseg/2 − 1` are doubled (all bins above DC when
+//! `nperseg` is odd). [`WelchAccumulator`] does this while samples arrive, holding only one
+//! segment of samples and the running sum; [`welch`] runs the accumulator over a slice, so the
+//! two give bit-identical numbers.
+
+use std::fmt;
+use std::sync::Arc;
+
+use realfft::num_complex::Complex64;
+use realfft::{RealFftPlanner, RealToComplex};
+
+use crate::error::Invalid;
+use crate::signal::SignalError;
+
+/// A one-sided power spectral density.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Psd {
+    /// Frequencies, Hz (`i·fs/nperseg` for a Welch estimate).
+    pub frequency_hz: Vec<f64>,
+    /// One-sided density, (unit of x)²/Hz.
+    pub density: Vec<f64>,
+}
+
+impl Psd {
+    /// Bin spacing, Hz (`frequency_hz[1] − frequency_hz[0]`; 0 with fewer than two bins).
+    pub fn df_hz(&self) -> f64 {
+        if self.frequency_hz.len() < 2 {
+            0.0
+        } else {
+            self.frequency_hz[1] - self.frequency_hz[0]
+        }
+    }
+
+    /// `Σ P·Δf` over all bins, (unit of x)² (≈ the variance of x for a Welch estimate).
+    pub fn sum_times_df(&self) -> f64 {
+        self.density.iter().sum::<f64>() * self.df_hz()
+    }
+}
+
+/// Streaming Welch estimator: push samples one by one; bounded memory (one segment buffer, the
+/// FFT work space and the running sum of periodograms).
+#[derive(Clone)]
+pub struct WelchAccumulator {
+    fs_hz: f64,
+    nperseg: usize,
+    hop: usize,
+    window: Vec<f64>,
+    /// `1/(fs·Σw²)`.
+    scale: f64,
+    ring: Vec<f64>,
+    pos: usize,
+    count: u64,
+    /// Samples still needed to complete the next segment.
+    to_next: usize,
+    n_segments: u64,
+    sum: Vec<f64>,
+    fft: Arc<dyn RealToComplex<f64>>,
+    input: Vec<f64>,
+    output: Vec<Complex64>,
+    scratch: Vec<Complex64>,
+    first_nonfinite: Option<(u64, f64)>,
+}
+
+impl fmt::Debug for WelchAccumulator {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("WelchAccumulator")
+            .field("fs_hz", &self.fs_hz)
+            .field("nperseg", &self.nperseg)
+            .field("hop", &self.hop)
+            .field("count", &self.count)
+            .field("n_segments", &self.n_segments)
+            .finish_non_exhaustive()
+    }
+}
+
+fn invalid(field: &str, value: impl fmt::Display, rule: impl Into<String>) -> crate::Error {
+    SignalError::from(Invalid::new("welch", field, value, rule)).into()
+}
+
+impl WelchAccumulator {
+    /// A new estimator for sample rate `fs_hz` (Hz), segment length `nperseg` (samples) and
+    /// overlap `noverlap` (samples, `< nperseg`).
+    pub fn new(fs_hz: f64, nperseg: usize, noverlap: usize) -> crate::Result<Self> {
+        if !(fs_hz.is_finite() && fs_hz > 0.0) {
+            return Err(invalid(
+                "fs_hz",
+                fs_hz,
+                "sample rate must be finite and > 0",
+            ));
+        }
+        if nperseg < 2 {
+            return Err(invalid(
+                "nperseg",
+                nperseg,
+                "segment length must be >= 2 samples",
+            ));
+        }
+        if noverlap >= nperseg {
+            return Err(invalid(
+                "noverlap",
+                noverlap,
+                format!("overlap must be < nperseg = {nperseg}"),
+            ));
+        }
+        let window: Vec<f64> = (0..nperseg)
+            .map(|m| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * m as f64 / nperseg as f64).cos())
+            .collect();
+        let sum_w2: f64 = window.iter().map(|w| w * w).sum();
+        let fft = RealFftPlanner::<f64>::new().plan_fft_forward(nperseg);
+        let input = fft.make_input_vec();
+        let output = fft.make_output_vec();
+        let scratch = fft.make_scratch_vec();
+        let nbins = nperseg / 2 + 1;
+        Ok(WelchAccumulator {
+            fs_hz,
+            nperseg,
+            hop: nperseg - noverlap,
+            window,
+            scale: 1.0 / (fs_hz * sum_w2),
+            ring: vec![0.0; nperseg],
+            pos: 0,
+            count: 0,
+            to_next: nperseg,
+            n_segments: 0,
+            sum: vec![0.0; nbins],
+            fft,
+            input,
+            output,
+            scratch,
+            first_nonfinite: None,
+        })
+    }
+
+    /// Segment length, samples.
+    pub fn nperseg(&self) -> usize {
+        self.nperseg
+    }
+
+    /// Samples pushed so far.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    /// Complete segments averaged so far.
+    pub fn n_segments(&self) -> u64 {
+        self.n_segments
+    }
+
+    /// Add one sample. A non-finite sample is remembered and makes [`finish`](Self::finish)
+    /// fail.
+    pub fn push(&mut self, x: f64) {
+        if !x.is_finite() && self.first_nonfinite.is_none() {
+            self.first_nonfinite = Some((self.count, x));
+        }
+        self.ring[self.pos] = x;
+        self.pos += 1;
+        if self.pos == self.nperseg {
+            self.pos = 0;
+        }
+        self.count += 1;
+        self.to_next -= 1;
+        if self.to_next == 0 {
+            self.segment();
+            self.to_next = self.hop;
+        }
+    }
+
+    /// Periodogram of the last `nperseg` samples, added to the running sum.
+    fn segment(&mut self) {
+        // Oldest sample sits at `pos` (the ring is full).
+        let (newer, older) = self.ring.split_at(self.pos);
+        let k = older.len();
+        self.input[..k].copy_from_slice(older);
+        self.input[k..].copy_from_slice(newer);
+        let mean = self.input.iter().sum::<f64>() / self.nperseg as f64;
+        for (v, w) in self.input.iter_mut().zip(&self.window) {
+            *v = (*v - mean) * w;
+        }
+        self.fft
+            .process_with_scratch(&mut self.input, &mut self.output, &mut self.scratch)
+            .expect("buffers sized by the plan");
+        for (s, c) in self.sum.iter_mut().zip(&self.output) {
+            *s += c.norm_sqr();
+        }
+        self.n_segments += 1;
+    }
+
+    /// The averaged one-sided density so far, (unit of x)²/Hz.
+    ///
+    /// Errors when no segment is complete yet or a non-finite sample was pushed.
+    pub fn finish(&self) -> crate::Result<Psd> {
+        if let Some((i, v)) = self.first_nonfinite {
+            return Err(invalid(&format!("x[{i}]"), v, "samples must be finite"));
+        }
+        if self.n_segments == 0 {
+            return Err(invalid(
+                "x",
+                format!("{} samples", self.count),
+                format!(
+                    "record must hold at least one segment of nperseg = {} samples",
+                    self.nperseg
+                ),
+            ));
+        }
+        let nbins = self.sum.len();
+        let k = self.n_segments as f64;
+        let even = self.nperseg.is_multiple_of(2);
+        let density = self
+            .sum
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let one_sided = if i == 0 || (even && i == nbins - 1) {
+                    1.0
+                } else {
+                    2.0
+                };
+                s * self.scale * one_sided / k
+            })
+            .collect();
+        let frequency_hz = (0..nbins)
+            .map(|i| i as f64 * self.fs_hz / self.nperseg as f64)
+            .collect();
+        Ok(Psd {
+            frequency_hz,
+            density,
+        })
+    }
+}
+
+/// Welch PSD of `x` sampled at `fs_hz` (Hz), segments of `nperseg` samples overlapping by
+/// `noverlap`; otherwise `scipy.signal.welch` defaults. Density in (unit of x)²/Hz.
+///
+/// Errors on a bad rate or segmentation, a record shorter than `nperseg` (scipy would shrink
+/// `nperseg` with a warning; here it is an error) or a non-finite sample.
+pub fn welch(x: &[f64], fs_hz: f64, nperseg: usize, noverlap: usize) -> crate::Result<Psd> {
+    let mut acc = WelchAccumulator::new(fs_hz, nperseg, noverlap)?;
+    for &v in x {
+        acc.push(v);
+    }
+    acc.finish()
+}

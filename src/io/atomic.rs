@@ -2,7 +2,7 @@
 //! never leaves a half-written file under the requested name.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::{Invalid, Result};
@@ -49,8 +49,11 @@ impl AtomicFile {
     /// Flushes and renames the temporary file to the requested name.
     pub fn commit(mut self) -> Result<()> {
         let writer = self.writer.take().expect("writer present until commit");
-        let file = writer.into_inner().map_err(|e| IoError::write(&self.target, e.into_error()))?;
-        file.sync_all().map_err(|e| IoError::write(&self.target, e))?;
+        let file = writer
+            .into_inner()
+            .map_err(|e| IoError::write(&self.target, e.into_error()))?;
+        file.sync_all()
+            .map_err(|e| IoError::write(&self.target, e))?;
         std::fs::rename(&self.temp, &self.target).map_err(|e| IoError::write(&self.target, e))?;
         Ok(())
     }
@@ -58,10 +61,27 @@ impl AtomicFile {
 
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.writer.as_mut().expect("writer present until commit").write(buf)
+        self.writer
+            .as_mut()
+            .expect("writer present until commit")
+            .write(buf)
     }
     fn flush(&mut self) -> std::io::Result<()> {
-        self.writer.as_mut().expect("writer present until commit").flush()
+        self.writer
+            .as_mut()
+            .expect("writer present until commit")
+            .flush()
+    }
+}
+
+/// Seeking flushes the buffer first (as [`BufWriter`] does); the MCAP writer seeks back to fill
+/// in chunk lengths.
+impl Seek for AtomicFile {
+    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+        self.writer
+            .as_mut()
+            .expect("writer present until commit")
+            .seek(pos)
     }
 }
 
@@ -76,6 +96,7 @@ impl Drop for AtomicFile {
 /// Writes `contents` to `path` atomically.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     let mut file = AtomicFile::create(path)?;
-    file.write_all(contents).map_err(|e| IoError::write(path, e))?;
+    file.write_all(contents)
+        .map_err(|e| IoError::write(path, e))?;
     file.commit()
 }

@@ -18,6 +18,43 @@ pub enum IoError {
         /// The cause.
         source: std::io::Error,
     },
+    /// The MCAP writer failed.
+    #[error("{}: MCAP write failed: {source}", path.display())]
+    Mcap {
+        /// The requested output path.
+        path: PathBuf,
+        /// The cause.
+        source: Box<::mcap::McapError>,
+    },
+    /// A recorded value is not finite (only continuous-comfort channels may be undefined).
+    #[error("{}: channel `{channel}` = {value} at t = {t_s} s: recorded values must be finite", path.display())]
+    NonFinite {
+        /// The output being written.
+        path: PathBuf,
+        /// The channel's CSV name.
+        channel: String,
+        /// The value.
+        value: f64,
+        /// Simulated time of the sample, s.
+        t_s: f64,
+    },
+    /// A sink was driven against its contract (sample before `begin`, wrong number of values,
+    /// times not increasing, duplicate field names): a bug in the caller.
+    #[error("{}: {message}", path.display())]
+    Protocol {
+        /// The output being written.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// Drawing a plot failed.
+    #[error("{}: plot failed: {message}", path.display())]
+    Plot {
+        /// The requested output path.
+        path: PathBuf,
+        /// The cause, as the plotting library reports it.
+        message: String,
+    },
 }
 
 impl IoError {
@@ -31,6 +68,22 @@ impl IoError {
         IoError::Write {
             path: path.to_path_buf(),
             source,
+        }
+    }
+
+    /// A failed MCAP write to `path`.
+    pub fn mcap(path: &Path, source: ::mcap::McapError) -> Self {
+        IoError::Mcap {
+            path: path.to_path_buf(),
+            source: Box::new(source),
+        }
+    }
+
+    /// A sink used against its contract.
+    pub fn protocol(path: &Path, message: impl Into<String>) -> Self {
+        IoError::Protocol {
+            path: path.to_path_buf(),
+            message: message.into(),
         }
     }
 }

@@ -1,6 +1,16 @@
-//! Outputs: atomic files, CSV, MCAP, SVG plots.
+//! Outputs: atomic files, CSV traces, MCAP, SVG plots, and the decimation that thins what is
+//! written.
+//!
+//! Every file goes through [`atomic::AtomicFile`] (temporary name, renamed when complete). The
+//! trace sinks ([`csv::CsvSink`], [`mcap::McapSink`]) implement [`crate::sim::trace::TraceSink`]
+//! and stream: memory does not grow with the length of a run.
 
 pub mod atomic;
+pub mod csv;
+pub mod decimate;
 mod error;
+mod format;
+pub mod mcap;
+pub mod plot;
 
 pub use error::IoError;

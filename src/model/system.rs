@@ -132,6 +132,9 @@ pub enum ChannelGroup {
     SuspensionSecondary,
     /// Primary suspension deflections (m) and forces (N).
     SuspensionPrimary,
+    /// EN 12299 continuous comfort `C_c(t)` per comfort position, m/s²; undefined (NaN in the
+    /// trace, `null` in MCAP, an empty CSV cell) until the first 5-s window is complete.
+    ComfortContinuous,
 }
 
 impl ChannelGroup {
@@ -146,6 +149,7 @@ impl ChannelGroup {
             ChannelGroup::Wheelset => "/wheelset",
             ChannelGroup::SuspensionSecondary => "/suspension/secondary",
             ChannelGroup::SuspensionPrimary => "/suspension/primary",
+            ChannelGroup::ComfortContinuous => "/comfort/continuous",
         }
     }
 }

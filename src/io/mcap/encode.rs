@@ -103,13 +103,14 @@ pub(crate) fn sample_topics(
             } else {
                 json!("number")
             };
-            let mut description = format!("{} ({})", c.name, c.unit);
+            let mut description = format!("{}, {}", c.name, c.unit);
             if nullable {
                 description.push_str("; null while undefined (the first 5 s of the record)");
             }
+            // `title` is the CSV column of the same channel.
             properties.insert(
                 c.field.clone(),
-                json!({"type": ty, "description": description}),
+                json!({"type": ty, "title": c.name, "description": description}),
             );
             required.push(Value::from(c.field.clone()));
             fields.push((

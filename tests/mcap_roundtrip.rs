@@ -187,7 +187,8 @@ fn read_back(
 ) {
     let bytes = std::fs::read(path).unwrap();
     let mut topics: Read = BTreeMap::new();
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
+    let options = mcap::read::Options::ValidateChunkCrcs.into();
+    for m in mcap::MessageStream::new_with_options(&bytes, options).unwrap() {
         let m = m.unwrap();
         let schema = m
             .channel

@@ -1,1 +1,267 @@
-//! SVG plots (placeholder, filled below).
+//! SVG plots for sweeps: comfort index against speed per variant, and PSD overlays.
+//!
+//! Drawn with plotters' SVG backend without any font library: text is written as SVG `<text>`
+//! elements (`font-family="sans-serif"`) that the viewer renders; plotters only estimates text
+//! extents for layout. Files are written atomically.
+
+use std::ops::Range;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::Result;
+use crate::io::IoError;
+use crate::io::atomic::write_atomic;
+
+/// One line of a panel: a variant's index at each speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend label, e.g. the variant name `bars-12hz`.
+    pub label: String,
+    /// `(speed km/h, index)` points, in increasing speed.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One panel of [`plot_comfort_vs_speed`]: a comfort position, one line per variant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Panel title, e.g. the position `centre`.
+    pub title: String,
+    /// Y-axis label, e.g. `N_MV (-)` or `a_wb rms (m/s²)`.
+    pub y_label: String,
+    /// One series per variant.
+    pub series: Vec<Series>,
+}
+
+/// Line colours (Tableau 10), cycled.
+const COLOURS: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+fn colour(i: usize) -> RGBColor {
+    COLOURS[i % COLOURS.len()]
+}
+
+fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> IoError + '_ {
+    move |e| IoError::Plot {
+        path: path.to_path_buf(),
+        message: format!("{e:?}"),
+    }
+}
+
+/// Range `[lo, hi]` of finite values, padded by 5 % (or ±0.5 around a single value).
+fn linear_range(values: impl Iterator<Item = f64>, include_zero: bool) -> Option<Range<f64>> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if lo > hi {
+        return None;
+    }
+    if include_zero {
+        lo = lo.min(0.0);
+    }
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        0.5_f64.max(0.05 * hi.abs())
+    };
+    Some(if include_zero && lo == 0.0 {
+        0.0..hi + pad
+    } else {
+        lo - pad..hi + pad
+    })
+}
+
+/// Range of positive finite values, extended to whole decades.
+fn log_range(values: impl Iterator<Item = f64>) -> Option<Range<f64>> {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+    for v in values.filter(|v| v.is_finite() && *v > 0.0) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if lo > hi {
+        return None;
+    }
+    let lo = 10f64.powf(lo.log10().floor());
+    let mut hi = 10f64.powf(hi.log10().ceil());
+    if hi <= lo {
+        hi = lo * 10.0;
+    }
+    Some(lo..hi)
+}
+
+/// Comfort index against speed: one panel per position (in a grid of up to 3 columns), one
+/// line (with point markers) per variant. `path` is written atomically.
+pub fn plot_comfort_vs_speed(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
+    if panels.is_empty() {
+        return Err(IoError::Plot {
+            path: path.to_path_buf(),
+            message: "nothing to plot (no panels)".into(),
+        }
+        .into());
+    }
+    let cols = panels.len().min(3);
+    let rows = panels.len().div_ceil(cols);
+    let (w, h) = (480 * cols as u32, 60 + 380 * rows as u32);
+    let mut svg = String::new();
+    {
+        let err = plot_err(path);
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(&err)?;
+        let root = root
+            .titled(title, ("sans-serif", 24).into_font())
+            .map_err(&err)?;
+        let areas = root.split_evenly((rows, cols));
+        for (panel, area) in panels.iter().zip(&areas) {
+            draw_comfort_panel(area, panel).map_err(&err)?;
+        }
+        root.present().map_err(&err)?;
+    }
+    write_atomic(path, svg.as_bytes())
+}
+
+fn draw_comfort_panel(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    panel: &Panel,
+) -> std::result::Result<(), DrawingAreaErrorKind<std::io::Error>> {
+    let points = || panel.series.iter().flat_map(|s| s.points.iter());
+    let x = linear_range(points().map(|p| p.0), false).unwrap_or(0.0..1.0);
+    let y = linear_range(points().map(|p| p.1), true).unwrap_or(0.0..1.0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .x_desc("speed (km/h)")
+        .y_desc(&panel.y_label)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (i, s) in panel.series.iter().enumerate() {
+        let c = colour(i);
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
+        chart
+            .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))?
+            .label(&s.label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, c.filled())))?;
+    }
+    if !panel.series.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// PSD overlay on log–log axes: `(label, frequencies Hz, PSD (m/s²)²/Hz)` per series; points
+/// with a non-positive frequency or PSD (e.g. the DC bin) are left out. `path` is written
+/// atomically.
+pub fn plot_psd_overlay(
+    path: &Path,
+    title: &str,
+    series: &[(String, Vec<f64>, Vec<f64>)],
+) -> Result<()> {
+    let positive = |s: &(String, Vec<f64>, Vec<f64>)| -> Vec<(f64, f64)> {
+        s.1.iter()
+            .zip(&s.2)
+            .map(|(&f, &p)| (f, p))
+            .filter(|&(f, p)| f.is_finite() && p.is_finite() && f > 0.0 && p > 0.0)
+            .collect()
+    };
+    let data: Vec<Vec<(f64, f64)>> = series.iter().map(positive).collect();
+    let (Some(x), Some(y)) = (
+        log_range(data.iter().flatten().map(|p| p.0)),
+        log_range(data.iter().flatten().map(|p| p.1)),
+    ) else {
+        return Err(IoError::Plot {
+            path: path.to_path_buf(),
+            message: "nothing to plot (no positive frequency and PSD values)".into(),
+        }
+        .into());
+    };
+    let mut svg = String::new();
+    {
+        let err = plot_err(path);
+        let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(&err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(45)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x.log_scale(), y.log_scale())
+            .map_err(&err)?;
+        chart
+            .configure_mesh()
+            .x_desc("frequency (Hz)")
+            .y_desc("PSD ((m/s²)²/Hz)")
+            .x_label_formatter(&|v| format!("{v}"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style(("sans-serif", 13))
+            .axis_desc_style(("sans-serif", 15))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(&err)?;
+        for (i, ((label, _, _), pts)) in series.iter().zip(data).enumerate() {
+            let c = colour(i);
+            chart
+                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                .map_err(&err)?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(&err)?;
+        root.present().map_err(&err)?;
+    }
+    write_atomic(path, svg.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Axis ranges: padded linear range including zero; whole decades for log axes.
+    #[test]
+    fn ranges() {
+        let r = linear_range([1.0, 3.0].into_iter(), true).unwrap();
+        assert_eq!(r.start, 0.0);
+        assert!((r.end - 3.15).abs() < 1e-12);
+        let r = log_range([0.2, 0.0, 37.0, f64::NAN].into_iter()).unwrap();
+        assert!((r.start - 0.1).abs() < 1e-15 && (r.end - 100.0).abs() < 1e-12);
+        assert!(log_range([0.0, -1.0].into_iter()).is_none());
+    }
+}

@@ -177,14 +177,10 @@ fn drive(sink: &mut dyn TraceSink, info: &RunInfo, layout: &TraceLayout, n: usiz
 
 /// What the `mcap` crate reads back: per topic, (log_time, publish_time, sequence, JSON).
 type Read = BTreeMap<String, Vec<(u64, u64, u32, serde_json::Value)>>;
+/// Attachments read back: (name, media type, bytes).
+type Attachments = Vec<(String, String, Vec<u8>)>;
 
-fn read_back(
-    path: &Path,
-) -> (
-    Read,
-    Vec<mcap::records::Metadata>,
-    Vec<(String, String, Vec<u8>)>,
-) {
+fn read_back(path: &Path) -> (Read, Vec<mcap::records::Metadata>, Attachments) {
     let bytes = std::fs::read(path).unwrap();
     let mut topics: Read = BTreeMap::new();
     let options = mcap::read::Options::ValidateChunkCrcs.into();
@@ -691,6 +687,11 @@ fn python_reader_agrees_with_csv() {
         drive(&mut tee, &inf, &lay, n);
     }
     mcap_sink.close().unwrap();
+    if let Some(keep) = std::env::var_os("RAILRIDE_KEEP_MCAP") {
+        // Keep copies for inspection (e.g. in Foxglove).
+        std::fs::copy(&mcap_path, Path::new(&keep).join("run.mcap")).unwrap();
+        std::fs::copy(&csv_path, Path::new(&keep).join("run.csv")).unwrap();
+    }
 
     let Some(report) = python_read(
         &[&mcap_path],

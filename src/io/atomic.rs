@@ -2,7 +2,7 @@
 //! never leaves a half-written file under the requested name.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::{Invalid, Result};
@@ -71,6 +71,17 @@ impl Write for AtomicFile {
             .as_mut()
             .expect("writer present until commit")
             .flush()
+    }
+}
+
+/// Seeking flushes the buffer first (as [`BufWriter`] does); the MCAP writer seeks back to fill
+/// in chunk lengths.
+impl Seek for AtomicFile {
+    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+        self.writer
+            .as_mut()
+            .expect("writer present until commit")
+            .seek(pos)
     }
 }
 

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use railride::{Error, Result};
+use railride::Result;
 
 /// railride — vertical ride comfort of railway coaches with a flexible carbody and anti-bending
 /// bars.
@@ -119,8 +119,3 @@ pub fn resolve_data_file(given: Option<&Path>, default: &str) -> PathBuf {
 pub const DEFAULT_VEHICLE: &str = "vehicles/coach.toml";
 /// The default track file.
 pub const DEFAULT_TRACK: &str = "tracks/ore-b176-low.toml";
-
-/// Placeholder used while a command is being built; removed when the command lands.
-pub fn not_yet(command: &str) -> Error {
-    railride::Invalid::option(command, "-", "this command is not built yet").into()
-}

@@ -96,6 +96,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let sim = Simulator::new(&vehicle, options.sample_rate_hz, integrator)?;
 
     // Outputs are opened (and so checked writable) before the run starts.
+    railride::io::mcap::check_rate(args.mcap_rate, options.sample_rate_hz)?;
     let mut csv = args.csv.as_deref().map(CsvSink::create).transpose()?;
     let mut mcap = match &args.mcap {
         Some(path) => Some(McapSink::create(
@@ -104,7 +105,6 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 rate_hz: args.mcap_rate,
                 topic_prefix: String::new(),
             },
-            options.sample_rate_hz,
         )?),
         None => {
             if args.mcap_rate.is_some() {
@@ -128,11 +128,10 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let mut tee = railride::sim::trace::Tee::new(sinks);
     let result = sim.run(&track, &options, &mut tee)?;
     drop(tee);
-    if let Some(s) = csv {
-        s.commit()?;
-    }
+    // The CSV sink renames its file into place at the end of the run; MCAP on close.
+    drop(csv);
     if let Some(s) = mcap {
-        s.commit()?;
+        s.close()?;
     }
     if let Some(file) = psd_csv {
         let spectra: Vec<_> = result
@@ -147,7 +146,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 })
             })
             .collect();
-        railride::io::csv::write_psd_csv(file, &spectra)?;
+        railride::io::psd_csv::write_psd_csv(file, &spectra)?;
     }
     if json {
         emit_json(out, &serde_json::to_value(&result).expect("result serialises"))

@@ -42,7 +42,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let track = TrackModel::load(&track_path)?;
     let result = spectral_run(&vehicle, &track, args.speed, &SpectralGrid::default())?;
     if let Some(file) = psd_csv {
-        railride::io::csv::write_psd_csv(file, &result.spectra)?;
+        railride::io::psd_csv::write_psd_csv(file, &result.spectra)?;
     }
     if json {
         emit_json(out, &serde_json::to_value(&result).expect("result serialises"))

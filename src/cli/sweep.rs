@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use railride::io::atomic::{AtomicFile, write_atomic};
+use railride::io::atomic::AtomicFile;
 use railride::io::IoError;
 use railride::sim::sweep::{BASE, Method, Shard, Sweep, SweepOutput, merge, parse_speeds};
 use railride::track::TrackModel;
@@ -123,21 +123,21 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let sweep = pool.install(|| {
         Sweep::new(&vehicle_path, track, &args.variants, speeds, seeds, method, args.duration, args.sample_rate)
     })?;
-    let mcap = super::sweep_mcap::open(args, &sweep)?;
+    let mcap = super::sweep_mcap::SweepMcap::open(args, method)?;
 
     let total = sweep.plan().runs().len();
     let todo = shard.map_or(total, |s| s.range(total).len());
     let bar = progress_bar(todo as u64, args.quiet);
     let result = pool.install(|| {
-        sweep.run(shard, &|| bar.inc(1), &|key| match &mcap {
-            Some(m) => m.sink_for(&sweep, key),
+        sweep.run_with_sinks(shard, &|| bar.inc(1), &|key| match &mcap {
+            Some(m) => m.sink_for(&sweep, key).map(Some),
             None => Ok(None),
         })
     });
     bar.finish_and_clear();
-    let result = result?;
+    let (result, sinks) = result?;
     if let Some(m) = mcap {
-        m.commit()?;
+        m.write(sinks)?;
     }
     finish_outputs(&result, output, csv, args.plot.as_deref())?;
     if let (Some(plot), Some(speed)) = (&args.plot, args.psd_speed) {
@@ -309,9 +309,4 @@ fn report(result: &SweepOutput, json: bool, out: Out<'_>) -> Result<()> {
         }
     }
     emit(out, &s)
-}
-
-/// Writes `text` to `path` atomically (for the plot helpers).
-pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    write_atomic(path, text.as_bytes())
 }

@@ -9,8 +9,9 @@ pub mod atomic;
 pub mod csv;
 pub mod decimate;
 mod error;
-mod format;
+pub(crate) mod format;
 pub mod mcap;
 pub mod plot;
+pub mod psd_csv;
 
 pub use error::IoError;

@@ -357,6 +357,7 @@ pub fn assemble(
         ChannelGroup::SuspensionSecondary => 5,
         ChannelGroup::SuspensionPrimary => 6,
         ChannelGroup::TrackInput => 7,
+        ChannelGroup::ComfortContinuous => 8,
     });
     let (values, vectors) = generalized_symmetric(&bld.k, &bld.m).ok_or_else(|| {
         ModelError::Numerical("system eigenproblem (mass matrix not positive definite)".into())

@@ -358,15 +358,22 @@ impl Sweep {
         &self.track
     }
 
-    /// Runs the sweep (or one shard) on the current rayon pool. `progress` is called once per
-    /// finished run. `sink_for` may return a sink for a run (MCAP): it is called once per run
-    /// from the worker that computes it.
-    pub fn run(
+    /// Runs the sweep (or one shard) on the current rayon pool, without keeping traces.
+    /// `progress` is called once per finished run.
+    pub fn run(&self, shard: Option<Shard>, progress: &(dyn Fn() + Sync)) -> Result<SweepOutput> {
+        let (out, _) = self.run_with_sinks(shard, progress, &|_| Ok(None::<NullSink>))?;
+        Ok(out)
+    }
+
+    /// Runs the sweep (or one shard), sending each time-domain run's trace to the sink that
+    /// `sink_for` makes for it (called once per run, on the worker that computes it). The sinks
+    /// come back in run-list order, so that the caller can write them out deterministically.
+    pub fn run_with_sinks<S: TraceSink + Send>(
         &self,
         shard: Option<Shard>,
         progress: &(dyn Fn() + Sync),
-        sink_for: &(dyn Fn(&RunKey) -> Result<Option<Box<dyn TraceSink + Send>>> + Sync),
-    ) -> Result<SweepOutput> {
+        sink_for: &(dyn Fn(&RunKey) -> Result<Option<S>> + Sync),
+    ) -> Result<(SweepOutput, Vec<Option<S>>)> {
         let keys = self.plan.runs();
         let total = keys.len();
         let range = shard.map_or(0..total, |s| s.range(total));
@@ -379,31 +386,34 @@ impl Sweep {
             ),
             Method::Spectral => None,
         };
-        let runs: Vec<SweepRun> = keys[range]
+        let done: Vec<(SweepRun, Option<S>)> = keys[range]
             .par_iter()
             .map(|key| {
-                let run = self.run_one(key, simulators.as_deref(), sink_for)?;
+                let mut sink = sink_for(key)?;
+                let run = self.run_one(key, simulators.as_deref(), sink.as_mut())?;
                 progress();
-                Ok(run)
+                Ok((run, sink))
             })
             .collect::<Result<_>>()?;
+        let (runs, sinks): (Vec<SweepRun>, Vec<Option<S>>) = done.into_iter().unzip();
         let bending_hz = self.models.iter().map(|m| m.carbody_first_bending_hz()).collect();
         let comparison = if shard.is_none() { compare(&self.plan, &runs) } else { Vec::new() };
-        Ok(SweepOutput {
+        let output = SweepOutput {
             plan: self.plan.clone(),
             shard,
             total_runs: total,
             bending_hz,
             runs,
             comparison,
-        })
+        };
+        Ok((output, sinks))
     }
 
-    fn run_one(
+    fn run_one<S: TraceSink>(
         &self,
         key: &RunKey,
         simulators: Option<&[Simulator<'_>]>,
-        sink_for: &(dyn Fn(&RunKey) -> Result<Option<Box<dyn TraceSink + Send>>> + Sync),
+        sink: Option<&mut S>,
     ) -> Result<SweepRun> {
         let model = &self.models[key.variant];
         let speed = self.plan.speeds_kmh[key.speed];
@@ -418,9 +428,8 @@ impl Sweep {
                     integrator: crate::integrate::IntegratorKind::Exact,
                     settle_s: None,
                 };
-                let mut sink = sink_for(key)?;
-                let result = match sink.as_mut() {
-                    Some(s) => sims[key.variant].run(&self.track, &options, s.as_mut())?,
+                let result = match sink {
+                    Some(s) => sims[key.variant].run(&self.track, &options, s)?,
                     None => sims[key.variant].run(&self.track, &options, &mut NullSink)?,
                 };
                 (seed, result.duration_s, result.sample_rate_hz, result.positions)

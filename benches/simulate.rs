@@ -1,0 +1,48 @@
+//! Speed of a time-domain run and of the spectral method on the shipped coach.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use railride::integrate::IntegratorKind;
+use railride::linear::spectrum::SpectralGrid;
+use railride::model::VehicleModel;
+use railride::sim::run::{RunOptions, Simulator};
+use railride::sim::spectral::spectral_run;
+use railride::sim::sweep::NullSink;
+use railride::track::TrackModel;
+
+fn data(path: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn bench(c: &mut Criterion) {
+    let vehicle = VehicleModel::load(&data("vehicles/coach.toml"), Some("bars-12hz")).unwrap();
+    let track = TrackModel::load(&data("tracks/ore-b176-low.toml")).unwrap();
+    let mut group = c.benchmark_group("coach");
+    group.sample_size(10);
+    group.bench_function("simulate 300 s at 1 kHz, 300 km/h, exact (prepare + run)", |b| {
+        b.iter(|| {
+            let sim = Simulator::new(&vehicle, 1000.0, IntegratorKind::Exact).unwrap();
+            let options = RunOptions {
+                speed_kmh: 300.0,
+                duration_s: 300.0,
+                ..RunOptions::default()
+            };
+            sim.run(&track, &options, &mut NullSink).unwrap()
+        })
+    });
+    let sim = Simulator::new(&vehicle, 1000.0, IntegratorKind::Exact).unwrap();
+    group.bench_function("simulate 300 s at 1 kHz, 300 km/h, exact (run only)", |b| {
+        let options = RunOptions {
+            speed_kmh: 300.0,
+            duration_s: 300.0,
+            ..RunOptions::default()
+        };
+        b.iter(|| sim.run(&track, &options, &mut NullSink).unwrap())
+    });
+    group.bench_function("spectral method, one speed", |b| {
+        b.iter(|| spectral_run(&vehicle, &track, 300.0, &SpectralGrid::default()).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -93,7 +93,12 @@ impl TrackModel {
                     let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
                     let s = text.get(span).unwrap_or("").trim();
                     let s: String = s.chars().take(60).collect();
-                    (format!("line {line}"), format!("`{s}`"))
+                    if s.starts_with('[') {
+                        // serde reports a key of a table at the table's header.
+                        (format!("{s} (line {line})"), "(table)".to_string())
+                    } else {
+                        (format!("line {line}"), format!("`{s}`"))
+                    }
                 }
                 None => ("(file)".to_string(), "-".to_string()),
             };

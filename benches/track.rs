@@ -20,16 +20,19 @@ fn synthesis(c: &mut Criterion) {
     let profile = track.synthesise(0.0, 10_000.0, 1, Some(0.05)).unwrap();
     let ds = 300.0 / 3.6 * 1e-3;
     let steps = (10_000.0 / ds) as usize;
-    c.bench_function("elevation+slope, 10 km at 300 km/h, 1 kHz (120 000 reads)", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for k in 0..steps {
-                let s = k as f64 * ds;
-                acc += profile.elevation(s) + profile.slope(s);
-            }
-            acc
-        })
-    });
+    c.bench_function(
+        "elevation+slope, 10 km at 300 km/h, 1 kHz (120 000 reads)",
+        |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for k in 0..steps {
+                    let s = k as f64 * ds;
+                    acc += profile.elevation(s) + profile.slope(s);
+                }
+                acc
+            })
+        },
+    );
 }
 
 criterion_group!(benches, synthesis);

@@ -31,9 +31,13 @@ fn invalid(r: railride::Result<impl std::fmt::Debug>) -> String {
     e.to_string()
 }
 
-/// Shipped tracks load with their standard PSDs and bands; names are the file stems.
+/// Shipped tracks load with their standard PSDs and bands; names are the file stems; models and
+/// profiles can be shared across threads.
 #[test]
 fn shipped_tracks_load() {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<TrackModel>();
+    send_sync::<railride::track::Profile>();
     let cases: [(&str, Psd, (f64, f64)); 6] = [
         ("ore-b176-low", Psd::ore_b176_low(), (1.0, 150.0)),
         ("ore-b176-high", Psd::ore_b176_high(), (1.0, 150.0)),

@@ -26,6 +26,7 @@ mod profile;
 pub mod psd;
 pub mod spec;
 pub mod synth;
+mod validate;
 
 pub use defect::{Defect, DefectShape};
 pub use error::TrackError;

@@ -99,3 +99,28 @@ pub fn random_phase_series(
     fft.process(&mut y);
     y.into_iter().map(|c| (c.re, c.im)).unzip()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Grid size: the smallest even 5-smooth integer ≥ the request (brute-force check).
+    #[test]
+    fn grid_points_is_smallest_even_5_smooth() {
+        let smooth = |mut n: usize| {
+            for p in [2, 3, 5] {
+                while n % p == 0 {
+                    n /= p;
+                }
+            }
+            n == 1
+        };
+        for needed in [16usize, 17, 1000, 15001, 99_999, 200_000, 262_145] {
+            let n = grid_points(needed as f64, 1.0);
+            assert!(n >= needed && n.is_multiple_of(2) && smooth(n), "{needed} → {n}");
+            assert!((needed..n).all(|m| !(m.is_multiple_of(2) && smooth(m))), "{needed} → {n}");
+        }
+        assert_eq!(grid_points(1.0, 1.0), 16);
+        assert_eq!(grid_points(1e12, 1e-3), usize::MAX);
+    }
+}

@@ -149,6 +149,11 @@ impl Profile {
         base + self.defects.iter().map(|d| d.slope(s_m)).sum::<f64>()
     }
 
+    /// Elevation (m) and slope (m/m) at `s_m` together: `(elevation(s), slope(s))`.
+    pub fn elevation_and_slope(&self, s_m: f64) -> (f64, f64) {
+        (self.elevation(s_m), self.slope(s_m))
+    }
+
     /// The interval holding `s`: nodes i, j and the local coordinate t ∈ [0, 1].
     fn locate(&self, s_m: f64) -> Located {
         let n = self.base.len();

@@ -1,7 +1,7 @@
 //! Standard vertical-profile PSDs, one-sided in the spatial angular frequency Ω (rad/m), and
 //! their unit conversions.
 //!
-//! Notation: Ω [rad/m]; n = Ω/2π [cycle/m]; λ = 2π/Ω [m]; f [Hz]; ω = 2πf = vΩ; v [m/s].
+//! Notation: Ω in rad/m; n = Ω/2π in cycle/m; λ = 2π/Ω in m; f in Hz; ω = 2πf = vΩ; v in m/s.
 //! All spectra here are **one-sided**: σ² = ∫₀^∞ S(Ω) dΩ.
 //!
 //! References (see `tracks/README.md`): ORE B176 / ERRI (as in GENSYS and SIMPACK); FRA classes

@@ -117,8 +117,14 @@ mod tests {
         };
         for needed in [16usize, 17, 1000, 15001, 99_999, 200_000, 262_145] {
             let n = grid_points(needed as f64, 1.0);
-            assert!(n >= needed && n.is_multiple_of(2) && smooth(n), "{needed} → {n}");
-            assert!((needed..n).all(|m| !(m.is_multiple_of(2) && smooth(m))), "{needed} → {n}");
+            assert!(
+                n >= needed && n.is_multiple_of(2) && smooth(n),
+                "{needed} → {n}"
+            );
+            assert!(
+                (needed..n).all(|m| !(m.is_multiple_of(2) && smooth(m))),
+                "{needed} → {n}"
+            );
         }
         assert_eq!(grid_points(1.0, 1.0), 16);
         assert_eq!(grid_points(1e12, 1e-3), usize::MAX);

@@ -86,10 +86,8 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let dx = profile.spacing_m();
     let samples = profile.samples();
     let n = samples.len();
-    let covered = match profile.extension() {
-        Extension::Periodic => n + 1,
-        Extension::Hold => n,
-    };
+    let periodic = profile.extension() == Extension::Periodic;
+    let covered = if periodic { n + 1 } else { n };
     let rows = ((args.length / dx + 1e-9).floor() as usize + 1).min(covered);
     let xs = |i: usize| profile.start_m() + i as f64 * dx;
     // Node values (the periodic profile's node N is node 0).
@@ -127,7 +125,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             "seed": args.seed,
             "spacing_m": dx,
             "samples": rows,
-            "period_m": profile.end_m() - profile.start_m(),
+            "period_m": periodic.then(|| profile.end_m() - profile.start_m()),
             "rms_m": rms,
             "target_rms_m": target_rms,
             "defects": track.defects().len(),
@@ -147,14 +145,19 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     if !track.defects().is_empty() {
         let _ = writeln!(t, "  {} isolated defect(s)", track.defects().len());
     }
+    let cover = if periodic {
+        format!(
+            "seed {}, period {} m",
+            args.seed,
+            profile.end_m() - profile.start_m()
+        )
+    } else {
+        format!("from {} m", profile.start_m())
+    };
     let _ = writeln!(
         t,
-        "  length {} m, spacing {} m, {} samples, seed {}, period {} m",
-        args.length,
-        dx,
-        rows,
-        args.seed,
-        profile.end_m() - profile.start_m()
+        "  length {} m, spacing {} m, {} samples, {cover}",
+        args.length, dx, rows
     );
     match target_rms {
         Some(tr) => {

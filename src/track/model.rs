@@ -72,19 +72,22 @@ impl TrackModel {
         let src = path.display().to_string();
         // Unknown PSD type: list the valid ones (serde's message would too, less plainly).
         if let Ok(table) = text.parse::<toml::Table>()
-            && let Some(ty) = table
-                .get("psd")
-                .and_then(|p| p.as_table())
-                .and_then(|p| p.get("type"))
-            && !ty.as_str().is_some_and(|t| PSD_TYPES.contains(&t))
+            && let Some(psd) = table.get("psd").and_then(|p| p.as_table())
         {
-            return Err(Invalid::new(
-                src,
-                "psd.type",
-                ty,
-                format!("must be one of: {}", PSD_TYPES.join(", ")),
-            )
-            .into());
+            let ty = psd.get("type");
+            if !ty
+                .and_then(|t| t.as_str())
+                .is_some_and(|t| PSD_TYPES.contains(&t))
+            {
+                let value = ty.map_or("missing".to_string(), |t| t.to_string());
+                return Err(Invalid::new(
+                    src,
+                    "psd.type",
+                    value,
+                    format!("must be one of: {}", PSD_TYPES.join(", ")),
+                )
+                .into());
+            }
         }
         let spec: TrackSpec = toml::from_str(text).map_err(|e| {
             let (line, snippet) = match e.span() {

@@ -109,7 +109,7 @@ mod tests {
     fn grid_points_is_smallest_even_5_smooth() {
         let smooth = |mut n: usize| {
             for p in [2, 3, 5] {
-                while n % p == 0 {
+                while n.is_multiple_of(p) {
                     n /= p;
                 }
             }

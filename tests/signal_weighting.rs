@@ -425,3 +425,27 @@ mod properties {
         }
     }
 }
+
+/// At fs = 2000 Hz (errors quartered, second-order convergence) every weighting's digital
+/// filter is within 1 % of the analog response up to 80 Hz.
+#[test]
+fn digital_within_one_percent_to_80_hz_at_2000_hz() {
+    for w in Weighting::ALL {
+        let (e, f) = worst_error(w, 2000.0, 80.0);
+        eprintln!(
+            "{:14} fs=2000: worst to 80 Hz {:+.3} % at {f:.1} Hz",
+            w.name(),
+            100.0 * e
+        );
+        assert!(e.abs() < 0.01, "{}: {e} at {f} Hz", w.name());
+    }
+}
+
+/// Filters and accumulators can be moved to and shared between threads (parallel sweeps).
+#[test]
+fn types_are_send_and_sync() {
+    fn check<T: Send + Sync + Clone>() {}
+    check::<railride::signal::SosFilter>();
+    check::<railride::signal::WelchAccumulator>();
+    check::<railride::comfort::ComfortAccumulator>();
+}

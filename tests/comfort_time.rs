@@ -345,3 +345,31 @@ fn serialises_indices() {
     }
     assert!(v.get("psd").is_none() && v.get("psd_wb").is_none());
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(16))]
+        /// The indices are homogeneous: scaling the acceleration by c scales every rms,
+        /// a_ZP95 and N_MV^Z by c, and Wz by c^0.3.
+        #[test]
+        fn indices_scale_with_amplitude(seed in 0u64..1000, c in 0.05f64..20.0) {
+            let fs = 250.0;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let x: Vec<f64> = (0..(11.0 * fs) as usize).map(|_| StandardNormal.sample(&mut rng)).collect();
+            let y: Vec<f64> = x.iter().map(|v| c * v).collect();
+            let (p, q) = (evaluate(&x, fs).unwrap(), evaluate(&y, fs).unwrap());
+            // Rounding only: the filters are linear and the statistics homogeneous.
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-10 * b.abs();
+            prop_assert!(close(c * p.rms_m_s2, q.rms_m_s2));
+            prop_assert!(close(c * p.rms_wb_m_s2, q.rms_wb_m_s2));
+            prop_assert!(close(c * p.a_zp95_wb_m_s2, q.a_zp95_wb_m_s2));
+            prop_assert!(close(c * p.n_mvz, q.n_mvz));
+            prop_assert!(close(c * p.a_w_iso, q.a_w_iso));
+            prop_assert!(close(c.powf(0.3) * p.wz, q.wz));
+            prop_assert!(close(c * p.cc_max_m_s2.unwrap(), q.cc_max_m_s2.unwrap()));
+        }
+    }
+}

@@ -8,7 +8,7 @@
 //! bilinear (`k = 2·fs`). A first-order section is mapped with `(1 + z⁻¹)`, not `(1 + z⁻¹)²`, so
 //! that no pole–zero pair is placed on the unit circle at `z = −1`.
 
-use realfft::num_complex::Complex64;
+use rustfft::num_complex::Complex64;
 
 use crate::error::Invalid;
 use crate::signal::SignalError;

@@ -26,7 +26,7 @@
 //! Each weighting is a cascade of sections, each pre-warped at its own natural frequency (`ω1`,
 //! `ω2`, `ω4`, `√(ω5 ω6)`; for Sperling the natural frequency of each pole pair or real pole).
 
-use realfft::num_complex::Complex64;
+use rustfft::num_complex::Complex64;
 use std::f64::consts::PI;
 
 use crate::signal::sos::{AnalogSection, AnalogSos, SosFilter};

@@ -14,8 +14,8 @@
 use std::fmt;
 use std::sync::Arc;
 
-use realfft::num_complex::Complex64;
-use realfft::{RealFftPlanner, RealToComplex};
+use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlannerScalar};
 
 use crate::error::Invalid;
 use crate::signal::SignalError;
@@ -62,7 +62,8 @@ pub struct WelchAccumulator {
     to_next: usize,
     n_segments: u64,
     sum: Vec<f64>,
-    fft: Arc<dyn RealToComplex<f64>>,
+    /// Scalar (no run-time SIMD selection) so that results are bit-identical on every machine.
+    fft: Arc<dyn Fft<f64>>,
     input: Vec<f64>,
     output: Vec<Complex64>,
     scratch: Vec<Complex64>,
@@ -114,10 +115,10 @@ impl WelchAccumulator {
             .map(|m| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * m as f64 / nperseg as f64).cos())
             .collect();
         let sum_w2: f64 = window.iter().map(|w| w * w).sum();
-        let fft = RealFftPlanner::<f64>::new().plan_fft_forward(nperseg);
-        let input = fft.make_input_vec();
-        let output = fft.make_output_vec();
-        let scratch = fft.make_scratch_vec();
+        let fft = FftPlannerScalar::<f64>::new().plan_fft_forward(nperseg);
+        let input = vec![0.0; nperseg];
+        let output = vec![Complex64::new(0.0, 0.0); nperseg];
+        let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
         let nbins = nperseg / 2 + 1;
         Ok(WelchAccumulator {
             fs_hz,
@@ -184,9 +185,11 @@ impl WelchAccumulator {
         for (v, w) in self.input.iter_mut().zip(&self.window) {
             *v = (*v - mean) * w;
         }
+        for (o, &v) in self.output.iter_mut().zip(&self.input) {
+            *o = Complex64::new(v, 0.0);
+        }
         self.fft
-            .process_with_scratch(&mut self.input, &mut self.output, &mut self.scratch)
-            .expect("buffers sized by the plan");
+            .process_with_scratch(&mut self.output, &mut self.scratch);
         for (s, c) in self.sum.iter_mut().zip(&self.output) {
             *s += c.norm_sqr();
         }

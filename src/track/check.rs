@@ -9,8 +9,6 @@
 
 use std::f64::consts::PI;
 
-use rustfft::FftPlannerScalar;
-use rustfft::num_complex::Complex64;
 
 use super::model::TrackModel;
 use super::profile::Profile;
@@ -94,7 +92,8 @@ pub fn check(track: &TrackModel, profile: &Profile, length_m: f64) -> Result<Che
     // ≥ 4 segments for short records.
     let nperseg = NPERSEG.min(prev_power_of_two(n / 4).max(16));
     let fs = 1.0 / dx;
-    let (freqs, p) = welch_density(x, fs, nperseg, nperseg / 2);
+    let psd = crate::signal::welch(x, fs, nperseg, nperseg / 2)?;
+    let (freqs, p) = (psd.frequency_hz, psd.density);
     let segments = (n - nperseg / 2) / (nperseg - nperseg / 2);
 
     let (lmin, lmax) = track.band_m();
@@ -155,48 +154,6 @@ fn prev_power_of_two(n: usize) -> usize {
     }
 }
 
-// TODO(lead): replace with signal::welch once merged
-/// Welch PSD exactly as `scipy.signal.welch(x, fs, window='hann', nperseg, noverlap)` with the
-/// other arguments at their defaults: periodic Hann, constant detrend per segment, density
-/// scaling `1/(fs·Σw²)`, one-sided (bins 1 … nfft/2−1 doubled for even nperseg), mean over
-/// segments; trailing samples that do not fill a segment are dropped. Returns (f in Hz, P in
-/// x²/Hz). Requires 2 ≤ nperseg ≤ x.len() and noverlap < nperseg.
-fn welch_density(x: &[f64], fs: f64, nperseg: usize, noverlap: usize) -> (Vec<f64>, Vec<f64>) {
-    let hop = nperseg - noverlap;
-    let segments = (x.len() - noverlap) / hop;
-    let w: Vec<f64> = (0..nperseg)
-        .map(|m| 0.5 - 0.5 * (2.0 * PI * m as f64 / nperseg as f64).cos())
-        .collect();
-    let scale = 1.0 / (fs * w.iter().map(|v| v * v).sum::<f64>());
-    let bins = nperseg / 2 + 1;
-    let fft = FftPlannerScalar::<f64>::new().plan_fft_forward(nperseg);
-    let mut buf = vec![Complex64::new(0.0, 0.0); nperseg];
-    let mut p = vec![0.0; bins];
-    for k in 0..segments {
-        let seg = &x[k * hop..k * hop + nperseg];
-        let mean = seg.iter().sum::<f64>() / nperseg as f64;
-        for ((b, s), wm) in buf.iter_mut().zip(seg).zip(&w) {
-            *b = Complex64::new((s - mean) * wm, 0.0);
-        }
-        fft.process(&mut buf);
-        for (pi, b) in p.iter_mut().zip(&buf) {
-            *pi += b.norm_sqr() * scale;
-        }
-    }
-    let last_doubled = if nperseg.is_multiple_of(2) {
-        bins - 1
-    } else {
-        bins
-    };
-    for (i, pi) in p.iter_mut().enumerate() {
-        *pi /= segments as f64;
-        if i >= 1 && i < last_doubled {
-            *pi *= 2.0;
-        }
-    }
-    let freqs = (0..bins).map(|i| i as f64 * fs / nperseg as f64).collect();
-    (freqs, p)
-}
 
 #[cfg(test)]
 mod tests {

@@ -14,10 +14,25 @@ fn layout() -> TraceLayout {
     };
     TraceLayout {
         channels: vec![
-            ch("centre_az_m_s2", ChannelGroup::CarbodyAcceleration, "centre", "m/s^2"),
+            ch(
+                "centre_az_m_s2",
+                ChannelGroup::CarbodyAcceleration,
+                "centre",
+                "m/s^2",
+            ),
             ch("ws1_eta_m", ChannelGroup::TrackInput, "ws1_eta_m", "m"),
-            ch("secondary-front_force_n", ChannelGroup::SuspensionSecondary, "front_force_n", "N"),
-            ch("centre_cc_m_s2", ChannelGroup::ComfortContinuous, "centre", "m/s^2"),
+            ch(
+                "secondary-front_force_n",
+                ChannelGroup::SuspensionSecondary,
+                "front_force_n",
+                "N",
+            ),
+            ch(
+                "centre_cc_m_s2",
+                ChannelGroup::ComfortContinuous,
+                "centre",
+                "m/s^2",
+            ),
         ],
         positions: vec![("centre".into(), 12.5)],
         sample_rate_hz: 100.0,
@@ -40,13 +55,20 @@ fn csv_round_trip() {
             (1.7 * t).sin() / 3.0,
             1e-9 * (0.3 * t).cos() + 3.2e-17,
             2.5e5 * (t + 0.1).ln(),
-            if t < 5.0 { f64::NAN } else { 0.1 / 7.0 + t * 1e-3 },
+            if t < 5.0 {
+                f64::NAN
+            } else {
+                0.1 / 7.0 + t * 1e-3
+            },
         ]
     };
     for k in 0..n {
         sink.sample(k as f64 / 100.0, &row(k)).unwrap();
     }
-    assert!(!path.exists(), "nothing under the requested name before finish");
+    assert!(
+        !path.exists(),
+        "nothing under the requested name before finish"
+    );
     sink.finish(&RunSummary::default()).unwrap();
 
     let text = std::fs::read_to_string(&path).unwrap();
@@ -65,11 +87,19 @@ fn csv_round_trip() {
             if want.is_nan() {
                 assert_eq!(*cell, "");
             } else {
-                assert_eq!(cell.parse::<f64>().unwrap().to_bits(), want.to_bits(), "{cell}");
+                assert_eq!(
+                    cell.parse::<f64>().unwrap().to_bits(),
+                    want.to_bits(),
+                    "{cell}"
+                );
             }
         }
     }
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "no temporary file left"
+    );
 }
 
 /// A non-finite value outside continuous comfort is an error naming the channel (not invalid
@@ -77,11 +107,15 @@ fn csv_round_trip() {
 #[test]
 fn csv_errors() {
     let dir = tempfile::tempdir().unwrap();
-    let e = CsvSink::create(&dir.path().join("missing/x.csv")).err().unwrap();
+    let e = CsvSink::create(&dir.path().join("missing/x.csv"))
+        .err()
+        .unwrap();
     assert_eq!(e.exit_code(), 2, "{e}");
     let mut sink = CsvSink::create(&dir.path().join("x.csv")).unwrap();
     sink.begin(&RunInfo::default(), &layout()).unwrap();
-    let e = sink.sample(0.0, &[0.0, f64::INFINITY, 0.0, 0.0]).unwrap_err();
+    let e = sink
+        .sample(0.0, &[0.0, f64::INFINITY, 0.0, 0.0])
+        .unwrap_err();
     assert!(e.to_string().contains("ws1_eta_m"), "{e}");
     assert_eq!(e.exit_code(), 1);
     assert!(sink.sample(0.0, &[0.0]).is_err(), "wrong width");

@@ -752,3 +752,66 @@ fn python_reader_accepts_sweep_file() {
     assert_eq!(report["errors"].as_array().unwrap().len(), 0, "{report}");
     assert_eq!(report["metadata"].as_array().unwrap().len(), 4);
 }
+
+/// Peak resident memory of this process so far, kB (Linux `VmHWM`; 0 elsewhere).
+fn peak_rss_kb() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|v| v.parse().ok()))
+        })
+        .unwrap_or(0)
+}
+
+/// Memory stays bounded on a long run: one simulated hour at 1000 Hz written with
+/// `--mcap-rate 200`; peak RSS after 6 min and after 60 min must agree within 20 MB (zstd and
+/// chunk buffers are fixed-size; any per-sample retention would add ≥ 100 MB here). Slow
+/// (about a minute): `cargo test --test mcap_roundtrip -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn one_hour_memory_is_bounded() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("hour.mcap");
+    let lay = layout(1000.0);
+    let mut sink = McapSink::create(
+        &path,
+        McapOptions {
+            rate_hz: Some(200.0),
+            topic_prefix: String::new(),
+        },
+    )
+    .unwrap();
+    sink.begin(&info(dir.path(), "base", 200.0), &lay).unwrap();
+    let mut v = vec![0.0; lay.channels.len()];
+    let n = 3_600_000;
+    let mut rss_early = 0;
+    let start = std::time::Instant::now();
+    for k in 0..n {
+        let t = k as f64 / 1000.0;
+        for (i, x) in v.iter_mut().enumerate() {
+            *x = value(&lay, i, t);
+        }
+        sink.sample(t, &v).unwrap();
+        if k == n / 10 {
+            rss_early = peak_rss_kb();
+        }
+    }
+    sink.finish(&summary(3600.0)).unwrap();
+    sink.close().unwrap();
+    let rss_end = peak_rss_kb();
+    let size = std::fs::metadata(&path).unwrap().len();
+    eprintln!(
+        "one hour, {} channels, 1000 Hz -> 200 Hz: file {:.1} MB, peak RSS {} kB at 6 min, {} kB at 60 min, {:.1} s",
+        lay.channels.len(),
+        size as f64 / 1e6,
+        rss_early,
+        rss_end,
+        start.elapsed().as_secs_f64()
+    );
+    assert!(
+        rss_end < rss_early + 20_000,
+        "memory grew: {rss_early} kB -> {rss_end} kB"
+    );
+}

@@ -276,16 +276,25 @@ mod tests {
         for k in [2usize, 5, 10, 50] {
             let taps = lowpass_taps(k);
             let r = 1.0 / k as f64; // output rate in cycles per input sample
+            let (mut ripple, mut stop) = (0.0_f64, 0.0_f64);
             for i in 0..=300 {
                 let f = 0.3 * r * i as f64 / 300.0;
                 let g = response(&taps, f);
+                ripple = ripple.max((g - 1.0).abs());
                 assert!((g - 1.0).abs() < 0.005, "k={k} f={f} gain {g}");
             }
             for i in 0..=2000 {
                 let f = 0.5 * r + (0.5 - 0.5 * r) * i as f64 / 2000.0;
                 let g = response(&taps, f);
+                stop = stop.max(g);
                 assert!(g < 0.01, "k={k} f={f} gain {g} ({} dB)", 20.0 * g.log10());
             }
+            eprintln!(
+                "k = {k}: {} taps, passband deviation {:.2e}, stopband {:.1} dB",
+                taps.len(),
+                ripple,
+                20.0 * stop.log10()
+            );
         }
     }
 
@@ -298,14 +307,17 @@ mod tests {
         let (ts, ys) = run(fs, k, n, |t| (2.0 * PI * f0 * t).sin());
         assert_eq!(ts.len(), n.div_ceil(k));
         let half = lowpass_taps(k).len() / 2;
+        let mut worst = 0.0_f64;
         for (i, (&t, &y)) in ts.iter().zip(&ys).enumerate() {
             assert_eq!(t, (i * k) as f64 / fs, "kept sample time");
             // Away from the held ends (first and last M inputs), the filter is exact.
             if i * k >= half && i * k + half < n {
                 let exact = (2.0 * PI * f0 * t).sin();
+                worst = worst.max((y - exact).abs());
                 assert!((y - exact).abs() < 0.005, "t={t}: {y} vs {exact}");
             }
         }
+        eprintln!("sine {f0} Hz through 1000 -> 200 Hz: max error {worst:.2e} of amplitude");
     }
 
     /// Sines above the output Nyquist frequency are attenuated by ≥ 40 dB (rms of the decimated
@@ -319,6 +331,7 @@ mod tests {
             let inner = &ys[100..ys.len() - 100];
             let rms = (inner.iter().map(|y| y * y).sum::<f64>() / inner.len() as f64).sqrt();
             let db = 20.0 * (rms / (0.5f64).sqrt()).log10();
+            eprintln!("sine {f0} Hz through 1000 -> 200 Hz: {db:.1} dB");
             assert!(db <= -40.0, "f0 = {f0} Hz: {db} dB");
         }
     }

@@ -68,6 +68,28 @@ pub fn check_rate(rate_hz: Option<f64>, sample_rate_hz: f64) -> Result<(), Inval
     }
 }
 
+/// The topic prefix of a sweep run: `/v<speed>/<variant>`, plus `/s<seed>` when the sweep has
+/// several seeds, e.g. `/v270/bars-12hz` or `/v162_5/base/s3`. Characters outside
+/// `[A-Za-z0-9_-]` become `_`, so that Foxglove message paths need no quoting.
+pub fn sweep_prefix(speed_kmh: f64, variant: &str, seed: Option<u64>) -> String {
+    let clean = |s: &str| -> String {
+        s.chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '_' || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect()
+    };
+    let mut p = format!("/v{}/{}", clean(&speed_kmh.to_string()), clean(variant));
+    if let Some(seed) = seed {
+        p.push_str(&format!("/s{seed}"));
+    }
+    p
+}
+
 /// Checks what can be checked before the sample rate is known (rate finite and > 0).
 pub(super) fn check_options(options: &McapOptions) -> Result<(), Invalid> {
     match options.rate_hz {
@@ -98,6 +120,17 @@ mod tests {
         send::<McapWriter>();
         send::<McapSink>();
         send_sync::<McapSpooler>();
+    }
+
+    /// Sweep prefixes: integer and fractional speeds, seeds, unsafe characters.
+    #[test]
+    fn sweep_prefixes() {
+        assert_eq!(sweep_prefix(270.0, "bars-12hz", None), "/v270/bars-12hz");
+        assert_eq!(sweep_prefix(162.5, "base", Some(3)), "/v162_5/base/s3");
+        assert_eq!(
+            sweep_prefix(100.0, "bars 8 Hz/x", None),
+            "/v100/bars_8_Hz_x"
+        );
     }
 
     /// Nanosecond times round to the nearest integer.

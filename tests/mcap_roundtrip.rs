@@ -715,9 +715,25 @@ fn python_reader_agrees_with_csv() {
     }
     let md = &report["metadata"][0];
     assert_eq!(md["name"], "railride.run");
-    assert_eq!(md["metadata"]["variant"], "bars-12hz");
-    assert_eq!(md["metadata"]["speed_kmh"], "250");
-    assert_eq!(md["metadata"]["seed"], "7");
+    let want = [
+        ("vehicle", "coach".to_string()),
+        ("variant", "bars-12hz".into()),
+        ("track", "ore-b176-low".into()),
+        ("seed", "7".into()),
+        ("speed_kmh", "250".into()),
+        ("integrator", "exact".into()),
+        ("duration_s", "8".into()),
+        ("sample_rate_hz", "500".into()),
+        ("vehicle_file", inf.vehicle_file.as_ref().unwrap().0.clone()),
+        ("track_file", inf.track_file.as_ref().unwrap().0.clone()),
+        ("railride_version", env!("CARGO_PKG_VERSION").into()),
+        ("topic_prefix", String::new()),
+        ("mcap_rate_hz", "500".into()),
+    ];
+    assert_eq!(md["metadata"].as_object().unwrap().len(), want.len());
+    for (k, v) in want {
+        assert_eq!(md["metadata"][k].as_str(), Some(v.as_str()), "metadata {k}");
+    }
     let att = report["attachments"].as_array().unwrap();
     assert_eq!(att.len(), 2);
     assert_eq!(
@@ -814,4 +830,59 @@ fn one_hour_memory_is_bounded() {
         rss_end < rss_early + 20_000,
         "memory grew: {rss_early} kB -> {rss_end} kB"
     );
+}
+
+/// Schemas follow the contract: draft 2020-12 object, every field required, `number` (or
+/// `number`/`null` for continuous comfort), `title` = the CSV column, `description` with the
+/// unit; no extra properties allowed.
+#[test]
+fn schemas_describe_the_channels() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.mcap");
+    let lay = layout(500.0);
+    let mut sink = McapSink::create(&path, McapOptions::default()).unwrap();
+    drive(&mut sink, &info(dir.path(), "base", 200.0), &lay, 10);
+    sink.close().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let mut seen = 0;
+    for channel in summary.channels.values() {
+        let schema = channel.schema.as_ref().unwrap();
+        let doc: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+        assert_eq!(
+            doc["$schema"],
+            "https://json-schema.org/draft/2020-12/schema"
+        );
+        assert_eq!(doc["type"], "object");
+        assert_eq!(doc["additionalProperties"], false);
+        if channel.topic.starts_with("/spectrum/") {
+            continue;
+        }
+        let props = doc["properties"].as_object().unwrap();
+        let required: Vec<&str> = doc["required"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        assert_eq!(props["t_s"]["type"], "number");
+        for c in lay
+            .channels
+            .iter()
+            .filter(|c| c.group.topic() == channel.topic)
+        {
+            let p = &props[c.field.as_str()];
+            assert!(required.contains(&c.field.as_str()));
+            assert_eq!(p["title"], c.name.as_str());
+            assert!(p["description"].as_str().unwrap().contains(c.unit), "{p}");
+            if c.group == ChannelGroup::ComfortContinuous {
+                assert_eq!(p["type"], serde_json::json!(["number", "null"]));
+            } else {
+                assert_eq!(p["type"], "number");
+            }
+            seen += 1;
+        }
+        assert_eq!(props.len(), required.len());
+    }
+    assert_eq!(seen, lay.channels.len());
 }

@@ -235,7 +235,7 @@ fn sample_topics() -> Vec<&'static str> {
 
 /// Round trip through the `mcap` crate: one message per sample per group, `log_time` = the
 /// sample's time in ns (strictly increasing, = publish_time, sequence 1, 2, …), every value
-/// bit-identical to what was recorded, `null` for undefined comfort, spectra, metadata and
+/// bit-identical to what was recorded, undefined comfort left out, spectra, metadata and
 /// attachments as written.
 #[test]
 fn rust_read_back_equals_the_trace() {
@@ -305,7 +305,11 @@ fn rust_read_back_equals_the_trace() {
                 let want = value(&lay, i, t);
                 let v = &doc[c.field.as_str()];
                 if want.is_nan() {
-                    assert!(v.is_null(), "{topic}.{} at {t}: {v}", c.field);
+                    assert!(
+                        doc.get(c.field.as_str()).is_none(),
+                        "{topic}.{} at {t}: {v}",
+                        c.field
+                    );
                 } else {
                     assert_eq!(
                         v.as_f64().unwrap().to_bits(),
@@ -315,11 +319,12 @@ fn rust_read_back_equals_the_trace() {
                     );
                 }
             }
-            // No extra fields: t_s plus one per channel of the group.
+            // No extra fields: t_s plus one per defined channel of the group.
             let fields = lay
                 .channels
                 .iter()
-                .filter(|c| c.group.topic() == topic)
+                .enumerate()
+                .filter(|(i, c)| c.group.topic() == topic && !value(&lay, *i, t).is_nan())
                 .count();
             assert_eq!(doc.as_object().unwrap().len(), fields + 1);
         }
@@ -393,7 +398,7 @@ fn decimated_export_keeps_every_kth_sample() {
             assert!((got - want).abs() < 0.005 * 1.3, "t = {t}: {got} vs {want}");
         }
     }
-    // Comfort is subsampled, not filtered: exact values, null before 5 s.
+    // Comfort is subsampled, not filtered: exact values, absent before 5 s.
     for (j, (_, _, _, doc)) in topics["/comfort/continuous"].iter().enumerate() {
         let t = (5 * j) as f64 / 500.0;
         let i = lay
@@ -403,7 +408,7 @@ fn decimated_export_keeps_every_kth_sample() {
             .unwrap();
         let want = value(&lay, i, t);
         if want.is_nan() {
-            assert!(doc["centre"].is_null());
+            assert!(doc.get("centre").is_none());
         } else {
             assert_eq!(doc["centre"].as_f64().unwrap(), want);
         }
@@ -833,7 +838,7 @@ fn one_hour_memory_is_bounded() {
 }
 
 /// Schemas follow the contract: draft 2020-12 object, every field required, `number` (or
-/// `number`/`null` for continuous comfort), `title` = the CSV column, `description` with the
+/// continuous comfort not required), `title` = the CSV column, `description` with the
 /// unit; no extra properties allowed.
 #[test]
 fn schemas_describe_the_channels() {
@@ -872,17 +877,21 @@ fn schemas_describe_the_channels() {
             .filter(|c| c.group.topic() == channel.topic)
         {
             let p = &props[c.field.as_str()];
-            assert!(required.contains(&c.field.as_str()));
+            let undefined_allowed = c.group == ChannelGroup::ComfortContinuous;
+            assert_eq!(required.contains(&c.field.as_str()), !undefined_allowed);
+            assert_eq!(p["type"], "number");
             assert_eq!(p["title"], c.name.as_str());
             assert!(p["description"].as_str().unwrap().contains(c.unit), "{p}");
-            if c.group == ChannelGroup::ComfortContinuous {
-                assert_eq!(p["type"], serde_json::json!(["number", "null"]));
-            } else {
-                assert_eq!(p["type"], "number");
-            }
             seen += 1;
         }
-        assert_eq!(props.len(), required.len());
+        let optional = lay
+            .channels
+            .iter()
+            .filter(|c| {
+                c.group.topic() == channel.topic && c.group == ChannelGroup::ComfortContinuous
+            })
+            .count();
+        assert_eq!(props.len(), required.len() + optional);
     }
     assert_eq!(seen, lay.channels.len());
 }

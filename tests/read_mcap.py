@@ -110,9 +110,12 @@ def main():
                     if cell is None:
                         fail(errors, f"{t}: no CSV column {column}")
                         continue
+                    # An undefined value (continuous comfort, first 5 s) is an empty CSV cell
+                    # and a field left out of the message.
                     want = None if cell == "" else float(cell)
-                    if doc[field] != want:
-                        fail(errors, f"{t}.{field} @ {doc['t_s']}: {doc[field]} vs CSV {cell}")
+                    got = doc.get(field)
+                    if got != want:
+                        fail(errors, f"{t}.{field} @ {doc['t_s']}: {got} vs CSV {cell!r}")
                     compared += 1
 
     json.dump(

@@ -44,7 +44,7 @@ pub(crate) struct GroupEncoder {
     pub topic: usize,
     /// Indices into the sample's values, with their `"key":` fragments.
     pub fields: Vec<(usize, String)>,
-    /// Undefined values allowed (written as `null`).
+    /// Undefined values allowed (NaN in the trace; the field is left out of the message).
     pub nullable: bool,
 }
 
@@ -98,21 +98,19 @@ pub(crate) fn sample_topics(
                     format!("duplicate field `{}` in group {}", c.field, g.topic()),
                 ));
             }
-            let ty = if nullable {
-                json!(["number", "null"])
-            } else {
-                json!("number")
-            };
             let mut description = format!("{}, {}", c.name, c.unit);
             if nullable {
-                description.push_str("; null while undefined (the first 5 s of the record)");
+                // Foxglove's JSON Schema support accepts only a single `type` per field (no
+                // `["number", "null"]`), so an undefined value is left out of the message.
+                description.push_str("; absent while undefined (the first 5 s of the record)");
+            } else {
+                required.push(Value::from(c.field.clone()));
             }
             // `title` is the CSV column of the same channel.
             properties.insert(
                 c.field.clone(),
-                json!({"type": ty, "title": c.name, "description": description}),
+                json!({"type": "number", "title": c.name, "description": description}),
             );
-            required.push(Value::from(c.field.clone()));
             fields.push((
                 i,
                 format!(",{}:", serde_json::to_string(&c.field).expect("string")),
@@ -263,7 +261,10 @@ pub(crate) fn sample_message(
         if v.is_finite() {
             push_json_f64(buf, v);
         } else if enc.nullable && v.is_nan() {
-            buf.extend_from_slice(b"null");
+            // Undefined: leave the field out. Each key fragment starts with its comma and `t_s`
+            // always comes first, so the object stays well formed.
+            let len = buf.len() - key.len();
+            buf.truncate(len);
         } else {
             return Err(*i);
         }

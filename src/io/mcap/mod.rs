@@ -6,8 +6,10 @@
 //! - One topic per [`ChannelGroup`] present in the layout (`/track/input`,
 //!   `/carbody/acceleration`, …, `/comfort/continuous`), one message per recorded (decimated)
 //!   sample: `{"t_s": 12.345, "centre": 0.12, "centre_wb": 0.10, …}` with the fields
-//!   [`Channel::field`]. Continuous comfort is `null` while undefined (NaN in the trace: the
-//!   first 5 s); its schema allows `null`. Any other non-finite value is an error.
+//!   [`Channel::field`]. Continuous comfort fields are left out of the message while undefined
+//!   (NaN in the trace: the first 5 s) and are not `required` in their schema (Foxglove accepts
+//!   only one `type` per field, so `null` with `["number", "null"]` is not an option). Any
+//!   other non-finite value is an error.
 //! - One message per comfort position on `/spectrum/<position>` at the end of the run
 //!   (`log_time` = time of the last recorded sample):
 //!   `{"position", "frequency_hz": [...], "psd": [...], "psd_wb": [...]}`.

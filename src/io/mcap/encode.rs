@@ -58,6 +58,9 @@ pub(crate) fn normalise_prefix(prefix: &str) -> String {
     }
 }
 
+/// Schema name from the full (prefixed) topic: `/v270/base/bogie/front` →
+/// `railride.v270.base.bogie.front`. Foxglove keys datatypes by schema name, so runs of a sweep
+/// whose groups differ in fields must not share a name.
 fn schema_name(topic: &str) -> String {
     format!("railride{}", topic.replace('/', "."))
 }
@@ -126,7 +129,7 @@ pub(crate) fn sample_topics(
             "additionalProperties": false,
         });
         topics.push(Topic {
-            schema_name: schema_name(g.topic()),
+            schema_name: schema_name(&topic),
             schema: serde_json::to_vec(&schema).expect("schema serialises"),
             name: topic,
         });

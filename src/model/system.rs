@@ -133,7 +133,8 @@ pub enum ChannelGroup {
     /// Primary suspension deflections (m) and forces (N).
     SuspensionPrimary,
     /// EN 12299 continuous comfort `C_c(t)` per comfort position, m/s²; undefined (NaN in the
-    /// trace, left out of the MCAP message, an empty CSV cell) until the first 5-s window is complete.
+    /// trace, left out of the MCAP message, an empty CSV cell) until the first 5-s window is
+    /// complete.
     ComfortContinuous,
 }
 

@@ -235,7 +235,7 @@ fn sample_topics() -> Vec<&'static str> {
 
 /// Round trip through the `mcap` crate: one message per sample per group, `log_time` = the
 /// sample's time in ns (strictly increasing, = publish_time, sequence 1, 2, …), every value
-/// bit-identical to what was recorded, `null` for undefined comfort, spectra, metadata and
+/// bit-identical to what was recorded, undefined comfort left out, spectra, metadata and
 /// attachments as written.
 #[test]
 fn rust_read_back_equals_the_trace() {
@@ -305,7 +305,11 @@ fn rust_read_back_equals_the_trace() {
                 let want = value(&lay, i, t);
                 let v = &doc[c.field.as_str()];
                 if want.is_nan() {
-                    assert!(v.is_null(), "{topic}.{} at {t}: {v}", c.field);
+                    assert!(
+                        doc.get(c.field.as_str()).is_none(),
+                        "{topic}.{} at {t}: {v}",
+                        c.field
+                    );
                 } else {
                     assert_eq!(
                         v.as_f64().unwrap().to_bits(),
@@ -315,11 +319,12 @@ fn rust_read_back_equals_the_trace() {
                     );
                 }
             }
-            // No extra fields: t_s plus one per channel of the group.
+            // No extra fields: t_s plus one per defined channel of the group.
             let fields = lay
                 .channels
                 .iter()
-                .filter(|c| c.group.topic() == topic)
+                .enumerate()
+                .filter(|(i, c)| c.group.topic() == topic && !value(&lay, *i, t).is_nan())
                 .count();
             assert_eq!(doc.as_object().unwrap().len(), fields + 1);
         }
@@ -393,7 +398,7 @@ fn decimated_export_keeps_every_kth_sample() {
             assert!((got - want).abs() < 0.005 * 1.3, "t = {t}: {got} vs {want}");
         }
     }
-    // Comfort is subsampled, not filtered: exact values, null before 5 s.
+    // Comfort is subsampled, not filtered: exact values, absent before 5 s.
     for (j, (_, _, _, doc)) in topics["/comfort/continuous"].iter().enumerate() {
         let t = (5 * j) as f64 / 500.0;
         let i = lay
@@ -403,7 +408,7 @@ fn decimated_export_keeps_every_kth_sample() {
             .unwrap();
         let want = value(&lay, i, t);
         if want.is_nan() {
-            assert!(doc["centre"].is_null());
+            assert!(doc.get("centre").is_none());
         } else {
             assert_eq!(doc["centre"].as_f64().unwrap(), want);
         }
@@ -715,9 +720,25 @@ fn python_reader_agrees_with_csv() {
     }
     let md = &report["metadata"][0];
     assert_eq!(md["name"], "railride.run");
-    assert_eq!(md["metadata"]["variant"], "bars-12hz");
-    assert_eq!(md["metadata"]["speed_kmh"], "250");
-    assert_eq!(md["metadata"]["seed"], "7");
+    let want = [
+        ("vehicle", "coach".to_string()),
+        ("variant", "bars-12hz".into()),
+        ("track", "ore-b176-low".into()),
+        ("seed", "7".into()),
+        ("speed_kmh", "250".into()),
+        ("integrator", "exact".into()),
+        ("duration_s", "8".into()),
+        ("sample_rate_hz", "500".into()),
+        ("vehicle_file", inf.vehicle_file.as_ref().unwrap().0.clone()),
+        ("track_file", inf.track_file.as_ref().unwrap().0.clone()),
+        ("railride_version", env!("CARGO_PKG_VERSION").into()),
+        ("topic_prefix", String::new()),
+        ("mcap_rate_hz", "500".into()),
+    ];
+    assert_eq!(md["metadata"].as_object().unwrap().len(), want.len());
+    for (k, v) in want {
+        assert_eq!(md["metadata"][k].as_str(), Some(v.as_str()), "metadata {k}");
+    }
     let att = report["attachments"].as_array().unwrap();
     assert_eq!(att.len(), 2);
     assert_eq!(
@@ -751,4 +772,126 @@ fn python_reader_accepts_sweep_file() {
     };
     assert_eq!(report["errors"].as_array().unwrap().len(), 0, "{report}");
     assert_eq!(report["metadata"].as_array().unwrap().len(), 4);
+}
+
+/// Peak resident memory of this process so far, kB (Linux `VmHWM`; 0 elsewhere).
+fn peak_rss_kb() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|v| v.parse().ok()))
+        })
+        .unwrap_or(0)
+}
+
+/// Memory stays bounded on a long run: one simulated hour at 1000 Hz written with
+/// `--mcap-rate 200`; peak RSS after 6 min and after 60 min must agree within 20 MB (zstd and
+/// chunk buffers are fixed-size; any per-sample retention would add ≥ 100 MB here). Slow
+/// (about a minute): `cargo test --test mcap_roundtrip -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn one_hour_memory_is_bounded() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("hour.mcap");
+    let lay = layout(1000.0);
+    let mut sink = McapSink::create(
+        &path,
+        McapOptions {
+            rate_hz: Some(200.0),
+            topic_prefix: String::new(),
+        },
+    )
+    .unwrap();
+    sink.begin(&info(dir.path(), "base", 200.0), &lay).unwrap();
+    let mut v = vec![0.0; lay.channels.len()];
+    let n = 3_600_000;
+    let mut rss_early = 0;
+    let start = std::time::Instant::now();
+    for k in 0..n {
+        let t = k as f64 / 1000.0;
+        for (i, x) in v.iter_mut().enumerate() {
+            *x = value(&lay, i, t);
+        }
+        sink.sample(t, &v).unwrap();
+        if k == n / 10 {
+            rss_early = peak_rss_kb();
+        }
+    }
+    sink.finish(&summary(3600.0)).unwrap();
+    sink.close().unwrap();
+    let rss_end = peak_rss_kb();
+    let size = std::fs::metadata(&path).unwrap().len();
+    eprintln!(
+        "one hour, {} channels, 1000 Hz -> 200 Hz: file {:.1} MB, peak RSS {} kB at 6 min, {} kB at 60 min, {:.1} s",
+        lay.channels.len(),
+        size as f64 / 1e6,
+        rss_early,
+        rss_end,
+        start.elapsed().as_secs_f64()
+    );
+    assert!(
+        rss_end < rss_early + 20_000,
+        "memory grew: {rss_early} kB -> {rss_end} kB"
+    );
+}
+
+/// Schemas follow the contract: draft 2020-12 object, every field required, `number` (or
+/// continuous comfort not required), `title` = the CSV column, `description` with the
+/// unit; no extra properties allowed.
+#[test]
+fn schemas_describe_the_channels() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.mcap");
+    let lay = layout(500.0);
+    let mut sink = McapSink::create(&path, McapOptions::default()).unwrap();
+    drive(&mut sink, &info(dir.path(), "base", 200.0), &lay, 10);
+    sink.close().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let mut seen = 0;
+    for channel in summary.channels.values() {
+        let schema = channel.schema.as_ref().unwrap();
+        let doc: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+        assert_eq!(
+            doc["$schema"],
+            "https://json-schema.org/draft/2020-12/schema"
+        );
+        assert_eq!(doc["type"], "object");
+        assert_eq!(doc["additionalProperties"], false);
+        if channel.topic.starts_with("/spectrum/") {
+            continue;
+        }
+        let props = doc["properties"].as_object().unwrap();
+        let required: Vec<&str> = doc["required"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        assert_eq!(props["t_s"]["type"], "number");
+        for c in lay
+            .channels
+            .iter()
+            .filter(|c| c.group.topic() == channel.topic)
+        {
+            let p = &props[c.field.as_str()];
+            let undefined_allowed = c.group == ChannelGroup::ComfortContinuous;
+            assert_eq!(required.contains(&c.field.as_str()), !undefined_allowed);
+            assert_eq!(p["type"], "number");
+            assert_eq!(p["title"], c.name.as_str());
+            assert!(p["description"].as_str().unwrap().contains(c.unit), "{p}");
+            seen += 1;
+        }
+        let optional = lay
+            .channels
+            .iter()
+            .filter(|c| {
+                c.group.topic() == channel.topic && c.group == ChannelGroup::ComfortContinuous
+            })
+            .count();
+        assert_eq!(props.len(), required.len() + optional);
+    }
+    assert_eq!(seen, lay.channels.len());
 }

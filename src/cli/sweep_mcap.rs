@@ -2,7 +2,7 @@
 //! (`/v270/bars-12hz/carbody/acceleration`). Runs spool in parallel; the file is written in
 //! run-list order afterwards, so it is the same for any thread count.
 
-use railride::io::mcap::{McapOptions, McapSink, McapSpooler, McapWriter, check_rate};
+use railride::io::mcap::{McapOptions, McapSink, McapSpooler, McapWriter, check_rate, sweep_prefix};
 use railride::sim::sweep::{Method, RunKey, Sweep};
 use railride::{Invalid, Result};
 
@@ -46,13 +46,10 @@ impl SweepMcap {
     /// The spooled sink of one run.
     pub fn sink_for(&self, sweep: &Sweep, key: &RunKey) -> Result<McapSink> {
         let plan = sweep.plan();
-        let mut prefix = format!("/v{}/{}", plan.speeds_kmh[key.speed], plan.variants[key.variant]);
-        if plan.seeds.len() > 1 {
-            prefix.push_str(&format!("/seed{}", plan.seeds[key.seed]));
-        }
+        let seed = (plan.seeds.len() > 1).then(|| plan.seeds[key.seed]);
         self.spooler.sink(McapOptions {
             rate_hz: self.rate_hz,
-            topic_prefix: prefix,
+            topic_prefix: sweep_prefix(plan.speeds_kmh[key.speed], &plan.variants[key.variant], seed),
         })
     }
 

@@ -54,7 +54,6 @@ pub fn track_response(
     speed_m_s: f64,
 ) -> Vec<Complex<f64>> {
     let omega = 2.0 * std::f64::consts::PI * frequency_hz;
-    let nw = sys.wheelsets();
     let eta: Vec<Complex<f64>> = sys
         .wheelset_offsets_m
         .iter()
@@ -68,12 +67,12 @@ pub fn track_response(
         .collect();
     let n = sys.dof();
     let mut f = DVector::from_element(n, Complex::new(0.0, 0.0));
-    for j in 0..nw {
+    for (j, e) in eta.iter().enumerate() {
         for i in 0..n {
             f[i] += Complex::new(
                 sys.track_displacement[(i, j)],
                 omega * sys.track_velocity[(i, j)],
-            ) * eta[j];
+            ) * e;
         }
     }
     solve_outputs(sys, outputs, omega, f, &eta)

@@ -92,7 +92,7 @@ impl Builder {
         self.k += &aat * k;
         self.c += &aat * c;
         self.kh += &aat * (loss * k);
-        if a0.len() > 0 {
+        if !a0.is_empty() {
             let aa0 = a * a0.transpose();
             self.ed -= &aa0 * k;
             self.ev -= &aa0 * c;

@@ -8,7 +8,9 @@ use railride::linear::frf;
 use railride::model::VehicleModel;
 
 fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("vehicles")
+        .join(name)
 }
 
 fn build_and_modes(c: &mut Criterion) {
@@ -35,7 +37,14 @@ fn track_response(c: &mut Criterion) {
     let m = VehicleModel::load(&shipped("coach.toml"), None).unwrap();
     let outs = m.outputs();
     c.bench_function("coach track_response (all outputs, one frequency)", |b| {
-        b.iter(|| black_box(frf::track_response(m.system(), &outs, black_box(7.3), 200.0 / 3.6)))
+        b.iter(|| {
+            black_box(frf::track_response(
+                m.system(),
+                &outs,
+                black_box(7.3),
+                200.0 / 3.6,
+            ))
+        })
     });
 }
 

@@ -1,0 +1,136 @@
+//! The bar system's parameters.
+
+use super::check::Check;
+use super::{BarBeam, BarParams, DEFAULT_BAR_ELEMENTS, STEEL_YOUNGS_MODULUS_PA};
+use crate::error::Result;
+use crate::model::spec::BarsSpec;
+
+pub(super) fn bar_params(
+    b: &BarsSpec,
+    prefix: &str,
+    length: f64,
+    check: &Check<'_>,
+) -> Result<BarParams> {
+    let f = |name: &str| format!("{prefix}.{name}");
+    if b.count == 0 {
+        return Err(check.err(&f("count"), 0, "must be >= 1").into());
+    }
+    let x1 = check.on_body(&f("x1_m"), b.x1_m, length)?;
+    let x2 = check.on_body(&f("x2_m"), b.x2_m, length)?;
+    if x1 >= x2 {
+        return Err(check
+            .err(&f("x2_m"), x2, &format!("must be > x1_m = {x1}"))
+            .into());
+    }
+    let span = x2 - x1;
+    let offset = check.positive(&f("offset_m"), b.offset_m)?;
+    let youngs = check.opt_positive(&f("youngs_modulus_pa"), b.youngs_modulus_pa)?;
+    let diameter = check.opt_positive(&f("diameter_m"), b.diameter_m)?;
+    let axial = check.opt_positive(&f("axial_stiffness_n_m"), b.axial_stiffness_n_m)?;
+    let target = check.opt_positive(&f("target_bending_hz"), b.target_bending_hz)?;
+    let anchor = check
+        .opt_positive(&f("anchor_stiffness_n_m"), b.anchor_stiffness_n_m)?
+        .unwrap_or(f64::INFINITY);
+    let density = check.opt_positive(&f("density_kg_m3"), b.density_kg_m3)?;
+    let system_mass = b
+        .system_mass_kg
+        .map(|m| check.non_negative(&f("system_mass_kg"), m))
+        .transpose()?;
+    let loss_factor = check.non_negative(&f("loss_factor"), b.loss_factor.unwrap_or(0.0))?;
+    if target.is_some() && axial.is_some() {
+        return Err(check
+            .err(
+                &f("target_bending_hz"),
+                target.unwrap_or(0.0),
+                "give target_bending_hz or axial_stiffness_n_m, not both",
+            )
+            .into());
+    }
+    if diameter.is_some() && youngs.is_none() {
+        return Err(check
+            .err(&f("youngs_modulus_pa"), "missing", "needed with diameter_m")
+            .into());
+    }
+    let area = diameter.map(|d| std::f64::consts::PI * d * d / 4.0);
+    let k_bar = match (axial, area, youngs) {
+        (Some(k), _, _) => Some(k),
+        (None, Some(a), Some(e)) => Some(e * a / span),
+        _ => None,
+    };
+    if k_bar.is_none() && target.is_none() {
+        return Err(check.err(prefix, "[bars]", "size the bars: give diameter_m (with youngs_modulus_pa), axial_stiffness_n_m or target_bending_hz").into());
+    }
+    let bar_mass = match (area, density) {
+        (Some(a), Some(rho)) => f64::from(b.count) * rho * a * span,
+        _ => 0.0,
+    };
+    let beam = match &b.beam {
+        None => None,
+        Some(bs) => {
+            let (Some(a), Some(e), Some(rho), Some(d)) = (area, youngs, density, diameter) else {
+                return Err(check
+                    .err(
+                        &f("beam"),
+                        "[beam]",
+                        "a bar beam needs diameter_m, youngs_modulus_pa and density_kg_m3",
+                    )
+                    .into());
+            };
+            let elements = bs.elements.unwrap_or(DEFAULT_BAR_ELEMENTS);
+            if !(2..=200).contains(&elements) {
+                return Err(check
+                    .err(&f("beam.elements"), elements, "must be between 2 and 200")
+                    .into());
+            }
+            let i = std::f64::consts::PI * d.powi(4) / 64.0;
+            Some(BarBeam {
+                elements,
+                bending_stiffness_n_m2: f64::from(b.count) * e * i,
+                mass_per_length_kg_m: f64::from(b.count) * rho * a,
+            })
+        }
+    };
+    // Mass lumped at each anchor section: the supports (system mass less the bars) and, unless
+    // the bars are beams carrying their own distributed mass, half the bars' mass.
+    let anchor_mass = match system_mass {
+        Some(total) => {
+            if total < bar_mass {
+                return Err(check
+                    .err(
+                        &f("system_mass_kg"),
+                        total,
+                        &format!("must be >= the bars' own mass {bar_mass:.4} kg"),
+                    )
+                    .into());
+            }
+            if beam.is_some() {
+                (total - bar_mass) / 2.0
+            } else {
+                total / 2.0
+            }
+        }
+        None => {
+            if beam.is_some() {
+                0.0
+            } else {
+                bar_mass / 2.0
+            }
+        }
+    };
+    Ok(BarParams {
+        count: b.count,
+        x1_m: x1,
+        x2_m: x2,
+        offset_m: offset,
+        effective_stiffness_n_m: k_bar
+            .map(|k| BarParams::series(k, anchor))
+            .unwrap_or(f64::NAN),
+        target_bending_hz: target,
+        anchor_stiffness_n_m: anchor,
+        youngs_modulus_pa: youngs.unwrap_or(STEEL_YOUNGS_MODULUS_PA),
+        bar_mass_kg: bar_mass,
+        anchor_mass_kg: anchor_mass,
+        loss_factor,
+        beam,
+    })
+}

@@ -1,0 +1,208 @@
+//! The carbody's parameters.
+
+use super::check::Check;
+use super::{
+    BeamParams, CarbodyParams, DEFAULT_ELEMENTS, DEFAULT_MODAL_DAMPING, DEFAULT_MODE_CUTOFF_HZ,
+    ModalDamping, Segment,
+};
+use crate::error::Result;
+use crate::model::spec::CarbodySpec;
+
+pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<CarbodyParams> {
+    let length = check.positive("carbody.length_m", c.length_m)?;
+    let has_beam = c.bending_stiffness_n_m2.is_some() || !c.segment.is_empty();
+    if c.rigid {
+        if has_beam {
+            return Err(check.err("carbody.rigid", true, "a rigid carbody takes mass_kg and pitch_inertia_kg_m2, not beam data (use a `rigid_carbody` variant)").into());
+        }
+        let mass = c.mass_kg.ok_or_else(|| {
+            check.err(
+                "carbody.mass_kg",
+                "missing",
+                "a rigid carbody needs its mass",
+            )
+        })?;
+        let inertia = c.pitch_inertia_kg_m2.ok_or_else(|| {
+            check.err(
+                "carbody.pitch_inertia_kg_m2",
+                "missing",
+                "a rigid carbody needs its pitch inertia",
+            )
+        })?;
+        return Ok(CarbodyParams::Rigid {
+            length_m: length,
+            mass_kg: check.positive("carbody.mass_kg", mass)?,
+            pitch_inertia_kg_m2: check.positive("carbody.pitch_inertia_kg_m2", inertia)?,
+        });
+    }
+    if c.pitch_inertia_kg_m2.is_some() {
+        return Err(check
+            .err(
+                "carbody.pitch_inertia_kg_m2",
+                c.pitch_inertia_kg_m2.unwrap_or(0.0),
+                "only for a rigid carbody (the beam's inertia follows from its mass distribution)",
+            )
+            .into());
+    }
+    if c.mass_kg.is_some() && c.mass_per_length_kg_m.is_some() {
+        return Err(check
+            .err(
+                "carbody.mass_kg",
+                c.mass_kg.unwrap_or(0.0),
+                "give mass_kg or mass_per_length_kg_m, not both",
+            )
+            .into());
+    }
+    let uniform_m = match (c.mass_kg, c.mass_per_length_kg_m) {
+        (Some(m), _) => Some(check.positive("carbody.mass_kg", m)? / length),
+        (_, Some(m)) => Some(check.positive("carbody.mass_per_length_kg_m", m)?),
+        _ => None,
+    };
+    let uniform_ei =
+        check.opt_positive("carbody.bending_stiffness_n_m2", c.bending_stiffness_n_m2)?;
+    let uniform_kga = check.opt_positive("carbody.shear_stiffness_n", c.shear_stiffness_n)?;
+    let mut segments = Vec::new();
+    if c.segment.is_empty() {
+        let m = uniform_m.ok_or_else(|| {
+            check.err(
+                "carbody.mass_kg",
+                "missing",
+                "a flexible carbody needs mass_kg, mass_per_length_kg_m or segments",
+            )
+        })?;
+        let ei = uniform_ei.ok_or_else(|| check.err("carbody.bending_stiffness_n_m2", "missing", "a flexible carbody needs its bending stiffness (or set rigid = true with mass and inertia)"))?;
+        segments.push(Segment {
+            from_m: 0.0,
+            to_m: length,
+            mass_per_length_kg_m: m,
+            bending_stiffness_n_m2: ei,
+            shear_stiffness_n: uniform_kga,
+        });
+    } else {
+        if c.mass_kg.is_some() {
+            return Err(check
+                .err(
+                    "carbody.mass_kg",
+                    c.mass_kg.unwrap_or(0.0),
+                    "with segments give mass_per_length_kg_m (per segment or uniform)",
+                )
+                .into());
+        }
+        let mut at = 0.0;
+        for (i, s) in c.segment.iter().enumerate() {
+            let f = |name: &str| format!("carbody.segment[{i}].{name}");
+            let from = check.finite(&f("from_m"), s.from_m)?;
+            let to = check.finite(&f("to_m"), s.to_m)?;
+            if (from - at).abs() > 1e-9 * length {
+                return Err(check
+                    .err(
+                        &f("from_m"),
+                        from,
+                        &format!("segments must cover [0, L] in order: expected {at}"),
+                    )
+                    .into());
+            }
+            if to <= from || to > length * (1.0 + 1e-12) {
+                return Err(check
+                    .err(
+                        &f("to_m"),
+                        to,
+                        &format!("must satisfy from_m < to_m <= L = {length}"),
+                    )
+                    .into());
+            }
+            let m = match s.mass_per_length_kg_m {
+                Some(m) => check.positive(&f("mass_per_length_kg_m"), m)?,
+                None => uniform_m.ok_or_else(|| {
+                    check.err(
+                        &f("mass_per_length_kg_m"),
+                        "missing",
+                        "needed (no uniform value)",
+                    )
+                })?,
+            };
+            let ei = match s.bending_stiffness_n_m2 {
+                Some(v) => check.positive(&f("bending_stiffness_n_m2"), v)?,
+                None => uniform_ei.ok_or_else(|| {
+                    check.err(
+                        &f("bending_stiffness_n_m2"),
+                        "missing",
+                        "needed (no uniform value)",
+                    )
+                })?,
+            };
+            let kga = match s.shear_stiffness_n {
+                Some(v) => Some(check.positive(&f("shear_stiffness_n"), v)?),
+                None => uniform_kga,
+            };
+            segments.push(Segment {
+                from_m: from,
+                to_m: to,
+                mass_per_length_kg_m: m,
+                bending_stiffness_n_m2: ei,
+                shear_stiffness_n: kga,
+            });
+            at = to;
+        }
+        if (at - length).abs() > 1e-9 * length {
+            return Err(check
+                .err(
+                    &format!("carbody.segment[{}].to_m", c.segment.len() - 1),
+                    at,
+                    &format!("segments must end at L = {length}"),
+                )
+                .into());
+        }
+        if segments.iter().any(|s| s.shear_stiffness_n.is_some())
+            && segments.iter().any(|s| s.shear_stiffness_n.is_none())
+        {
+            return Err(check
+                .err(
+                    "carbody.segment",
+                    "shear_stiffness_n",
+                    "give κGA for every segment or none",
+                )
+                .into());
+        }
+    }
+    let mut point_masses = Vec::new();
+    for (i, p) in c.point_mass.iter().enumerate() {
+        let x = check.on_body(&format!("carbody.point_mass[{i}].x_m"), p.x_m, length)?;
+        let m = check.positive(&format!("carbody.point_mass[{i}].mass_kg"), p.mass_kg)?;
+        point_masses.push((x, m));
+    }
+    let elements = c.elements.unwrap_or(DEFAULT_ELEMENTS);
+    if !(2..=2000).contains(&elements) {
+        return Err(check
+            .err("carbody.elements", elements, "must be between 2 and 2000")
+            .into());
+    }
+    let mode_cutoff_hz = check.positive(
+        "carbody.mode_cutoff_hz",
+        c.mode_cutoff_hz.unwrap_or(DEFAULT_MODE_CUTOFF_HZ),
+    )?;
+    let damping = ModalDamping {
+        default: check.ratio(
+            "carbody.modal_damping_default",
+            c.modal_damping_default.unwrap_or(DEFAULT_MODAL_DAMPING),
+        )?,
+        all: check.ratios("carbody.modal_damping", &c.modal_damping)?,
+        symmetric: check.ratios(
+            "carbody.modal_damping_symmetric",
+            &c.modal_damping_symmetric,
+        )?,
+        antisymmetric: check.ratios(
+            "carbody.modal_damping_antisymmetric",
+            &c.modal_damping_antisymmetric,
+        )?,
+        bar: check.ratios("carbody.modal_damping_bar", &c.modal_damping_bar)?,
+    };
+    Ok(CarbodyParams::Beam(BeamParams {
+        length_m: length,
+        segments,
+        point_masses,
+        elements,
+        mode_cutoff_hz,
+        damping,
+    }))
+}

@@ -1,0 +1,225 @@
+//! Validated physical parameters of a vehicle (SI), from a [`VehicleSpec`] and a variant.
+//!
+//! Every rule a vehicle file must satisfy is checked here; a broken rule is an [`Invalid`] naming
+//! the file, the field, the value and the rule.
+
+mod bars;
+mod carbody;
+mod check;
+mod resolve;
+mod supports;
+
+pub use resolve::resolve;
+
+/// Default number of carbody elements.
+pub const DEFAULT_ELEMENTS: usize = 40;
+/// Default number of elements along a bar modelled as a beam.
+pub const DEFAULT_BAR_ELEMENTS: usize = 8;
+/// Default cut-off of the retained free–free elastic modes, Hz: well above the 80 Hz end of the
+/// comfort band, so that truncation does not affect responses inside it.
+pub const DEFAULT_MODE_CUTOFF_HZ: f64 = 300.0;
+/// Default modal damping ratio of the carbody's elastic modes.
+pub const DEFAULT_MODAL_DAMPING: f64 = 0.02;
+/// Young's modulus of steel used to report a bar diameter when the file gives none, Pa.
+pub const STEEL_YOUNGS_MODULUS_PA: f64 = 210e9;
+
+/// The validated parameters of one vehicle variant.
+#[derive(Debug, Clone)]
+pub struct VehicleParams {
+    /// The carbody.
+    pub carbody: CarbodyParams,
+    /// The bar system, if any.
+    pub bars: Option<BarParams>,
+    /// What carries the carbody.
+    pub supports: Supports,
+    /// Comfort positions (defaults first).
+    pub positions: Vec<super::Position>,
+}
+
+/// The carbody.
+#[derive(Debug, Clone)]
+pub enum CarbodyParams {
+    /// A flexible free–free beam.
+    Beam(BeamParams),
+    /// A rigid body given by its mass and inertia (centre of mass at `L/2`).
+    Rigid {
+        /// Length, m.
+        length_m: f64,
+        /// Mass, kg.
+        mass_kg: f64,
+        /// Pitch inertia about the centre of mass, kg·m².
+        pitch_inertia_kg_m2: f64,
+    },
+    /// A rigid body with the mass distribution of a beam (the `rigid` variant of a flexible coach).
+    RigidFromBeam(BeamParams),
+}
+
+impl CarbodyParams {
+    /// Carbody length, m.
+    pub fn length_m(&self) -> f64 {
+        match self {
+            CarbodyParams::Beam(b) | CarbodyParams::RigidFromBeam(b) => b.length_m,
+            CarbodyParams::Rigid { length_m, .. } => *length_m,
+        }
+    }
+}
+
+/// A beam segment with uniform properties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// Start, m.
+    pub from_m: f64,
+    /// End, m.
+    pub to_m: f64,
+    /// Mass per length, kg/m.
+    pub mass_per_length_kg_m: f64,
+    /// Bending stiffness `EI`, N·m².
+    pub bending_stiffness_n_m2: f64,
+    /// Shear stiffness `κGA`, N (`None`: Euler–Bernoulli).
+    pub shear_stiffness_n: Option<f64>,
+}
+
+/// The flexible carbody.
+#[derive(Debug, Clone)]
+pub struct BeamParams {
+    /// Length `L`, m.
+    pub length_m: f64,
+    /// Segments covering `[0, L]` in order.
+    pub segments: Vec<Segment>,
+    /// Point masses `(x, m)`: m, kg.
+    pub point_masses: Vec<(f64, f64)>,
+    /// Number of finite elements.
+    pub elements: usize,
+    /// Highest retained elastic mode, Hz.
+    pub mode_cutoff_hz: f64,
+    /// Modal damping of the elastic modes.
+    pub damping: ModalDamping,
+}
+
+/// Modal damping ratios of the carbody's elastic modes.
+#[derive(Debug, Clone, Default)]
+pub struct ModalDamping {
+    /// For modes without a value of their own.
+    pub default: f64,
+    /// By elastic mode index in order of frequency.
+    pub all: Vec<f64>,
+    /// By index among the symmetric bending modes (precedence over `all`).
+    pub symmetric: Vec<f64>,
+    /// By index among the antisymmetric bending modes (precedence over `all`).
+    pub antisymmetric: Vec<f64>,
+    /// By index among the bars' local modes (precedence over `all`).
+    pub bar: Vec<f64>,
+}
+
+/// The anti-bending bar system.
+#[derive(Debug, Clone)]
+pub struct BarParams {
+    /// Number of bars.
+    pub count: u32,
+    /// Front anchor section, m.
+    pub x1_m: f64,
+    /// Rear anchor section, m.
+    pub x2_m: f64,
+    /// Offset below the neutral axis `e`, m.
+    pub offset_m: f64,
+    /// Effective axial stiffness per bar `k_eff`, N/m (`∞`: rigid bars on rigid anchors). When
+    /// `target_bending_hz` is set this is solved for when the model is built.
+    pub effective_stiffness_n_m: f64,
+    /// Size the bars for this first bending frequency, Hz.
+    pub target_bending_hz: Option<f64>,
+    /// Anchorage stiffness per bar end, N/m (`∞` when rigid).
+    pub anchor_stiffness_n_m: f64,
+    /// Young's modulus, Pa (given, or steel).
+    pub youngs_modulus_pa: f64,
+    /// Mass of the bars themselves (all of them), kg.
+    pub bar_mass_kg: f64,
+    /// Mass lumped at each anchor section, kg.
+    pub anchor_mass_kg: f64,
+    /// Loss factor (hysteretic).
+    pub loss_factor: f64,
+    /// The bars as beams: `(elements, EI of all bars together N·m², mass per length of all bars
+    /// together kg/m)`.
+    pub beam: Option<BarBeam>,
+}
+
+/// The bars as beams (all `count` bars together, moving in phase).
+#[derive(Debug, Clone, Copy)]
+pub struct BarBeam {
+    /// Elements along a bar.
+    pub elements: usize,
+    /// `count · E · I`, N·m².
+    pub bending_stiffness_n_m2: f64,
+    /// `count · ρ · A`, kg/m.
+    pub mass_per_length_kg_m: f64,
+}
+
+impl BarParams {
+    /// Effective stiffness per bar for a bar axial stiffness `k_bar` (N/m):
+    /// `1/k_eff = 1/k_bar + 2/k_anchor`.
+    pub fn series(k_bar: f64, anchor: f64) -> f64 {
+        1.0 / (1.0 / k_bar + 2.0 / anchor)
+    }
+
+    /// Bar axial stiffness `k_bar` (N/m) giving an effective stiffness `k_eff`; `None` when
+    /// `k_eff` needs stiffer anchorages than those given.
+    pub fn bar_stiffness_for(&self, k_eff: f64) -> Option<f64> {
+        let c = 1.0 / k_eff - 2.0 / self.anchor_stiffness_n_m;
+        (c > 0.0).then(|| 1.0 / c)
+    }
+
+    /// Solid diameter (m) of a bar of axial stiffness `k_bar` (N/m): `k_bar = E·π·d²/4 / (x2 − x1)`.
+    pub fn diameter_for(&self, k_bar: f64) -> f64 {
+        (4.0 * k_bar * (self.x2_m - self.x1_m) / (std::f64::consts::PI * self.youngs_modulus_pa))
+            .sqrt()
+    }
+
+    /// Highest effective stiffness reachable with infinitely stiff bars on these anchorages, N/m.
+    pub fn max_effective_stiffness(&self) -> f64 {
+        self.anchor_stiffness_n_m / 2.0
+    }
+}
+
+/// What carries the carbody.
+#[derive(Debug, Clone)]
+pub enum Supports {
+    /// Two bogies with suspensions, wheelsets on the track.
+    Bogies(BogieParams),
+    /// Springs to the ground.
+    Ground(Vec<GroundSpring>),
+}
+
+/// Bogies, suspensions and wheelsets.
+#[derive(Debug, Clone, Copy)]
+pub struct BogieParams {
+    /// Half pivot distance `a_c`, m.
+    pub half_pivot_m: f64,
+    /// Half wheelbase `a_b`, m.
+    pub half_wheelbase_m: f64,
+    /// Frame mass, kg.
+    pub frame_mass_kg: f64,
+    /// Frame pitch inertia, kg·m².
+    pub frame_pitch_inertia_kg_m2: f64,
+    /// Secondary stiffness per bogie, N/m.
+    pub k_secondary: f64,
+    /// Secondary damping per bogie, N·s/m.
+    pub c_secondary: f64,
+    /// Primary stiffness per wheelset, N/m.
+    pub k_primary: f64,
+    /// Primary damping per wheelset, N·s/m.
+    pub c_primary: f64,
+    /// Elastic wheelsets: `(mass kg, contact stiffness N/m)`; `None`: rigid on the track.
+    pub elastic_wheelset: Option<(f64, f64)>,
+}
+
+/// A spring to the ground.
+#[derive(Debug, Clone, Copy)]
+pub struct GroundSpring {
+    /// Position, m.
+    pub x_m: f64,
+    /// Stiffness, N/m.
+    pub stiffness_n_m: f64,
+    /// Loss factor.
+    pub loss_factor: f64,
+    /// Viscous damping, N·s/m.
+    pub damping_n_s_m: f64,
+}

@@ -1,0 +1,187 @@
+//! Applying a variant to the file's spec and validating the result.
+
+use super::bars::bar_params;
+use super::carbody::carbody_params;
+use super::check::Check;
+use super::supports::{positions, supports};
+use super::{CarbodyParams, VehicleParams};
+use crate::error::{Invalid, Result};
+use crate::model::spec::{BarsSpec, CarbodySpec, VariantSpec, VehicleSpec};
+
+/// Applies the variant `name` (`None`: the base vehicle) to the file's spec and validates the
+/// result.
+pub fn resolve(spec: &VehicleSpec, variant: Option<&str>, source: &str) -> Result<VehicleParams> {
+    let check = Check { source };
+    check_variant_names(spec, source)?;
+    let mut carbody = spec.carbody.clone();
+    let mut bars = spec.bars.clone();
+    let mut bars_field = "bars".to_string();
+    let mut rigid = false;
+    if let Some(name) = variant.filter(|n| *n != "base") {
+        let Some((i, v)) = spec
+            .variant
+            .iter()
+            .enumerate()
+            .find(|(_, v)| v.name == name)
+        else {
+            let names: Vec<&str> = spec.variant.iter().map(|v| v.name.as_str()).collect();
+            return Err(Invalid::option(
+                "--variant",
+                name,
+                format!("must be one of: base, {}", names.join(", ")),
+            )
+            .into());
+        };
+        apply_variant(
+            v,
+            i,
+            &mut carbody,
+            &mut bars,
+            &mut bars_field,
+            &mut rigid,
+            &check,
+        )?;
+    }
+    let beam_or_rigid = carbody_params(&carbody, &check)?;
+    let length = beam_or_rigid.length_m();
+    let carbody = match beam_or_rigid {
+        CarbodyParams::Beam(b) if rigid => CarbodyParams::RigidFromBeam(b),
+        other => other,
+    };
+    let bars = match &bars {
+        Some(b) => Some(bar_params(b, &bars_field, length, &check)?),
+        None => None,
+    };
+    if bars.is_some()
+        && !matches!(
+            carbody,
+            CarbodyParams::Beam(_) | CarbodyParams::RigidFromBeam(_)
+        )
+    {
+        return Err(check
+            .err(
+                &bars_field,
+                "[bars]",
+                "bars need a flexible carbody (beam data)",
+            )
+            .into());
+    }
+    let supports = supports(spec, length, &check)?;
+    let positions = positions(spec, &supports, length, &check)?;
+    Ok(VehicleParams {
+        carbody,
+        bars,
+        supports,
+        positions,
+    })
+}
+
+fn check_variant_names(spec: &VehicleSpec, source: &str) -> Result<()> {
+    for (i, v) in spec.variant.iter().enumerate() {
+        let field = format!("variant[{i}].name");
+        if v.name.trim().is_empty() || v.name == "base" {
+            return Err(Invalid::new(
+                source,
+                field,
+                format!("{:?}", v.name),
+                "must be a non-empty name other than `base`",
+            )
+            .into());
+        }
+        if spec.variant[..i].iter().any(|w| w.name == v.name) {
+            return Err(
+                Invalid::new(source, field, &v.name, "must be unique among the variants").into(),
+            );
+        }
+    }
+    Ok(())
+}
+
+fn apply_variant(
+    v: &VariantSpec,
+    i: usize,
+    carbody: &mut CarbodySpec,
+    bars: &mut Option<BarsSpec>,
+    bars_field: &mut String,
+    rigid: &mut bool,
+    check: &Check<'_>,
+) -> Result<()> {
+    let prefix = format!("variant[{i}]");
+    if v.remove_bars {
+        if v.bars.is_some() {
+            return Err(check
+                .err(
+                    &format!("{prefix}.remove_bars"),
+                    true,
+                    "cannot be combined with `bars`",
+                )
+                .into());
+        }
+        *bars = None;
+    }
+    if let Some(b) = &v.bars {
+        *bars = Some(b.clone());
+        *bars_field = format!("{prefix}.bars");
+    }
+    let resizes = [
+        v.bars_diameter_m.is_some(),
+        v.bars_axial_stiffness_n_m.is_some(),
+        v.bars_target_bending_hz.is_some(),
+    ];
+    if resizes.iter().filter(|&&r| r).count() > 1 {
+        return Err(check
+            .err(
+                &prefix,
+                "bars_diameter_m/bars_axial_stiffness_n_m/bars_target_bending_hz",
+                "give at most one bar sizing",
+            )
+            .into());
+    }
+    if resizes.iter().any(|&r| r) {
+        let Some(b) = bars.as_mut() else {
+            return Err(check
+                .err(
+                    &format!("{prefix}.bars_*"),
+                    "resize",
+                    "there are no bars to resize",
+                )
+                .into());
+        };
+        if let Some(d) = v.bars_diameter_m {
+            b.diameter_m = Some(check.positive(&format!("{prefix}.bars_diameter_m"), d)?);
+            b.axial_stiffness_n_m = None;
+            b.target_bending_hz = None;
+        }
+        if let Some(k) = v.bars_axial_stiffness_n_m {
+            b.axial_stiffness_n_m =
+                Some(check.positive(&format!("{prefix}.bars_axial_stiffness_n_m"), k)?);
+            b.target_bending_hz = None;
+        }
+        if let Some(f) = v.bars_target_bending_hz {
+            b.target_bending_hz =
+                Some(check.positive(&format!("{prefix}.bars_target_bending_hz"), f)?);
+            b.axial_stiffness_n_m = None;
+        }
+    }
+    *rigid = v.rigid_carbody;
+    if v.modal_damping_default.is_some() {
+        carbody.modal_damping_default = v.modal_damping_default;
+    }
+    for (dst, src) in [
+        (&mut carbody.modal_damping, &v.modal_damping),
+        (
+            &mut carbody.modal_damping_symmetric,
+            &v.modal_damping_symmetric,
+        ),
+        (
+            &mut carbody.modal_damping_antisymmetric,
+            &v.modal_damping_antisymmetric,
+        ),
+        (&mut carbody.modal_damping_bar, &v.modal_damping_bar),
+    ] {
+        if src.is_some() {
+            dst.clone_from(src);
+        }
+    }
+    Ok(())
+}

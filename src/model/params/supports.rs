@@ -1,0 +1,147 @@
+//! Supports (bogies or ground springs) and comfort positions.
+
+use super::check::Check;
+use super::{BogieParams, GroundSpring, Supports};
+use crate::error::Result;
+use crate::model::spec::{BogiesSpec, VehicleSpec};
+
+pub(super) fn supports(spec: &VehicleSpec, length: f64, check: &Check<'_>) -> Result<Supports> {
+    match (&spec.bogies, spec.ground_spring.is_empty()) {
+        (Some(_), false) => Err(check
+            .err(
+                "ground_spring",
+                "[[ground_spring]]",
+                "give [bogies] or [[ground_spring]], not both",
+            )
+            .into()),
+        (None, true) => Err(check
+            .err(
+                "bogies",
+                "missing",
+                "the carbody needs supports: [bogies] or [[ground_spring]]",
+            )
+            .into()),
+        (Some(b), true) => Ok(Supports::Bogies(bogies(b, length, check)?)),
+        (None, false) => {
+            let mut springs = Vec::new();
+            for (i, g) in spec.ground_spring.iter().enumerate() {
+                let f = |n: &str| format!("ground_spring[{i}].{n}");
+                springs.push(GroundSpring {
+                    x_m: check.on_body(&f("x_m"), g.x_m, length)?,
+                    stiffness_n_m: check.positive(&f("stiffness_n_m"), g.stiffness_n_m)?,
+                    loss_factor: check
+                        .non_negative(&f("loss_factor"), g.loss_factor.unwrap_or(0.0))?,
+                    damping_n_s_m: check
+                        .non_negative(&f("damping_n_s_m"), g.damping_n_s_m.unwrap_or(0.0))?,
+                });
+            }
+            Ok(Supports::Ground(springs))
+        }
+    }
+}
+
+fn bogies(b: &BogiesSpec, length: f64, check: &Check<'_>) -> Result<BogieParams> {
+    let pivot = check.positive("bogies.pivot_distance_m", b.pivot_distance_m)?;
+    if pivot > length {
+        return Err(check
+            .err(
+                "bogies.pivot_distance_m",
+                pivot,
+                &format!("pivots must lie on the carbody: <= L = {length}"),
+            )
+            .into());
+    }
+    let elastic = match (b.wheelset_mass_kg, b.contact_stiffness_n_m) {
+        (None, None) => None,
+        (Some(m), Some(k)) => Some((
+            check.positive("bogies.wheelset_mass_kg", m)?,
+            check.positive("bogies.contact_stiffness_n_m", k)?,
+        )),
+        (Some(_), None) => {
+            return Err(check
+                .err(
+                    "bogies.contact_stiffness_n_m",
+                    "missing",
+                    "needed with wheelset_mass_kg (elastic contact)",
+                )
+                .into());
+        }
+        (None, Some(_)) => {
+            return Err(check
+                .err(
+                    "bogies.wheelset_mass_kg",
+                    "missing",
+                    "needed with contact_stiffness_n_m (elastic contact)",
+                )
+                .into());
+        }
+    };
+    Ok(BogieParams {
+        half_pivot_m: pivot / 2.0,
+        half_wheelbase_m: check.positive("bogies.wheelbase_m", b.wheelbase_m)? / 2.0,
+        frame_mass_kg: check.positive("bogies.frame_mass_kg", b.frame_mass_kg)?,
+        frame_pitch_inertia_kg_m2: check.positive(
+            "bogies.frame_pitch_inertia_kg_m2",
+            b.frame_pitch_inertia_kg_m2,
+        )?,
+        k_secondary: check.positive("bogies.secondary_stiffness_n_m", b.secondary_stiffness_n_m)?,
+        c_secondary: check
+            .non_negative("bogies.secondary_damping_n_s_m", b.secondary_damping_n_s_m)?,
+        k_primary: check.positive("bogies.primary_stiffness_n_m", b.primary_stiffness_n_m)?,
+        c_primary: check.non_negative("bogies.primary_damping_n_s_m", b.primary_damping_n_s_m)?,
+        elastic_wheelset: elastic,
+    })
+}
+
+pub(super) fn positions(
+    spec: &VehicleSpec,
+    supports: &Supports,
+    length: f64,
+    check: &Check<'_>,
+) -> Result<Vec<crate::model::Position>> {
+    use crate::model::Position;
+    let mut out = vec![Position {
+        name: "centre".into(),
+        x_m: length / 2.0,
+    }];
+    if let Supports::Bogies(b) = supports {
+        out.push(Position {
+            name: "front-bogie".into(),
+            x_m: length / 2.0 - b.half_pivot_m,
+        });
+        out.push(Position {
+            name: "rear-bogie".into(),
+            x_m: length / 2.0 + b.half_pivot_m,
+        });
+    }
+    for (i, p) in spec.position.iter().enumerate() {
+        let name_ok = !p.name.is_empty()
+            && p.name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+        if !name_ok {
+            return Err(check
+                .err(
+                    &format!("position[{i}].name"),
+                    format!("{:?}", p.name),
+                    "must be non-empty, letters, digits, `-` or `_`",
+                )
+                .into());
+        }
+        if out.iter().any(|q| q.name == p.name) {
+            return Err(check
+                .err(
+                    &format!("position[{i}].name"),
+                    &p.name,
+                    "must be unique (centre, front-bogie, rear-bogie are defaults)",
+                )
+                .into());
+        }
+        let x = check.on_body(&format!("position[{i}].x_m"), p.x_m, length)?;
+        out.push(Position {
+            name: p.name.clone(),
+            x_m: x,
+        });
+    }
+    Ok(out)
+}

@@ -146,7 +146,9 @@ impl Structure {
         (e, ((x - a) / (b - a)).clamp(0.0, 1.0))
     }
 
-    /// Coefficients of `w(x)` on the structural DOFs (Hermite interpolation in the element).
+    /// Coefficients of `w(x)` on the structural DOFs (Hermite interpolation in the element; for
+    /// Timoshenko elements, whose rotation DOF is the section rotation, this neglects the shear
+    /// part of the slope between nodes — exact at the nodes).
     pub fn displacement_coefficients(&self, x: f64) -> Vec<(usize, f64)> {
         let (e, s) = self.element_at(x);
         let l = self.nodes_x[e + 1] - self.nodes_x[e];

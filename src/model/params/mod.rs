@@ -1,6 +1,6 @@
-//! Validated physical parameters of a vehicle (SI), from a [`VehicleSpec`] and a variant.
+//! Validated physical parameters of a vehicle (SI), from a [`VehicleSpec`](crate::model::spec::VehicleSpec) and a variant.
 //!
-//! Every rule a vehicle file must satisfy is checked here; a broken rule is an [`Invalid`] naming
+//! Every rule a vehicle file must satisfy is checked here; a broken rule is an [`Invalid`](crate::Invalid) naming
 //! the file, the field, the value and the rule.
 
 mod bars;

@@ -396,3 +396,28 @@ fn demonstrator_bars_raise_first_bending_and_lower_its_peak() {
     assert!(first[1].1.magnitude < first[0].1.magnitude);
     assert!((first[0].1.frequency_hz - first[0].0).abs() / first[0].0 < 0.01);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Passivity: a driving-point receptance H = X/F (force and displacement at the same x) has
+    /// Im H ≤ 0 at every frequency — the structure absorbs power (viscous, modal and hysteretic
+    /// damping all dissipate). Checked on the coach and the demonstrator with bars; tolerance
+    /// 1e-12·|H| for round-off.
+    #[test]
+    fn driving_point_receptance_is_passive(x_frac in 0.0f64..1.0, f in 0.2f64..250.0, demo in any::<bool>()) {
+        static MODELS: std::sync::LazyLock<[VehicleModel; 2]> = std::sync::LazyLock::new(|| {
+            [
+                VehicleModel::load(&shipped("demonstrator.toml"), Some("bars")).unwrap(),
+                VehicleModel::load(&shipped("coach.toml"), Some("bars-12hz")).unwrap(),
+            ]
+        });
+        let m = &MODELS[if demo { 0 } else { 1 }];
+        let x = x_frac * m.length_m();
+        let force = m.point_force_input(x, "x").unwrap();
+        let mut out = m.acceleration_output(x, "x").unwrap();
+        out.q = out.qdd.clone();
+        out.qdd.fill(0.0);
+        let h = frf::force_response(m.system(), &[out], &force, f)[0];
+        prop_assert!(h.im <= 1e-12 * h.norm(), "x {x} f {f}: {h}");
+    }
+}

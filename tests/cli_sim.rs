@@ -74,7 +74,7 @@ fn cli_shards_merge_to_the_unsharded_result() {
     let dir = tempfile::tempdir().unwrap();
     let base = ["sweep", "--method", "spectral", "--speeds", "100:300:100", "--quiet"];
     let whole = dir.path().join("whole.json");
-    let status = railride().args(base).args(["--output", whole.to_str().unwrap()]).status().unwrap();
+    let status = railride().args(base).args(["--output", whole.to_str().unwrap()]).output().unwrap().status;
     assert!(status.success());
     let mut files = Vec::new();
     for k in 1..=2 {
@@ -82,24 +82,27 @@ fn cli_shards_merge_to_the_unsharded_result() {
         let status = railride()
             .args(base)
             .args(["--shard", &format!("{k}/2"), "--output", f.to_str().unwrap()])
-            .status()
-            .unwrap();
+            .output()
+            .unwrap()
+            .status;
         assert!(status.success());
         files.push(f);
     }
     let merged = dir.path().join("merged.json");
     let status = railride()
         .args(["merge", files[0].to_str().unwrap(), files[1].to_str().unwrap(), "--output", merged.to_str().unwrap()])
-        .status()
-        .unwrap();
+        .output()
+        .unwrap()
+        .status;
     assert!(status.success());
     assert_eq!(std::fs::read(&whole).unwrap(), std::fs::read(&merged).unwrap());
 
     let other = dir.path().join("other.json");
     let status = railride()
         .args(["sweep", "--method", "spectral", "--speeds", "100:300:50", "--quiet", "--shard", "2/2", "--output", other.to_str().unwrap()])
-        .status()
-        .unwrap();
+        .output()
+        .unwrap()
+        .status;
     assert!(status.success());
     fails_with(&["merge", files[0].to_str().unwrap(), other.to_str().unwrap()], &["different sweeps"]);
 }

@@ -18,17 +18,20 @@ fn bench(c: &mut Criterion) {
     let track = TrackModel::load(&data("tracks/ore-b176-low.toml")).unwrap();
     let mut group = c.benchmark_group("coach");
     group.sample_size(10);
-    group.bench_function("simulate 300 s at 1 kHz, 300 km/h, exact (prepare + run)", |b| {
-        b.iter(|| {
-            let sim = Simulator::new(&vehicle, 1000.0, IntegratorKind::Exact).unwrap();
-            let options = RunOptions {
-                speed_kmh: 300.0,
-                duration_s: 300.0,
-                ..RunOptions::default()
-            };
-            sim.run(&track, &options, &mut NullSink).unwrap()
-        })
-    });
+    group.bench_function(
+        "simulate 300 s at 1 kHz, 300 km/h, exact (prepare + run)",
+        |b| {
+            b.iter(|| {
+                let sim = Simulator::new(&vehicle, 1000.0, IntegratorKind::Exact).unwrap();
+                let options = RunOptions {
+                    speed_kmh: 300.0,
+                    duration_s: 300.0,
+                    ..RunOptions::default()
+                };
+                sim.run(&track, &options, &mut NullSink).unwrap()
+            })
+        },
+    );
     let sim = Simulator::new(&vehicle, 1000.0, IntegratorKind::Exact).unwrap();
     group.bench_function("simulate 300 s at 1 kHz, 300 km/h, exact (run only)", |b| {
         let options = RunOptions {

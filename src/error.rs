@@ -38,7 +38,11 @@ impl Invalid {
     }
 
     /// An invalid command-line option.
-    pub fn option(field: impl Into<String>, value: impl fmt::Display, rule: impl Into<String>) -> Self {
+    pub fn option(
+        field: impl Into<String>,
+        value: impl fmt::Display,
+        rule: impl Into<String>,
+    ) -> Self {
         Invalid::new("command line", field, value, rule)
     }
 }

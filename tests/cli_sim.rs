@@ -12,7 +12,12 @@ fn railride() -> Command {
 fn fails_with(args: &[&str], needles: &[&str]) {
     let out = railride().args(args).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: status {:?}, stderr {stderr}", out.status);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{args:?}: status {:?}, stderr {stderr}",
+        out.status
+    );
     for n in needles {
         assert!(stderr.contains(n), "{args:?}: stderr lacks {n:?}: {stderr}");
     }
@@ -25,14 +30,38 @@ fn simulate_rejects_bad_options() {
     fails_with(&["simulate", "--speed", "0"], &["--speed", "0", "(0, 500]"]);
     fails_with(&["simulate", "--speed", "600"], &["--speed", "600"]);
     fails_with(&["simulate", "--speed", "-5"], &["--speed"]);
-    fails_with(&["simulate", "--speed", "100", "--duration", "0"], &["--duration", "> 0"]);
-    fails_with(&["simulate", "--speed", "100", "--duration", "3"], &["--duration", "5-s"]);
-    fails_with(&["simulate", "--speed", "100", "--duration", "1e9"], &["--duration", "GiB"]);
-    fails_with(&["simulate", "--speed", "100", "--sample-rate", "100"], &["--sample-rate", "at least"]);
-    fails_with(&["simulate", "--speed", "100", "--integrator", "euler"], &["--integrator", "euler", "exact, newmark"]);
-    fails_with(&["simulate", "--speed", "100", "--variant", "nope"], &["nope", "bars-12hz"]);
-    fails_with(&["simulate", "vehicles/demonstrator.toml", "--speed", "100"], &["ground"]);
-    fails_with(&["simulate", "no/such/vehicle.toml", "--speed", "100"], &["no/such/vehicle.toml"]);
+    fails_with(
+        &["simulate", "--speed", "100", "--duration", "0"],
+        &["--duration", "> 0"],
+    );
+    fails_with(
+        &["simulate", "--speed", "100", "--duration", "3"],
+        &["--duration", "5-s"],
+    );
+    fails_with(
+        &["simulate", "--speed", "100", "--duration", "1e9"],
+        &["--duration", "GiB"],
+    );
+    fails_with(
+        &["simulate", "--speed", "100", "--sample-rate", "100"],
+        &["--sample-rate", "at least"],
+    );
+    fails_with(
+        &["simulate", "--speed", "100", "--integrator", "euler"],
+        &["--integrator", "euler", "exact, newmark"],
+    );
+    fails_with(
+        &["simulate", "--speed", "100", "--variant", "nope"],
+        &["nope", "bars-12hz"],
+    );
+    fails_with(
+        &["simulate", "vehicles/demonstrator.toml", "--speed", "100"],
+        &["ground"],
+    );
+    fails_with(
+        &["simulate", "no/such/vehicle.toml", "--speed", "100"],
+        &["no/such/vehicle.toml"],
+    );
     fails_with(&["simulate", "--speed", "abc"], &["abc"]);
 }
 
@@ -45,20 +74,38 @@ fn sweep_rejects_bad_options() {
     fails_with(&["sweep", "--speeds", "100:200:-5"], &["--speeds", "STEP"]);
     fails_with(&["sweep", "--speeds", "100:600:10"], &["--speeds", "500"]);
     fails_with(&["sweep", "--speeds", "fast"], &["--speeds", "A:B:STEP"]);
-    fails_with(&["sweep", "--variants", "base,bars-99hz"], &["bars-99hz", "bars-12hz"]);
+    fails_with(
+        &["sweep", "--variants", "base,bars-99hz"],
+        &["bars-99hz", "bars-12hz"],
+    );
     fails_with(&["sweep", "--shard", "3/2"], &["--shard", "K/N"]);
     fails_with(&["sweep", "--shard", "a/b"], &["--shard"]);
-    fails_with(&["sweep", "--method", "magic"], &["--method", "time, spectral"]);
+    fails_with(
+        &["sweep", "--method", "magic"],
+        &["--method", "time, spectral"],
+    );
     fails_with(&["sweep", "--jobs", "0"], &["--jobs"]);
 }
 
 /// `spectrum` runs on the defaults and reports every position with its indices.
 #[test]
 fn spectrum_reports_every_position() {
-    let out = railride().args(["spectrum", "--speed", "200", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = railride()
+        .args(["spectrum", "--speed", "200", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let names: Vec<&str> = v["positions"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    let names: Vec<&str> = v["positions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
     assert_eq!(names, ["centre", "front-bogie", "rear-bogie"]);
     for p in v["positions"].as_array().unwrap() {
         for key in ["rms_m_s2", "rms_wb_m_s2", "n_mvz", "wz", "a_w_iso"] {
@@ -72,16 +119,33 @@ fn spectrum_reports_every_position() {
 #[test]
 fn cli_shards_merge_to_the_unsharded_result() {
     let dir = tempfile::tempdir().unwrap();
-    let base = ["sweep", "--method", "spectral", "--speeds", "100:300:100", "--quiet"];
+    let base = [
+        "sweep",
+        "--method",
+        "spectral",
+        "--speeds",
+        "100:300:100",
+        "--quiet",
+    ];
     let whole = dir.path().join("whole.json");
-    let status = railride().args(base).args(["--output", whole.to_str().unwrap()]).output().unwrap().status;
+    let status = railride()
+        .args(base)
+        .args(["--output", whole.to_str().unwrap()])
+        .output()
+        .unwrap()
+        .status;
     assert!(status.success());
     let mut files = Vec::new();
     for k in 1..=2 {
         let f = dir.path().join(format!("s{k}.json"));
         let status = railride()
             .args(base)
-            .args(["--shard", &format!("{k}/2"), "--output", f.to_str().unwrap()])
+            .args([
+                "--shard",
+                &format!("{k}/2"),
+                "--output",
+                f.to_str().unwrap(),
+            ])
             .output()
             .unwrap()
             .status;
@@ -90,19 +154,42 @@ fn cli_shards_merge_to_the_unsharded_result() {
     }
     let merged = dir.path().join("merged.json");
     let status = railride()
-        .args(["merge", files[0].to_str().unwrap(), files[1].to_str().unwrap(), "--output", merged.to_str().unwrap()])
+        .args([
+            "merge",
+            files[0].to_str().unwrap(),
+            files[1].to_str().unwrap(),
+            "--output",
+            merged.to_str().unwrap(),
+        ])
         .output()
         .unwrap()
         .status;
     assert!(status.success());
-    assert_eq!(std::fs::read(&whole).unwrap(), std::fs::read(&merged).unwrap());
+    assert_eq!(
+        std::fs::read(&whole).unwrap(),
+        std::fs::read(&merged).unwrap()
+    );
 
     let other = dir.path().join("other.json");
     let status = railride()
-        .args(["sweep", "--method", "spectral", "--speeds", "100:300:50", "--quiet", "--shard", "2/2", "--output", other.to_str().unwrap()])
+        .args([
+            "sweep",
+            "--method",
+            "spectral",
+            "--speeds",
+            "100:300:50",
+            "--quiet",
+            "--shard",
+            "2/2",
+            "--output",
+            other.to_str().unwrap(),
+        ])
         .output()
         .unwrap()
         .status;
     assert!(status.success());
-    fails_with(&["merge", files[0].to_str().unwrap(), other.to_str().unwrap()], &["different sweeps"]);
+    fails_with(
+        &["merge", files[0].to_str().unwrap(), other.to_str().unwrap()],
+        &["different sweeps"],
+    );
 }

@@ -30,7 +30,9 @@ fn time_domain_rms_matches_spectral_rms() {
             seed: 7,
             ..RunOptions::default()
         };
-        let time = sim.run(&track, &options, &mut railride::sim::sweep::NullSink).unwrap();
+        let time = sim
+            .run(&track, &options, &mut railride::sim::sweep::NullSink)
+            .unwrap();
         let spec = spectral_run(&vehicle, &track, speed, &SpectralGrid::default()).unwrap();
         for (t, s) in time.positions.iter().zip(&spec.positions) {
             assert_eq!(t.name, s.name);
@@ -40,8 +42,16 @@ fn time_domain_rms_matches_spectral_rms() {
                 "{speed} km/h {}: rms time {:.4} spectral {:.4} (ratio {ratio:.3}); Wb ratio {ratio_wb:.3}",
                 t.name, t.comfort.rms_m_s2, s.comfort.rms_m_s2
             );
-            assert!((ratio - 1.0).abs() < 0.08, "{speed} km/h {}: rms ratio {ratio}", t.name);
-            assert!((ratio_wb - 1.0).abs() < 0.08, "{speed} km/h {}: Wb rms ratio {ratio_wb}", t.name);
+            assert!(
+                (ratio - 1.0).abs() < 0.08,
+                "{speed} km/h {}: rms ratio {ratio}",
+                t.name
+            );
+            assert!(
+                (ratio_wb - 1.0).abs() < 0.08,
+                "{speed} km/h {}: Wb rms ratio {ratio_wb}",
+                t.name
+            );
         }
     }
 }
@@ -54,7 +64,10 @@ fn exact_and_newmark_agree_on_the_coach() {
     let vehicle = VehicleModel::load(&data("vehicles/coach.toml"), None).unwrap();
     let track = TrackModel::load(&data("tracks/ore-b176-low.toml")).unwrap();
     let mut rms = Vec::new();
-    for kind in [IntegratorKind::Exact, IntegratorKind::Newmark { alpha: 0.0 }] {
+    for kind in [
+        IntegratorKind::Exact,
+        IntegratorKind::Newmark { alpha: 0.0 },
+    ] {
         let sim = Simulator::new(&vehicle, 1000.0, kind).unwrap();
         let options = RunOptions {
             speed_kmh: 200.0,
@@ -62,7 +75,9 @@ fn exact_and_newmark_agree_on_the_coach() {
             integrator: kind,
             ..RunOptions::default()
         };
-        let r = sim.run(&track, &options, &mut railride::sim::sweep::NullSink).unwrap();
+        let r = sim
+            .run(&track, &options, &mut railride::sim::sweep::NullSink)
+            .unwrap();
         rms.push(r.positions[0].comfort.rms_m_s2);
     }
     assert!((rms[0] / rms[1] - 1.0).abs() < 0.01, "{rms:?}");
@@ -105,6 +120,12 @@ fn runs_at_300_kmh_stay_finite() {
         duration_s: 20.0,
         ..RunOptions::default()
     };
-    let r = sim.run(&track, &options, &mut railride::sim::sweep::NullSink).unwrap();
-    assert!(r.positions.iter().all(|p| p.comfort.rms_m_s2.is_finite() && p.comfort.rms_m_s2 > 0.0));
+    let r = sim
+        .run(&track, &options, &mut railride::sim::sweep::NullSink)
+        .unwrap();
+    assert!(
+        r.positions
+            .iter()
+            .all(|p| p.comfort.rms_m_s2.is_finite() && p.comfort.rms_m_s2 > 0.0)
+    );
 }

@@ -19,8 +19,15 @@ fn sweep(method: Method) -> Sweep {
     .unwrap()
 }
 
-fn run_with_threads(s: &Sweep, threads: usize, shard: Option<Shard>) -> railride::sim::sweep::SweepOutput {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+fn run_with_threads(
+    s: &Sweep,
+    threads: usize,
+    shard: Option<Shard>,
+) -> railride::sim::sweep::SweepOutput {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| s.run(shard, &|| {})).unwrap()
 }
 
@@ -45,11 +52,17 @@ fn sharded_and_merged_equals_unsharded() {
         .map(|k| {
             let part = run_with_threads(&s, 2, Some(Shard { k, n: 3 }));
             let text = serde_json::to_string(&part).unwrap();
-            (format!("shard{k}.json"), serde_json::from_str(&text).unwrap())
+            (
+                format!("shard{k}.json"),
+                serde_json::from_str(&text).unwrap(),
+            )
         })
         .collect();
     let merged = merge(parts).unwrap();
-    assert_eq!(serde_json::to_string(&merged).unwrap(), serde_json::to_string(&whole).unwrap());
+    assert_eq!(
+        serde_json::to_string(&merged).unwrap(),
+        serde_json::to_string(&whole).unwrap()
+    );
 }
 
 /// Merging refuses shards of different sweeps, duplicated and missing shards.
@@ -61,7 +74,10 @@ fn merge_refuses_inconsistent_shards() {
     let mut other = p2.clone();
     other.plan.speeds_kmh[0] = 130.0;
     let err = merge(vec![("a".into(), p1.clone()), ("b".into(), other)]).unwrap_err();
-    assert!(err.is_invalid_input() && err.to_string().contains("different sweeps"), "{err}");
+    assert!(
+        err.is_invalid_input() && err.to_string().contains("different sweeps"),
+        "{err}"
+    );
     let err = merge(vec![("a".into(), p1.clone()), ("a2".into(), p1.clone())]).unwrap_err();
     assert!(err.to_string().contains("twice"), "{err}");
     let err = merge(vec![("a".into(), p1.clone())]).unwrap_err();

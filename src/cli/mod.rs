@@ -5,11 +5,11 @@ mod design_bars;
 mod frf;
 mod modes;
 mod simulate;
-mod table;
 mod spectrum;
 mod sweep;
 mod sweep_mcap;
 mod sweep_plot;
+mod table;
 mod track;
 
 use std::io::Write;

@@ -66,7 +66,9 @@ pub fn integrator_kind(name: &str, alpha: f64) -> Result<IntegratorKind> {
     match name {
         "exact" => Ok(IntegratorKind::Exact),
         "newmark" => Ok(IntegratorKind::Newmark { alpha }),
-        other => Err(Invalid::option("--integrator", other, "must be one of: exact, newmark").into()),
+        other => {
+            Err(Invalid::option("--integrator", other, "must be one of: exact, newmark").into())
+        }
     }
 }
 
@@ -149,7 +151,10 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         railride::io::psd_csv::write_psd_csv(file, &spectra)?;
     }
     if json {
-        emit_json(out, &serde_json::to_value(&result).expect("result serialises"))
+        emit_json(
+            out,
+            &serde_json::to_value(&result).expect("result serialises"),
+        )
     } else {
         let head = format!(
             "{} ({}) on {} at {} km/h: {} s recorded at {} Hz after {:.1} s settling, {} integrator, seed {}\n\
@@ -168,6 +173,9 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 .map(|f| format!("{f:.2} Hz"))
                 .unwrap_or_else(|| "none (rigid carbody)".into())
         );
-        emit(out, &(head + &super::table::comfort_table(&result.positions)))
+        emit(
+            out,
+            &(head + &super::table::comfort_table(&result.positions)),
+        )
     }
 }

@@ -45,7 +45,10 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         railride::io::psd_csv::write_psd_csv(file, &result.spectra)?;
     }
     if json {
-        emit_json(out, &serde_json::to_value(&result).expect("result serialises"))
+        emit_json(
+            out,
+            &serde_json::to_value(&result).expect("result serialises"),
+        )
     } else {
         let head = format!(
             "{} ({}) on {} at {} km/h: spectral method, {} points over {}–{} Hz (a_P95 taken as the rms)\n\
@@ -62,6 +65,9 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 .map(|f| format!("{f:.2} Hz"))
                 .unwrap_or_else(|| "none (rigid carbody)".into())
         );
-        emit(out, &(head + &super::table::comfort_table(&result.positions)))
+        emit(
+            out,
+            &(head + &super::table::comfort_table(&result.positions)),
+        )
     }
 }

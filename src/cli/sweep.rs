@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use railride::io::atomic::AtomicFile;
 use railride::io::IoError;
+use railride::io::atomic::AtomicFile;
 use railride::sim::sweep::{BASE, Method, Shard, Sweep, SweepOutput, merge, parse_speeds};
 use railride::track::TrackModel;
 use railride::{Invalid, Result};
@@ -102,7 +102,8 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         return Err(Invalid::option("--jobs", 0, "must be ≥ 1").into());
     }
     if let Some(s) = args.psd_speed {
-        railride::sim::run::check_speed(s).map_err(|_| Invalid::option("--psd-speed", s, "must be in (0, 500] km/h"))?;
+        railride::sim::run::check_speed(s)
+            .map_err(|_| Invalid::option("--psd-speed", s, "must be in (0, 500] km/h"))?;
         if args.plot.is_none() {
             return Err(Invalid::option("--psd-speed", s, "needs --plot FILE.svg").into());
         }
@@ -113,7 +114,13 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
-        .map_err(|e| Invalid::option("--jobs", args.jobs.unwrap_or(0), format!("cannot start the threads: {e}")))?;
+        .map_err(|e| {
+            Invalid::option(
+                "--jobs",
+                args.jobs.unwrap_or(0),
+                format!("cannot start the threads: {e}"),
+            )
+        })?;
     // Outputs are checked writable before any run starts.
     let output = args.output.as_deref().map(AtomicFile::create).transpose()?;
     let csv = args.csv.as_deref().map(AtomicFile::create).transpose()?;
@@ -121,7 +128,16 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     drop(plot);
     let track = TrackModel::load(&track_path)?;
     let sweep = pool.install(|| {
-        Sweep::new(&vehicle_path, track, &args.variants, speeds, seeds, method, args.duration, args.sample_rate)
+        Sweep::new(
+            &vehicle_path,
+            track,
+            &args.variants,
+            speeds,
+            seeds,
+            method,
+            args.duration,
+            args.sample_rate,
+        )
     })?;
     let mcap = super::sweep_mcap::SweepMcap::open(args, method)?;
 
@@ -158,7 +174,14 @@ pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
             source: e,
         })?;
         let part: SweepOutput = serde_json::from_str(&text).map_err(|e| {
-            Invalid::new(f.display().to_string(), "document", format!("line {} column {}", e.line(), e.column()), format!("must be the JSON output of `railride sweep --shard K/N --output FILE` ({e})"))
+            Invalid::new(
+                f.display().to_string(),
+                "document",
+                format!("line {} column {}", e.line(), e.column()),
+                format!(
+                    "must be the JSON output of `railride sweep --shard K/N --output FILE` ({e})"
+                ),
+            )
         })?;
         parts.push((f.display().to_string(), part));
     }
@@ -168,7 +191,10 @@ pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
 }
 
 fn psd_plot_path(plot: &Path) -> PathBuf {
-    let stem = plot.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = plot
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     plot.with_file_name(format!("{stem}-psd.svg"))
 }
 
@@ -178,21 +204,30 @@ fn progress_bar(len: u64, quiet: bool) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(len);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left") {
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{spinner} {bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
+    ) {
         bar.set_style(style);
     }
     bar
 }
 
-fn finish_outputs(result: &SweepOutput, output: Option<AtomicFile>, csv: Option<AtomicFile>, plot: Option<&Path>) -> Result<()> {
+fn finish_outputs(
+    result: &SweepOutput,
+    output: Option<AtomicFile>,
+    csv: Option<AtomicFile>,
+    plot: Option<&Path>,
+) -> Result<()> {
     if let Some(mut file) = output {
         let text = serde_json::to_string_pretty(result).expect("sweep output serialises");
-        file.write_all(text.as_bytes()).map_err(|e| IoError::write(file.path(), e))?;
+        file.write_all(text.as_bytes())
+            .map_err(|e| IoError::write(file.path(), e))?;
         file.commit()?;
     }
     if let Some(mut file) = csv {
         let text = csv_rows(result);
-        file.write_all(text.as_bytes()).map_err(|e| IoError::write(file.path(), e))?;
+        file.write_all(text.as_bytes())
+            .map_err(|e| IoError::write(file.path(), e))?;
         file.commit()?;
     }
     if let Some(path) = plot {
@@ -208,10 +243,9 @@ pub fn csv_rows(result: &SweepOutput) -> String {
     );
     for r in &result.runs {
         for p in &r.positions {
-            let cmp = result
-                .comparison
-                .iter()
-                .find(|c| c.variant == r.variant && c.speed_kmh == r.speed_kmh && c.position == p.name);
+            let cmp = result.comparison.iter().find(|c| {
+                c.variant == r.variant && c.speed_kmh == r.speed_kmh && c.position == p.name
+            });
             let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
             let _ = writeln!(
                 s,
@@ -239,12 +273,18 @@ pub fn csv_rows(result: &SweepOutput) -> String {
 
 fn report(result: &SweepOutput, json: bool, out: Out<'_>) -> Result<()> {
     if json {
-        return emit_json(out, &serde_json::to_value(result).expect("sweep output serialises"));
+        return emit_json(
+            out,
+            &serde_json::to_value(result).expect("sweep output serialises"),
+        );
     }
     let plan = &result.plan;
     let mut s = String::new();
     let method = match plan.method {
-        Method::Time => format!("time domain, {} s per run at {} Hz", plan.duration_s, plan.sample_rate_hz),
+        Method::Time => format!(
+            "time domain, {} s per run at {} Hz",
+            plan.duration_s, plan.sample_rate_hz
+        ),
         Method::Spectral => "spectral method (a_P95 taken as the rms)".to_string(),
     };
     let _ = writeln!(
@@ -259,30 +299,52 @@ fn report(result: &SweepOutput, json: bool, out: Out<'_>) -> Result<()> {
         method
     );
     if let Some(sh) = result.shard {
-        let _ = writeln!(s, "shard {}/{} of {} runs (merge the shards for the comparison)", sh.k, sh.n, result.total_runs);
+        let _ = writeln!(
+            s,
+            "shard {}/{} of {} runs (merge the shards for the comparison)",
+            sh.k, sh.n, result.total_runs
+        );
     }
     let bending: Vec<String> = plan
         .variants
         .iter()
         .zip(&result.bending_hz)
-        .map(|(v, f)| format!("{v} {}", f.map(|f| format!("{f:.2} Hz")).unwrap_or_else(|| "rigid".into())))
+        .map(|(v, f)| {
+            format!(
+                "{v} {}",
+                f.map(|f| format!("{f:.2} Hz"))
+                    .unwrap_or_else(|| "rigid".into())
+            )
+        })
         .collect();
     let _ = writeln!(s, "first bending: {}", bending.join(", "));
     if result.comparison.is_empty() {
         for r in &result.runs {
             for p in &r.positions {
-                let _ = writeln!(s, "{:>4} {:<12} {:>6} km/h seed {:<3} {:<12} N_MV^Z {:.3}", r.run, r.variant, r.speed_kmh, r.seed, p.name, p.n_mvz);
+                let _ = writeln!(
+                    s,
+                    "{:>4} {:<12} {:>6} km/h seed {:<3} {:<12} N_MV^Z {:.3}",
+                    r.run, r.variant, r.speed_kmh, r.seed, p.name, p.n_mvz
+                );
             }
         }
         return emit(out, &s);
     }
-    let positions: Vec<String> = result.runs.first().map(|r| r.positions.iter().map(|p| p.name.clone()).collect()).unwrap_or_default();
+    let positions: Vec<String> = result
+        .runs
+        .first()
+        .map(|r| r.positions.iter().map(|p| p.name.clone()).collect())
+        .unwrap_or_default();
     let has_base = plan.variants.iter().any(|v| v == BASE);
     for pos in &positions {
         let _ = writeln!(
             s,
             "\nN_MV^Z at {pos}{}",
-            if has_base { " (change against base)" } else { "" }
+            if has_base {
+                " (change against base)"
+            } else {
+                ""
+            }
         );
         let _ = write!(s, "{:>7}", "km/h");
         for v in &plan.variants {
@@ -292,10 +354,17 @@ fn report(result: &SweepOutput, json: bool, out: Out<'_>) -> Result<()> {
         for &speed in &plan.speeds_kmh {
             let _ = write!(s, "{:>7}", speed);
             for v in &plan.variants {
-                let c = result.comparison.iter().find(|c| &c.variant == v && c.speed_kmh == speed && &c.position == pos);
+                let c = result
+                    .comparison
+                    .iter()
+                    .find(|c| &c.variant == v && c.speed_kmh == speed && &c.position == pos);
                 let cell = match c {
                     Some(c) => {
-                        let spread = if c.seeds > 1 { format!("±{:.3}", c.n_mvz_sd) } else { String::new() };
+                        let spread = if c.seeds > 1 {
+                            format!("±{:.3}", c.n_mvz_sd)
+                        } else {
+                            String::new()
+                        };
                         match c.n_mvz_change_pct {
                             Some(p) if v != BASE => format!("{:.3}{spread} ({:+.1} %)", c.n_mvz, p),
                             _ => format!("{:.3}{spread}", c.n_mvz),

@@ -2,7 +2,9 @@
 //! (`/v270/bars-12hz/carbody/acceleration`). Runs spool in parallel; the file is written in
 //! run-list order afterwards, so it is the same for any thread count.
 
-use railride::io::mcap::{McapOptions, McapSink, McapSpooler, McapWriter, check_rate, sweep_prefix};
+use railride::io::mcap::{
+    McapOptions, McapSink, McapSpooler, McapWriter, check_rate, sweep_prefix,
+};
 use railride::sim::sweep::{Method, RunKey, Sweep};
 use railride::{Invalid, Result};
 
@@ -49,7 +51,11 @@ impl SweepMcap {
         let seed = (plan.seeds.len() > 1).then(|| plan.seeds[key.seed]);
         self.spooler.sink(McapOptions {
             rate_hz: self.rate_hz,
-            topic_prefix: sweep_prefix(plan.speeds_kmh[key.speed], &plan.variants[key.variant], seed),
+            topic_prefix: sweep_prefix(
+                plan.speeds_kmh[key.speed],
+                &plan.variants[key.variant],
+                seed,
+            ),
         })
     }
 

@@ -40,12 +40,20 @@ pub fn comfort_plot(path: &Path, result: &SweepOutput) -> Result<()> {
         Method::Time => "time domain",
         Method::Spectral => "spectral",
     };
-    let title = format!("{} on {}: mean comfort N_MV^Z against speed ({method})", plan.vehicle, plan.track);
+    let title = format!(
+        "{} on {}: mean comfort N_MV^Z against speed ({method})",
+        plan.vehicle, plan.track
+    );
     plot_comfort_vs_speed(path, &title, &panels)
 }
 
 /// The centre Wb-weighted acceleration PSD of each variant at `speed_kmh`.
-pub fn psd_plot(path: &Path, result: &SweepOutput, speed_kmh: f64, spectra: &[(String, PositionSpectrum)]) -> Result<()> {
+pub fn psd_plot(
+    path: &Path,
+    result: &SweepOutput,
+    speed_kmh: f64,
+    spectra: &[(String, PositionSpectrum)],
+) -> Result<()> {
     let series: Vec<(String, Vec<f64>, Vec<f64>)> = spectra
         .iter()
         .map(|(v, s)| (v.clone(), s.frequency_hz.clone(), s.psd_wb.clone()))

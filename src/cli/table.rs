@@ -7,7 +7,16 @@ use railride::sim::run::PositionResult;
 pub fn comfort_table(positions: &[PositionResult]) -> String {
     let mut s = format!(
         "{:<14} {:>7} {:>10} {:>10} {:>7} {:<19} {:>6} {:<26} {:>9} {}\n",
-        "position", "x [m]", "rms", "rms Wb", "N_MV^Z", "(EN 12299)", "Wz", "(Sperling)", "a_w ISO", "(ISO 2631)"
+        "position",
+        "x [m]",
+        "rms",
+        "rms Wb",
+        "N_MV^Z",
+        "(EN 12299)",
+        "Wz",
+        "(Sperling)",
+        "a_w ISO",
+        "(ISO 2631)"
     );
     s.push_str(&format!(
         "{:<14} {:>7} {:>10} {:>10} {:>7} {:<19} {:>6} {:<26} {:>9}\n",

@@ -49,8 +49,11 @@ impl AtomicFile {
     /// Flushes and renames the temporary file to the requested name.
     pub fn commit(mut self) -> Result<()> {
         let writer = self.writer.take().expect("writer present until commit");
-        let file = writer.into_inner().map_err(|e| IoError::write(&self.target, e.into_error()))?;
-        file.sync_all().map_err(|e| IoError::write(&self.target, e))?;
+        let file = writer
+            .into_inner()
+            .map_err(|e| IoError::write(&self.target, e.into_error()))?;
+        file.sync_all()
+            .map_err(|e| IoError::write(&self.target, e))?;
         std::fs::rename(&self.temp, &self.target).map_err(|e| IoError::write(&self.target, e))?;
         Ok(())
     }
@@ -58,10 +61,16 @@ impl AtomicFile {
 
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.writer.as_mut().expect("writer present until commit").write(buf)
+        self.writer
+            .as_mut()
+            .expect("writer present until commit")
+            .write(buf)
     }
     fn flush(&mut self) -> std::io::Result<()> {
-        self.writer.as_mut().expect("writer present until commit").flush()
+        self.writer
+            .as_mut()
+            .expect("writer present until commit")
+            .flush()
     }
 }
 
@@ -87,6 +96,7 @@ impl Drop for AtomicFile {
 /// Writes `contents` to `path` atomically.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     let mut file = AtomicFile::create(path)?;
-    file.write_all(contents).map_err(|e| IoError::write(path, e))?;
+    file.write_all(contents)
+        .map_err(|e| IoError::write(path, e))?;
     file.commit()
 }

@@ -14,7 +14,10 @@ use crate::sim::trace::PositionSpectrum;
 pub fn write_psd_csv(mut file: AtomicFile, spectra: &[PositionSpectrum]) -> Result<()> {
     let mut s = String::from("frequency_hz");
     for p in spectra {
-        s.push_str(&format!(",{0}_psd_m2_s4_hz,{0}_psd_wb_m2_s4_hz", p.position));
+        s.push_str(&format!(
+            ",{0}_psd_m2_s4_hz,{0}_psd_wb_m2_s4_hz",
+            p.position
+        ));
     }
     s.push('\n');
     let n = spectra.first().map_or(0, |p| p.frequency_hz.len());
@@ -28,6 +31,7 @@ pub fn write_psd_csv(mut file: AtomicFile, spectra: &[PositionSpectrum]) -> Resu
         }
         s.push('\n');
     }
-    file.write_all(s.as_bytes()).map_err(|e| IoError::write(file.path(), e))?;
+    file.write_all(s.as_bytes())
+        .map_err(|e| IoError::write(file.path(), e))?;
     file.commit()
 }

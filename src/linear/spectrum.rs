@@ -41,7 +41,10 @@ impl SpectralGrid {
         if !(self.f_min_hz > 0.0 && self.f_max_hz > self.f_min_hz && self.max_df_hz > 0.0) {
             return Err(Invalid::option(
                 "spectral grid",
-                format!("{}..{} Hz step {}", self.f_min_hz, self.f_max_hz, self.max_df_hz),
+                format!(
+                    "{}..{} Hz step {}",
+                    self.f_min_hz, self.f_max_hz, self.max_df_hz
+                ),
                 "needs 0 < f_min < f_max and a positive step",
             )
             .into());

@@ -9,7 +9,9 @@ pub enum SimError {
     #[error("{0}")]
     Invalid(#[from] Invalid),
     /// The run produced a non-finite value.
-    #[error("non-finite value of `{quantity}` at t = {time_s:.6} s (the model or its input is unstable or ill-conditioned)")]
+    #[error(
+        "non-finite value of `{quantity}` at t = {time_s:.6} s (the model or its input is unstable or ill-conditioned)"
+    )]
     NonFinite {
         /// Simulated time since the start of the record (negative during settling), s.
         time_s: f64,

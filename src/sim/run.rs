@@ -81,7 +81,9 @@ impl RunOptions {
             .into());
         }
         if !(self.sample_rate_hz.is_finite() && self.sample_rate_hz > 0.0) {
-            return Err(Invalid::option("--sample-rate", self.sample_rate_hz, "must be > 0 Hz").into());
+            return Err(
+                Invalid::option("--sample-rate", self.sample_rate_hz, "must be > 0 Hz").into(),
+            );
         }
         if let Some(s) = self.settle_s
             && !(s.is_finite() && s >= 0.0)
@@ -97,7 +99,12 @@ pub fn check_speed(speed_kmh: f64) -> Result<()> {
     if speed_kmh.is_finite() && speed_kmh > 0.0 && speed_kmh <= MAX_SPEED_KMH {
         Ok(())
     } else {
-        Err(Invalid::option("--speed", speed_kmh, format!("must be in (0, {MAX_SPEED_KMH}] km/h")).into())
+        Err(Invalid::option(
+            "--speed",
+            speed_kmh,
+            format!("must be in (0, {MAX_SPEED_KMH}] km/h"),
+        )
+        .into())
     }
 }
 
@@ -154,7 +161,11 @@ pub struct Simulator<'a> {
 
 impl<'a> Simulator<'a> {
     /// Prepares `vehicle` for runs at `sample_rate_hz` with `integrator`.
-    pub fn new(vehicle: &'a VehicleModel, sample_rate_hz: f64, integrator: IntegratorKind) -> Result<Self> {
+    pub fn new(
+        vehicle: &'a VehicleModel,
+        sample_rate_hz: f64,
+        integrator: IntegratorKind,
+    ) -> Result<Self> {
         if !vehicle.has_track_input() {
             return Err(Invalid::new(
                 vehicle.source_path().display().to_string(),
@@ -165,7 +176,7 @@ impl<'a> Simulator<'a> {
             .into());
         }
         let needed = required_sample_rate(vehicle);
-        if !(sample_rate_hz >= needed) {
+        if sample_rate_hz.is_nan() || sample_rate_hz < needed {
             return Err(Invalid::option(
                 "--sample-rate",
                 sample_rate_hz,
@@ -259,7 +270,12 @@ impl<'a> Simulator<'a> {
     }
 
     /// Runs over `track` with `options`, sending every recorded sample to `sink`.
-    pub fn run(&self, track: &TrackModel, options: &RunOptions, sink: &mut dyn TraceSink) -> Result<RunResult> {
+    pub fn run(
+        &self,
+        track: &TrackModel,
+        options: &RunOptions,
+        sink: &mut dyn TraceSink,
+    ) -> Result<RunResult> {
         options.validate()?;
         if options.sample_rate_hz != self.sample_rate_hz || options.integrator != self.integrator {
             return Err(Invalid::option(
@@ -294,10 +310,15 @@ impl<'a> Simulator<'a> {
         };
         let mut integ: Box<dyn Integrator> = match (&self.disc, self.integrator) {
             (Some(disc), _) => Box::new(ExactIntegrator::from_parts(self.ss.clone(), disc.clone())),
-            (None, IntegratorKind::Newmark { alpha }) => {
-                Box::new(NewmarkIntegrator::new(self.vehicle.system(), &self.outputs, dt, alpha)?)
+            (None, IntegratorKind::Newmark { alpha }) => Box::new(NewmarkIntegrator::new(
+                self.vehicle.system(),
+                &self.outputs,
+                dt,
+                alpha,
+            )?),
+            (None, IntegratorKind::Exact) => {
+                unreachable!("exact integrator always has a discretisation")
             }
-            (None, IntegratorKind::Exact) => unreachable!("exact integrator always has a discretisation"),
         };
         input_at(0, &mut u);
         let q0 = self.static_equilibrium(&u[..nw]);
@@ -317,7 +338,10 @@ impl<'a> Simulator<'a> {
                 self.vehicle.source_path().display().to_string(),
                 self.vehicle.source_text().to_string(),
             )),
-            track_file: Some((track.source_path().display().to_string(), track.source_text().to_string())),
+            track_file: Some((
+                track.source_path().display().to_string(),
+                track.source_text().to_string(),
+            )),
         };
         sink.begin(&info, &layout)?;
 
@@ -422,7 +446,11 @@ fn slowest_time_constant(ss: &StateSpace) -> f64 {
         .map(|l| -l.re)
         .filter(|r| *r > 1e-9)
         .fold(f64::INFINITY, f64::min);
-    if slowest.is_finite() { 1.0 / slowest } else { 1.0 }
+    if slowest.is_finite() {
+        1.0 / slowest
+    } else {
+        1.0
+    }
 }
 
 /// Refuses, before running, a profile that would not fit in memory.

@@ -36,7 +36,9 @@ impl Method {
         match s {
             "time" => Ok(Method::Time),
             "spectral" => Ok(Method::Spectral),
-            other => Err(Invalid::option("--method", other, "must be one of: time, spectral").into()),
+            other => {
+                Err(Invalid::option("--method", other, "must be one of: time, spectral").into())
+            }
         }
     }
 }
@@ -306,12 +308,19 @@ impl Sweep {
     ) -> Result<Self> {
         let available = VehicleModel::variant_names(vehicle_path)?;
         let names: Vec<String> = if variants.trim() == "all" {
-            std::iter::once(BASE.to_string()).chain(available.iter().cloned()).collect()
+            std::iter::once(BASE.to_string())
+                .chain(available.iter().cloned())
+                .collect()
         } else {
             variants.split(',').map(|s| s.trim().to_string()).collect()
         };
         if names.is_empty() || names.iter().any(|n| n.is_empty()) {
-            return Err(Invalid::option("--variants", variants, "must be `all` or a comma-separated list of names").into());
+            return Err(Invalid::option(
+                "--variants",
+                variants,
+                "must be `all` or a comma-separated list of names",
+            )
+            .into());
         }
         for n in &names {
             if n != BASE && !available.contains(n) {
@@ -340,7 +349,11 @@ impl Sweep {
             duration_s,
             sample_rate_hz,
         };
-        Ok(Sweep { plan, models, track })
+        Ok(Sweep {
+            plan,
+            models,
+            track,
+        })
     }
 
     /// The plan.
@@ -381,7 +394,13 @@ impl Sweep {
             Method::Time => Some(
                 self.models
                     .par_iter()
-                    .map(|m| Simulator::new(m, self.plan.sample_rate_hz, crate::integrate::IntegratorKind::Exact))
+                    .map(|m| {
+                        Simulator::new(
+                            m,
+                            self.plan.sample_rate_hz,
+                            crate::integrate::IntegratorKind::Exact,
+                        )
+                    })
                     .collect::<Result<Vec<_>>>()?,
             ),
             Method::Spectral => None,
@@ -396,8 +415,16 @@ impl Sweep {
             })
             .collect::<Result<_>>()?;
         let (runs, sinks): (Vec<SweepRun>, Vec<Option<S>>) = done.into_iter().unzip();
-        let bending_hz = self.models.iter().map(|m| m.carbody_first_bending_hz()).collect();
-        let comparison = if shard.is_none() { compare(&self.plan, &runs) } else { Vec::new() };
+        let bending_hz = self
+            .models
+            .iter()
+            .map(|m| m.carbody_first_bending_hz())
+            .collect();
+        let comparison = if shard.is_none() {
+            compare(&self.plan, &runs)
+        } else {
+            Vec::new()
+        };
         let output = SweepOutput {
             plan: self.plan.clone(),
             shard,
@@ -417,30 +444,36 @@ impl Sweep {
     ) -> Result<SweepRun> {
         let model = &self.models[key.variant];
         let speed = self.plan.speeds_kmh[key.speed];
-        let (seed, duration_s, sample_rate_hz, positions): (u64, f64, f64, Vec<PositionResult>) = match simulators {
-            Some(sims) => {
-                let seed = self.plan.seeds[key.seed];
-                let options = RunOptions {
-                    speed_kmh: speed,
-                    duration_s: self.plan.duration_s,
-                    sample_rate_hz: self.plan.sample_rate_hz,
-                    seed,
-                    integrator: crate::integrate::IntegratorKind::Exact,
-                    settle_s: None,
-                };
-                let result = match sink {
-                    Some(s) => sims[key.variant].run(&self.track, &options, s)?,
-                    None => sims[key.variant].run(&self.track, &options, &mut NullSink)?,
-                };
-                (seed, result.duration_s, result.sample_rate_hz, result.positions)
-            }
-            None => (
-                0,
-                0.0,
-                0.0,
-                spectral_run(model, &self.track, speed, &SpectralGrid::default())?.positions,
-            ),
-        };
+        let (seed, duration_s, sample_rate_hz, positions): (u64, f64, f64, Vec<PositionResult>) =
+            match simulators {
+                Some(sims) => {
+                    let seed = self.plan.seeds[key.seed];
+                    let options = RunOptions {
+                        speed_kmh: speed,
+                        duration_s: self.plan.duration_s,
+                        sample_rate_hz: self.plan.sample_rate_hz,
+                        seed,
+                        integrator: crate::integrate::IntegratorKind::Exact,
+                        settle_s: None,
+                    };
+                    let result = match sink {
+                        Some(s) => sims[key.variant].run(&self.track, &options, s)?,
+                        None => sims[key.variant].run(&self.track, &options, &mut NullSink)?,
+                    };
+                    (
+                        seed,
+                        result.duration_s,
+                        result.sample_rate_hz,
+                        result.positions,
+                    )
+                }
+                None => (
+                    0,
+                    0.0,
+                    0.0,
+                    spectral_run(model, &self.track, speed, &SpectralGrid::default())?.positions,
+                ),
+            };
         Ok(SweepRun {
             run: key.index,
             vehicle: self.plan.vehicle.clone(),
@@ -452,7 +485,10 @@ impl Sweep {
             duration_s,
             sample_rate_hz,
             carbody_first_bending_hz: model.carbody_first_bending_hz(),
-            positions: positions.into_iter().map(SweepPosition::from_result).collect(),
+            positions: positions
+                .into_iter()
+                .map(SweepPosition::from_result)
+                .collect(),
         })
     }
 
@@ -465,7 +501,12 @@ impl Sweep {
             .map(|(m, name)| {
                 let r = spectral_run(m, &self.track, speed_kmh, &SpectralGrid::default())?;
                 let centre = r.spectra.into_iter().next().ok_or_else(|| {
-                    Invalid::new(m.source_path().display().to_string(), "positions", "none", "needs at least one comfort position")
+                    Invalid::new(
+                        m.source_path().display().to_string(),
+                        "positions",
+                        "none",
+                        "needs at least one comfort position",
+                    )
                 })?;
                 Ok((name.clone(), centre))
             })
@@ -477,7 +518,11 @@ impl Sweep {
 pub struct NullSink;
 
 impl TraceSink for NullSink {
-    fn begin(&mut self, _: &crate::sim::trace::RunInfo, _: &crate::sim::trace::TraceLayout) -> Result<()> {
+    fn begin(
+        &mut self,
+        _: &crate::sim::trace::RunInfo,
+        _: &crate::sim::trace::TraceLayout,
+    ) -> Result<()> {
         Ok(())
     }
     fn sample(&mut self, _: f64, _: &[f64]) -> Result<()> {
@@ -510,7 +555,14 @@ pub fn compare(plan: &SweepPlan, runs: &[SweepRun]) -> Vec<Comparison> {
         } else {
             0.0
         };
-        (sel.len(), nm, sd, mean(&|r| r.rms_wb_m_s2), mean(&|r| r.wz), mean(&|r| r.a_w_iso))
+        (
+            sel.len(),
+            nm,
+            sd,
+            mean(&|r| r.rms_wb_m_s2),
+            mean(&|r| r.wz),
+            mean(&|r| r.a_w_iso),
+        )
     };
     let pct = |x: f64, base: f64| Some(100.0 * (x - base) / base);
     let has_base = plan.variants.iter().any(|v| v == BASE);
@@ -563,7 +615,13 @@ pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
             .into());
         }
         let Some(shard) = part.shard else {
-            return Err(Invalid::new(name.clone(), "shard", "none", "is a whole sweep, not a shard").into());
+            return Err(Invalid::new(
+                name.clone(),
+                "shard",
+                "none",
+                "is a whole sweep, not a shard",
+            )
+            .into());
         };
         if Some(shard.n) != n {
             return Err(Invalid::new(
@@ -576,7 +634,13 @@ pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
         }
         for r in shard.range(part.total_runs) {
             if seen[r] {
-                return Err(Invalid::new(name.clone(), "shard", format!("{}/{}", shard.k, shard.n), "is given twice").into());
+                return Err(Invalid::new(
+                    name.clone(),
+                    "shard",
+                    format!("{}/{}", shard.k, shard.n),
+                    "is given twice",
+                )
+                .into());
             }
             seen[r] = true;
         }

@@ -145,10 +145,14 @@ impl<'a> Tee<'a> {
 
 impl TraceSink for Tee<'_> {
     fn begin(&mut self, info: &RunInfo, layout: &TraceLayout) -> Result<()> {
-        self.sinks.iter_mut().try_for_each(|s| s.begin(info, layout))
+        self.sinks
+            .iter_mut()
+            .try_for_each(|s| s.begin(info, layout))
     }
     fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()> {
-        self.sinks.iter_mut().try_for_each(|s| s.sample(t_s, values))
+        self.sinks
+            .iter_mut()
+            .try_for_each(|s| s.sample(t_s, values))
     }
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
         self.sinks.iter_mut().try_for_each(|s| s.finish(summary))

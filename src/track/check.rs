@@ -9,7 +9,6 @@
 
 use std::f64::consts::PI;
 
-
 use super::model::TrackModel;
 use super::profile::Profile;
 use crate::error::{Invalid, Result};

@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long)]
     pub variant: Option<String>,
     /// Target first bending frequency, Hz.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub target_frequency: f64,
 }
 

@@ -19,19 +19,19 @@ pub struct Args {
     #[arg(long)]
     pub variant: Option<String>,
     /// Response position along the carbody, m.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub response_at: f64,
     /// Point-force position along the carbody, m (accelerance).
-    #[arg(long, conflicts_with = "speed")]
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "speed")]
     pub force_at: Option<f64>,
     /// Speed, km/h (acceleration per metre of track irregularity).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
     /// Lowest frequency, Hz.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
     pub fmin: f64,
     /// Highest frequency, Hz.
-    #[arg(long, default_value_t = 80.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 80.0)]
     pub fmax: f64,
     /// Number of frequency points (log-spaced).
     #[arg(long, default_value_t = 2000)]

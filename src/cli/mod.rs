@@ -119,3 +119,21 @@ pub fn resolve_data_file(given: Option<&Path>, default: &str) -> PathBuf {
 pub const DEFAULT_VEHICLE: &str = "vehicles/coach.toml";
 /// The default track file.
 pub const DEFAULT_TRACK: &str = "tracks/ore-b176-low.toml";
+
+/// Names the option an output file came from in an "unwritable output" error (the library
+/// knows only the path).
+pub fn output_option<T>(result: Result<T>, option: &str) -> Result<T> {
+    fn rename(mut i: railride::Invalid, option: &str) -> railride::Invalid {
+        if i.field == "output file" {
+            i.field = option.to_string();
+        }
+        i
+    }
+    result.map_err(|e| match e {
+        railride::Error::Invalid(i) => railride::Error::Invalid(rename(i, option)),
+        railride::Error::Output(railride::io::IoError::Invalid(i)) => {
+            railride::Error::Invalid(rename(i, option))
+        }
+        other => other,
+    })
+}

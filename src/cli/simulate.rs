@@ -11,7 +11,9 @@ use railride::sim::trace::TraceSink;
 use railride::track::TrackModel;
 use railride::{Invalid, Result};
 
-use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, resolve_data_file};
+use super::{
+    DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, output_option, resolve_data_file,
+};
 
 /// Options of `railride simulate`.
 #[derive(Debug, clap::Args)]
@@ -21,31 +23,31 @@ pub struct Args {
     /// Track file (default: tracks/ore-b176-low.toml).
     pub track: Option<PathBuf>,
     /// Speed, km/h.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub speed: f64,
     /// Variant name (default: the base vehicle).
     #[arg(long)]
     pub variant: Option<String>,
     /// Recorded duration, s (default 300, the EN 12299 5-minute zone).
-    #[arg(long, conflicts_with = "length")]
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "length")]
     pub duration: Option<f64>,
     /// Recorded track length, m (instead of --duration).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub length: Option<f64>,
     /// Seed of the track synthesis.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Sample rate, Hz.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
     pub sample_rate: f64,
     /// Integrator: exact (state-space, first-order hold) or newmark (HHT-α).
     #[arg(long, default_value = "exact")]
     pub integrator: String,
     /// HHT-α parameter of the newmark integrator, in [0, 1/3] (0: average acceleration).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub hht_alpha: f64,
     /// Settling time simulated and discarded before the record, s (default: automatic).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub settle: Option<f64>,
     /// Write the trace to this CSV file.
     #[arg(long)]
@@ -57,7 +59,7 @@ pub struct Args {
     #[arg(long)]
     pub mcap: Option<PathBuf>,
     /// Sample rate of what is written to MCAP, Hz (anti-aliased decimation).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mcap_rate: Option<f64>,
 }
 
@@ -99,14 +101,20 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
 
     // Outputs are opened (and so checked writable) before the run starts.
     railride::io::mcap::check_rate(args.mcap_rate, options.sample_rate_hz)?;
-    let mut csv = args.csv.as_deref().map(CsvSink::create).transpose()?;
+    let mut csv = output_option(
+        args.csv.as_deref().map(CsvSink::create).transpose(),
+        "--csv",
+    )?;
     let mut mcap = match &args.mcap {
-        Some(path) => Some(McapSink::create(
-            path,
-            McapOptions {
-                rate_hz: args.mcap_rate,
-                topic_prefix: String::new(),
-            },
+        Some(path) => Some(output_option(
+            McapSink::create(
+                path,
+                McapOptions {
+                    rate_hz: args.mcap_rate,
+                    topic_prefix: String::new(),
+                },
+            ),
+            "--mcap",
         )?),
         None => {
             if args.mcap_rate.is_some() {
@@ -115,11 +123,13 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             None
         }
     };
-    let psd_csv = args
-        .psd_csv
-        .as_deref()
-        .map(railride::io::atomic::AtomicFile::create)
-        .transpose()?;
+    let psd_csv = output_option(
+        args.psd_csv
+            .as_deref()
+            .map(railride::io::atomic::AtomicFile::create)
+            .transpose(),
+        "--psd-csv",
+    )?;
     let mut sinks: Vec<&mut dyn TraceSink> = Vec::new();
     if let Some(s) = csv.as_mut() {
         sinks.push(s);

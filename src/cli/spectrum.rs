@@ -8,7 +8,9 @@ use railride::model::VehicleModel;
 use railride::sim::spectral::spectral_run;
 use railride::track::TrackModel;
 
-use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, resolve_data_file};
+use super::{
+    DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, output_option, resolve_data_file,
+};
 
 /// Options of `railride spectrum`.
 #[derive(Debug, clap::Args)]
@@ -18,7 +20,7 @@ pub struct Args {
     /// Track file (default: tracks/ore-b176-low.toml).
     pub track: Option<PathBuf>,
     /// Speed, km/h.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub speed: f64,
     /// Variant name (default: the base vehicle).
     #[arg(long)]
@@ -33,11 +35,13 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     railride::sim::run::check_speed(args.speed)?;
     let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
     let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
-    let psd_csv = args
-        .psd_csv
-        .as_deref()
-        .map(railride::io::atomic::AtomicFile::create)
-        .transpose()?;
+    let psd_csv = output_option(
+        args.psd_csv
+            .as_deref()
+            .map(railride::io::atomic::AtomicFile::create)
+            .transpose(),
+        "--psd-csv",
+    )?;
     let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
     let track = TrackModel::load(&track_path)?;
     let result = spectral_run(&vehicle, &track, args.speed, &SpectralGrid::default())?;

@@ -11,7 +11,9 @@ use railride::sim::sweep::{BASE, Method, Shard, Sweep, SweepOutput, merge, parse
 use railride::track::TrackModel;
 use railride::{Invalid, Result};
 
-use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, resolve_data_file};
+use super::{
+    DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, output_option, resolve_data_file,
+};
 
 /// Options of `railride sweep`.
 #[derive(Debug, clap::Args)]
@@ -36,10 +38,10 @@ pub struct Args {
     #[arg(long, default_value = "time")]
     pub method: String,
     /// Recorded duration per time-domain run, s.
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 300.0)]
     pub duration: f64,
     /// Sample rate of time-domain runs, Hz.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
     pub sample_rate: f64,
     /// Worker threads (default: all cores).
     #[arg(long)]
@@ -58,13 +60,13 @@ pub struct Args {
     pub plot: Option<PathBuf>,
     /// Also plot the centre Wb-weighted PSD per variant at this speed (km/h) to
     /// `<plot>-psd.svg`.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub psd_speed: Option<f64>,
     /// Write traces of all runs to this MCAP file (topics prefixed per run).
     #[arg(long)]
     pub mcap: Option<PathBuf>,
     /// Sample rate of what is written to MCAP, Hz (anti-aliased decimation).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mcap_rate: Option<f64>,
     /// No progress bar.
     #[arg(long)]
@@ -122,9 +124,18 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             )
         })?;
     // Outputs are checked writable before any run starts.
-    let output = args.output.as_deref().map(AtomicFile::create).transpose()?;
-    let csv = args.csv.as_deref().map(AtomicFile::create).transpose()?;
-    let plot = args.plot.as_deref().map(AtomicFile::create).transpose()?;
+    let output = output_option(
+        args.output.as_deref().map(AtomicFile::create).transpose(),
+        "--output",
+    )?;
+    let csv = output_option(
+        args.csv.as_deref().map(AtomicFile::create).transpose(),
+        "--csv",
+    )?;
+    let plot = output_option(
+        args.plot.as_deref().map(AtomicFile::create).transpose(),
+        "--plot",
+    )?;
     drop(plot);
     let track = TrackModel::load(&track_path)?;
     let sweep = pool.install(|| {
@@ -165,8 +176,14 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
 
 /// Runs `railride merge`.
 pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
-    let output = args.output.as_deref().map(AtomicFile::create).transpose()?;
-    let csv = args.csv.as_deref().map(AtomicFile::create).transpose()?;
+    let output = output_option(
+        args.output.as_deref().map(AtomicFile::create).transpose(),
+        "--output",
+    )?;
+    let csv = output_option(
+        args.csv.as_deref().map(AtomicFile::create).transpose(),
+        "--csv",
+    )?;
     let mut parts = Vec::new();
     for f in &args.files {
         let text = std::fs::read_to_string(f).map_err(|e| railride::Error::Read {

@@ -36,7 +36,7 @@ impl SweepMcap {
             .into());
         }
         check_rate(args.mcap_rate, args.sample_rate)?;
-        let writer = McapWriter::create(path)?;
+        let writer = super::output_option(McapWriter::create(path), "--mcap")?;
         let spooler = writer.spooler();
         Ok(Some(SweepMcap {
             writer,

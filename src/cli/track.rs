@@ -20,13 +20,13 @@ pub struct Args {
     /// Track file.
     pub track: PathBuf,
     /// Profile length, m.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub length: f64,
     /// Seed of the synthesis.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Grid spacing, m (default: from the shortest wavelength).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub spacing: Option<f64>,
     /// Write `x_m,z_m` to this CSV file.
     #[arg(long)]
@@ -76,7 +76,10 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         .into());
     }
     // Open the CSV before the work, so an unwritable path fails fast.
-    let csv_file = args.csv.as_deref().map(AtomicFile::create).transpose()?;
+    let csv_file = super::output_option(
+        args.csv.as_deref().map(AtomicFile::create).transpose(),
+        "--csv",
+    )?;
     // A measured profile is written from its first row; a synthesised one from 0.
     let start = match track.excitation() {
         Excitation::Measured { profile, .. } => profile.start_m(),

@@ -3,16 +3,18 @@
 //! - [`welch`] / [`WelchAccumulator`]: one-sided PSD equal to `scipy.signal.welch` (periodic
 //!   Hann, constant detrend, density scaling) for a given segment length and overlap.
 //! - [`AnalogSos`] / [`SosFilter`]: analog second-order sections and their causal digital
-//!   cascade (pre-warped bilinear per section).
+//!   cascade, by [`Discretisation::Matched`] (default: matched-z poles and zeros, numerator
+//!   fitted to the analog magnitude) or [`Discretisation::PrewarpedBilinear`] (textbook).
 //! - [`Weighting`]: EN 12299 Wb/Wd/Wc, ISO 2631-1 Wk, ISO 2631-4 Wb, Sperling B_S/B_W with exact
 //!   `|W(f)|` and digital filters.
 
 mod error;
+mod matched;
 mod sos;
 mod weighting;
 mod welch;
 
 pub use error::SignalError;
-pub use sos::{AnalogSection, AnalogSos, Biquad, SosFilter};
+pub use sos::{AnalogSection, AnalogSos, Biquad, Discretisation, SosFilter};
 pub use weighting::Weighting;
 pub use welch::{Psd, WelchAccumulator, welch};

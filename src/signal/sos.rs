@@ -1,6 +1,11 @@
-//! Second-order sections: analog prototypes, their pre-warped bilinear discretisation, and the
-//! causal digital cascade that filters time signals sample by sample.
+//! Second-order sections: analog prototypes, their two discretisations ([`Discretisation`]:
+//! matched, the default, and pre-warped bilinear), and the causal digital cascade that filters
+//! time signals sample by sample.
 //!
+//! The matched method is described in `signal/matched.rs` (matched-z poles and zeros, the
+//! zeros at infinity fitted to the analog magnitude at DC, fs/4 and fs/2).
+//!
+//! Pre-warped bilinear:
 //! An analog section is `H(s) = (b0 + b1·s + b2·s²) / (a0 + a1·s + a2·s²)` with `s` in rad/s
 //! (a first-order section has `b2 = a2 = 0`). It is discretised by the bilinear transform
 //! `s = k·(1 − z⁻¹)/(1 + z⁻¹)` with `k = ω0 / tan(ω0 / (2·fs))`, which makes the digital response
@@ -12,6 +17,37 @@ use realfft::num_complex::Complex64;
 
 use crate::error::Invalid;
 use crate::signal::SignalError;
+use crate::signal::matched::matched_biquad;
+
+/// How each analog section is turned into a digital biquad.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize)]
+pub enum Discretisation {
+    /// Matched sections (the default): poles and finite zeros by the matched-z transform
+    /// `z = e^{sT}`, the zeros at infinity as a minimum-phase numerator factor whose magnitude
+    /// matches the analog `|H|` exactly at DC, fs/4 and fs/2 (after M. Vicanek, *Matched Second
+    /// Order Digital Filters*, 2016). No frequency compression: within 0.25 % of `|W|` up to
+    /// 80 Hz at fs = 1000 Hz for every comfort weighting.
+    #[default]
+    Matched,
+    /// Bilinear transform per section, pre-warped at the section's natural frequency (the
+    /// standards' textbook method). Compresses frequency: −1.4 % (four-block) to −2.1 %
+    /// (Sperling B_S) at 80 Hz for fs = 1000 Hz.
+    PrewarpedBilinear,
+}
+
+impl Discretisation {
+    /// Both methods.
+    pub const ALL: [Discretisation; 2] =
+        [Discretisation::Matched, Discretisation::PrewarpedBilinear];
+
+    /// Short name, e.g. `matched`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Discretisation::Matched => "matched",
+            Discretisation::PrewarpedBilinear => "pre-warped bilinear",
+        }
+    }
+}
 
 /// One analog section `(b0 + b1·s + b2·s²) / (a0 + a1·s + a2·s²)`, `s` in rad/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,19 +100,16 @@ impl AnalogSos {
             .fold(0.0, f64::max)
     }
 
-    /// Pre-warped bilinear discretisation, section by section, at sample rate `fs_hz`.
-    ///
-    /// Errors when `fs_hz` is not finite and positive, or when a section's pre-warping frequency
-    /// is at or above the Nyquist frequency (it cannot be pre-warped there, and the weighting's
-    /// band is not resolved).
-    pub fn bilinear(&self, fs_hz: f64, what: &str) -> Result<SosFilter, SignalError> {
+    /// Checks `fs_hz` for either discretisation: finite, positive, and above twice every
+    /// section's natural frequency (a section at or above Nyquist cannot be pre-warped, and
+    /// the weighting's band — e.g. the 100 Hz band limit — is not resolved by either method).
+    fn check_rate(&self, fs_hz: f64, what: &str) -> Result<(), SignalError> {
         if !(fs_hz.is_finite() && fs_hz > 0.0) {
             return Err(
                 Invalid::new(what, "fs_hz", fs_hz, "sample rate must be finite and > 0").into(),
             );
         }
         let nyquist_rad_s = std::f64::consts::PI * fs_hz;
-        let mut biquads = Vec::with_capacity(self.sections.len());
         for sec in &self.sections {
             let w0 = sec.prewarp_rad_s;
             if w0 >= nyquist_rad_s {
@@ -93,14 +126,70 @@ impl AnalogSos {
                 )
                 .into());
             }
-            let k = if w0 > 0.0 {
-                w0 / (w0 / (2.0 * fs_hz)).tan()
-            } else {
-                2.0 * fs_hz
-            };
-            biquads.push(Biquad::bilinear(sec, k));
+        }
+        Ok(())
+    }
+
+    /// Pre-warped bilinear discretisation, section by section, at sample rate `fs_hz`.
+    ///
+    /// Errors when `fs_hz` is not finite and positive, or when a section's pre-warping frequency
+    /// is at or above the Nyquist frequency (it cannot be pre-warped there, and the weighting's
+    /// band is not resolved).
+    pub fn bilinear(&self, fs_hz: f64, what: &str) -> Result<SosFilter, SignalError> {
+        self.check_rate(fs_hz, what)?;
+        let biquads = self
+            .sections
+            .iter()
+            .map(|sec| {
+                let w0 = sec.prewarp_rad_s;
+                let k = if w0 > 0.0 {
+                    w0 / (w0 / (2.0 * fs_hz)).tan()
+                } else {
+                    2.0 * fs_hz
+                };
+                Biquad::bilinear(sec, k)
+            })
+            .collect();
+        Ok(SosFilter::new(self.gain, biquads, fs_hz))
+    }
+
+    /// Matched discretisation, section by section, at sample rate `fs_hz` (see
+    /// [`Discretisation::Matched`]).
+    ///
+    /// Errors as [`bilinear`](Self::bilinear) for the sample rate (same minimum), and when a
+    /// section has no real minimum-phase numerator meeting its magnitude targets (not the case
+    /// for any comfort weighting above its minimum rate).
+    pub fn matched(&self, fs_hz: f64, what: &str) -> Result<SosFilter, SignalError> {
+        self.check_rate(fs_hz, what)?;
+        let mut biquads = Vec::with_capacity(self.sections.len());
+        for (i, sec) in self.sections.iter().enumerate() {
+            let bq = matched_biquad(sec, fs_hz).ok_or_else(|| {
+                Invalid::new(
+                    what,
+                    "fs_hz",
+                    fs_hz,
+                    format!(
+                        "section {i} has no matched discretisation at this sample rate \
+                         (magnitude targets not factorable); use the bilinear method"
+                    ),
+                )
+            })?;
+            biquads.push(bq);
         }
         Ok(SosFilter::new(self.gain, biquads, fs_hz))
+    }
+
+    /// Discretisation by `method` at sample rate `fs_hz`.
+    pub fn discretise(
+        &self,
+        fs_hz: f64,
+        method: Discretisation,
+        what: &str,
+    ) -> Result<SosFilter, SignalError> {
+        match method {
+            Discretisation::Matched => self.matched(fs_hz, what),
+            Discretisation::PrewarpedBilinear => self.bilinear(fs_hz, what),
+        }
     }
 }
 

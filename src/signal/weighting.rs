@@ -23,13 +23,15 @@
 //! - ride quality, vertical, `B_W(p) = 1.14·(1 + 0.645 p + 0.056 p²)/(1 + 1.547 p + 0.252 p² +
 //!   0.00444 p³)` (low confidence: one public implementation adds a further factor).
 //!
-//! Each weighting is a cascade of sections, each pre-warped at its own natural frequency (`ω1`,
-//! `ω2`, `ω4`, `√(ω5 ω6)`; for Sperling the natural frequency of each pole pair or real pole).
+//! Each weighting is a cascade of sections. Digital filters: [`Discretisation::Matched`]
+//! (default) or [`Discretisation::PrewarpedBilinear`], each section pre-warped at its own
+//! natural frequency (`ω1`, `ω2`, `ω4`, `√(ω5 ω6)`; for Sperling the natural frequency of each
+//! pole pair or real pole).
 
 use realfft::num_complex::Complex64;
 use std::f64::consts::PI;
 
-use crate::signal::sos::{AnalogSection, AnalogSos, SosFilter};
+use crate::signal::sos::{AnalogSection, AnalogSos, Discretisation, SosFilter};
 
 /// A frequency weighting.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
@@ -293,16 +295,25 @@ impl Weighting {
         }
     }
 
-    /// Lowest sample rate (exclusive) at which [`digital`](Self::digital) works, Hz: twice the
-    /// highest section frequency.
+    /// Lowest sample rate (exclusive) at which [`digital`](Self::digital) works (either
+    /// discretisation), Hz: twice the highest section frequency — 200 Hz for the EN/ISO
+    /// weightings (their 100 Hz band limit must lie below Nyquist to be resolved).
     pub fn min_sample_rate_hz(&self) -> f64 {
         2.0 * self.sections().max_prewarp_hz()
     }
 
-    /// The causal digital filter at `fs_hz` (Hz): pre-warped bilinear transform per section.
+    /// The causal digital filter at `fs_hz` (Hz) by the default discretisation,
+    /// [`Discretisation::Matched`].
     ///
     /// Errors when `fs_hz` is not above [`min_sample_rate_hz`](Self::min_sample_rate_hz).
     pub fn digital(&self, fs_hz: f64) -> crate::Result<SosFilter> {
-        Ok(self.sections().bilinear(fs_hz, self.name())?)
+        self.digital_with(fs_hz, Discretisation::default())
+    }
+
+    /// The causal digital filter at `fs_hz` (Hz) by `method`.
+    ///
+    /// Errors when `fs_hz` is not above [`min_sample_rate_hz`](Self::min_sample_rate_hz).
+    pub fn digital_with(&self, fs_hz: f64, method: Discretisation) -> crate::Result<SosFilter> {
+        Ok(self.sections().discretise(fs_hz, method, self.name())?)
     }
 }

@@ -1,7 +1,14 @@
 //! Comfort weightings: exact analog magnitudes against the reference spot values, and the
-//! pre-warped bilinear digital filters against their analog responses.
+//! pre-warped bilinear digital filters (the textbook method, `Discretisation::PrewarpedBilinear`)
+//! against their analog responses. The default matched filters: `tests/signal_matched.rs`.
 
-use railride::signal::Weighting;
+use railride::signal::{Discretisation, SosFilter, Weighting};
+
+/// The pre-warped bilinear filter of `w` at `fs`.
+fn bilinear(w: Weighting, fs: f64) -> SosFilter {
+    w.digital_with(fs, Discretisation::PrewarpedBilinear)
+        .unwrap()
+}
 
 /// Frequencies of the spot values, Hz (reference-values.json `a_weighting_spot_values`).
 const F_HZ: [f64; 13] = [
@@ -218,7 +225,7 @@ fn en_and_iso_wb_normalisations_are_consistent() {
 /// Worst relative magnitude error of the digital filter against the analog weighting on a
 /// log grid from 0.1 Hz to `f_max`.
 fn worst_error(w: Weighting, fs: f64, f_max: f64) -> (f64, f64) {
-    let d = w.digital(fs).unwrap();
+    let d = bilinear(w, fs);
     let mut worst = (0.0_f64, 0.0);
     let mut f = 0.1_f64;
     loop {
@@ -245,8 +252,8 @@ fn compression(f: f64, fs: f64) -> f64 {
 
 /// Pre-warped bilinear discretisation at fs = 1000 Hz follows the analog response: within 1 %
 /// up to 50 Hz for every weighting, and never worse than the bilinear compression bound up to
-/// 80 Hz (per-section pre-warping cannot reach 1 % at 80 Hz for most weightings; see the
-/// report and docs/comfort.md).
+/// 80 Hz (per-section pre-warping cannot reach 1 % at 80 Hz for most weightings — the reason
+/// the matched method is the default; see docs/comfort.md).
 #[test]
 fn digital_follows_analog_at_1000_hz() {
     let fs = 1000.0;
@@ -265,7 +272,7 @@ fn digital_follows_analog_at_1000_hz() {
         // itself for the rounding of the bound's derivation).
         let mut f = 1.0;
         while f <= 80.0 {
-            let d = w.digital(fs).unwrap();
+            let d = bilinear(w, fs);
             let e = d.response(f).norm() / w.magnitude(f) - 1.0;
             assert!(
                 e.abs() <= 1.02 * compression(f, fs) + 1e-4,
@@ -292,7 +299,7 @@ fn en_wb_prewarped_errors_match_reference_table() {
     ];
     let w = Weighting::EnWb;
     for (fs, rows) in table {
-        let d = w.digital(fs).unwrap();
+        let d = bilinear(w, fs);
         for (f, pct) in rows {
             let e = 100.0 * (d.response(f).norm() / w.magnitude(f) - 1.0);
             assert!(
@@ -309,7 +316,7 @@ fn discretisation_converges_second_order() {
     // Ratio in [3.6, 4.4]: the leading term is (ωT)²/12; higher-order terms shift it slightly.
     for w in Weighting::ALL {
         let e = |fs: f64| {
-            let d = w.digital(fs).unwrap();
+            let d = bilinear(w, fs);
             (d.response(31.5).norm() / w.magnitude(31.5) - 1.0).abs()
         };
         let (e1, e2) = (e(1000.0), e(2000.0));
@@ -322,14 +329,14 @@ fn discretisation_converges_second_order() {
     }
 }
 
-/// A steady sine through the digital filter comes out scaled by the filter's |H(f)|, and so
-/// by the analog |W(f)| to within the discretisation error.
+/// A steady sine through the pre-warped bilinear filter comes out scaled by the filter's
+/// |H(f)|, and so by the analog |W(f)| to within the discretisation error.
 #[test]
 fn steady_sine_is_scaled_by_magnitude() {
     let fs = 1000.0;
     for w in Weighting::ALL {
         for f in [1.0, 5.0, 16.0, 40.0] {
-            let mut d = w.digital(fs).unwrap();
+            let mut d = bilinear(w, fs);
             let h = d.response(f).norm();
             // 30 s: the slowest pole (0.4 Hz, ζ = 0.71) has decayed by e^-53 well before the
             // last 10 s, which are measured (an integer number of periods for these f).
@@ -361,7 +368,8 @@ fn steady_sine_is_scaled_by_magnitude() {
     }
 }
 
-/// A sample rate that puts a weighting section at or above Nyquist is refused as bad input.
+/// A sample rate that puts a weighting section at or above Nyquist is refused as bad input
+/// (both discretisations share the rule).
 #[test]
 fn too_low_sample_rate_is_an_error() {
     for w in [
@@ -372,10 +380,12 @@ fn too_low_sample_rate_is_an_error() {
         Weighting::IsoWb,
     ] {
         assert!((w.min_sample_rate_hz() - 200.0).abs() < 1e-9);
-        let e = w.digital(200.0).unwrap_err();
-        assert!(e.is_invalid_input());
-        assert!(e.to_string().contains("fs_hz"), "{e}");
-        assert!(w.digital(200.5).is_ok());
+        for m in Discretisation::ALL {
+            let e = w.digital_with(200.0, m).unwrap_err();
+            assert!(e.is_invalid_input());
+            assert!(e.to_string().contains("fs_hz"), "{e}");
+            assert!(w.digital_with(200.5, m).is_ok());
+        }
     }
     // B_W: its highest pole at 313.3 rad/s (49.86 Hz).
     assert!((Weighting::SperlingBw.min_sample_rate_hz() - 99.72).abs() < 0.01);
@@ -426,8 +436,8 @@ mod properties {
     }
 }
 
-/// At fs = 2000 Hz (errors quartered, second-order convergence) every weighting's digital
-/// filter is within 1 % of the analog response up to 80 Hz.
+/// At fs = 2000 Hz (errors quartered, second-order convergence) every weighting's pre-warped
+/// bilinear filter is within 1 % of the analog response up to 80 Hz.
 #[test]
 fn digital_within_one_percent_to_80_hz_at_2000_hz() {
     for w in Weighting::ALL {

@@ -41,7 +41,7 @@ fn stationary_sine_by_hand() {
     assert!(rel(c.rms_m_s2, a / SQRT_2) < 1e-9);
     // P95 of 60 steady blocks: only the first block carries the start-up transient, and the
     // linear interpolation (index 56.05) uses sorted blocks 57 and 58; the digital |Wb| at 5 Hz
-    // is within 1e-5 of the analog value (0.4 Hz and 16 Hz sections pre-warped).
+    // is 1.05e-5 above the analog value (matched discretisation, tests/signal_matched.rs).
     assert!(
         rel(c.a_zp95_wb_m_s2, by_hand_wb) < 1e-4,
         "{}",

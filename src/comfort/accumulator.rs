@@ -6,7 +6,7 @@ use crate::comfort::{
     en12299_scale, iso2631_scale, sperling_comfort_scale,
 };
 use crate::error::Invalid;
-use crate::signal::{SosFilter, Weighting, WelchAccumulator};
+use crate::signal::{Discretisation, SosFilter, Weighting, WelchAccumulator};
 
 /// Streaming comfort evaluation at one position: push acceleration samples (m/s²) as they are
 /// produced; memory is bounded (the list of 5-s block rms values, a 5-s ring of squared Wb
@@ -47,11 +47,19 @@ fn invalid(
 }
 
 impl ComfortAccumulator {
-    /// A new evaluation at sample rate `fs_hz` (Hz).
+    /// A new evaluation at sample rate `fs_hz` (Hz), weightings by the default
+    /// [`Discretisation::Matched`].
     ///
     /// Errors when the rate is not finite and positive or too low for a weighting (every
     /// section of Wb, Wk and B_S must lie below Nyquist: `fs > 200 Hz`).
     pub fn new(fs_hz: f64) -> crate::Result<Self> {
+        Self::with_discretisation(fs_hz, Discretisation::default())
+    }
+
+    /// A new evaluation at sample rate `fs_hz` (Hz) with the weightings discretised by
+    /// `method` (e.g. [`Discretisation::PrewarpedBilinear`] to compare with the textbook
+    /// filters). Errors as [`new`](Self::new).
+    pub fn with_discretisation(fs_hz: f64, method: Discretisation) -> crate::Result<Self> {
         let source = "comfort".to_string();
         if !(fs_hz.is_finite() && fs_hz > 0.0) {
             return Err(invalid(
@@ -61,9 +69,9 @@ impl ComfortAccumulator {
                 "sample rate must be finite and > 0",
             ));
         }
-        let wb = Weighting::EnWb.digital(fs_hz)?;
-        let wk = Weighting::IsoWk.digital(fs_hz)?;
-        let bs = Weighting::SperlingBs.digital(fs_hz)?;
+        let wb = Weighting::EnWb.digital_with(fs_hz, method)?;
+        let wk = Weighting::IsoWk.digital_with(fs_hz, method)?;
+        let bs = Weighting::SperlingBs.digital_with(fs_hz, method)?;
         let n_block = block_len(fs_hz);
         let (nperseg, noverlap) = comfort_welch_segment(fs_hz);
         Ok(ComfortAccumulator {

@@ -3,7 +3,8 @@
 //!
 //! Two ways in:
 //! - **time traces** ([`ComfortAccumulator`], [`evaluate`]): the vertical acceleration is
-//!   filtered causally by the pre-warped digital weightings (EN 12299 Wb, ISO 2631-1 Wk,
+//!   filtered causally by the digital weightings (default matched discretisation, within
+//!   0.25 % of the analog |W| up to 80 Hz at 1 kHz; EN 12299 Wb, ISO 2631-1 Wk,
 //!   Sperling B_S); `rms`, weighted rms, consecutive 5-s block rms of the Wb signal, their 95th
 //!   percentile (linear interpolation, numpy's default) and Welch PSDs are accumulated;
 //! - **spectra** ([`from_psd`]): the weighted mean squares are `∫ |W(f)|² G(f) df` with the exact

@@ -222,59 +222,104 @@ fn steady_sine_is_scaled_by_analog_magnitude() {
     }
 }
 
-/// Phase against the analog weighting, 0.5–20 Hz: the matched filter leads the analog one by
-/// a nearly constant time of about a third of a sample per analog zero at infinity (a
-/// minimum-phase numerator replaces the analog roll-off lag); the bilinear filter is within
-/// 0.6° at 1000 Hz.
+/// Phase against the analog weighting, 0.5–20 Hz (and to 80 Hz): the matched sections alone
+/// lead the analog weighting by a nearly constant 0.31–0.39 sample per analog zero at infinity
+/// (a minimum-phase numerator replaces the analog roll-off lag); the final all-pass restores
+/// the analog group delay at DC, and the phase then agrees to hundredths of a degree — closer
+/// than the pre-warped bilinear filter.
 #[test]
 fn phase_close_to_analog() {
     for fs in [400.0, 1000.0, 2000.0] {
         for w in Weighting::ALL {
             let sos = w.sections();
-            // Zeros at infinity of the whole weighting.
             let deg = |c: [f64; 3]| c.iter().rposition(|&x| x != 0.0).unwrap();
+            // Zeros at infinity of the whole weighting.
             let n_inf: usize = sos.sections.iter().map(|s| deg(s.a) - deg(s.b)).sum();
-            let (dm, db) = (
-                matched(w, fs),
-                w.digital_with(fs, Discretisation::PrewarpedBilinear)
-                    .unwrap(),
+            let dm = matched(w, fs);
+            let db = w
+                .digital_with(fs, Discretisation::PrewarpedBilinear)
+                .unwrap();
+            // The matched sections without the all-pass (the last biquad).
+            let n = sos.sections.len();
+            assert_eq!(
+                dm.sections().len(),
+                n + 1,
+                "{}: all-pass appended",
+                w.name()
             );
+            let bare = SosFilter::new(dm.gain(), dm.sections()[..n].to_vec(), fs);
+            let ap = dm.sections()[n];
+            // All-pass form (α + z⁻¹)/(1 + α z⁻¹), |α| < 1.
+            assert!(ap.b == [ap.a[0], 1.0, 0.0] && ap.a[1] == 0.0 && ap.a[0].abs() < 1.0);
             let (mut worst_m, mut worst_b, mut lead_max) = ((0.0_f64, 0.0), 0.0_f64, 0.0_f64);
+            let mut worst_80 = 0.0_f64;
             let mut f = 0.5_f64;
-            while f <= 20.0 + 1e-9 {
+            while f <= 80.0 + 1e-9 {
                 let a = w.response(f);
                 let pm = (dm.response(f) / a).arg().to_degrees();
-                let pb = (db.response(f) / a).arg().to_degrees();
-                if pm.abs() > worst_m.0.abs() {
-                    worst_m = (pm, f);
+                if f <= 20.0 + 1e-9 {
+                    let pb = (db.response(f) / a).arg().to_degrees();
+                    let p_bare = (bare.response(f) / a).arg().to_degrees();
+                    if pm.abs() > worst_m.0.abs() {
+                        worst_m = (pm, f);
+                    }
+                    worst_b = worst_b.max(pb.abs());
+                    // Lead of the bare sections as a time, in samples.
+                    lead_max = lead_max.max(p_bare / 360.0 / f * fs);
                 }
-                worst_b = worst_b.max(pb.abs());
-                // Time lead equivalent, in samples.
-                lead_max = lead_max.max(pm / 360.0 / f * fs);
+                worst_80 = worst_80.max(pm.abs());
                 f *= 1.01;
             }
             eprintln!(
-                "{:14} fs={fs}: phase(matched) − phase(analog) worst {:+.2}° at {:.1} Hz \
-                 (lead ≤ {lead_max:.2} samples = {:.3} ms, {n_inf} zeros at infinity); bilinear ≤ {worst_b:.2}°",
+                "{:14} fs={fs}: phase(matched) − phase(analog) worst 0.5–20 Hz {:+.4}° at {:.1} Hz, \
+                 to 80 Hz {worst_80:.3}°; without the all-pass lead ≤ {lead_max:.2} samples \
+                 ({n_inf} zeros at infinity); bilinear ≤ {worst_b:.2}° to 20 Hz",
                 w.name(),
                 worst_m.0,
                 worst_m.1,
-                1e3 * lead_max / fs
             );
-            // Matched: a lead (positive) of at most 0.4 sample per zero at infinity (measured
-            // 0.31–0.39 sample per zero at fs = 400–2000 Hz).
-            assert!(worst_m.0 >= 0.0);
-            assert!(lead_max <= 0.4 * n_inf as f64, "{}: {lead_max}", w.name());
-            // At 1000 Hz the worst is 7.7° (20 Hz); bound 8°.
-            if fs == 1000.0 {
-                assert!(worst_m.0 < 8.0, "{}: {:?}", w.name(), worst_m);
-            }
-            // Bilinear, for comparison: within 1° at fs ≥ 1000 Hz (measured ≤ 0.53° at 1000 Hz,
-            // 3.3° at 400 Hz).
+            // Bare sections: a lead of at most 0.4 sample per zero at infinity (measured
+            // 0.31–0.39) — what the all-pass corrects.
+            assert!(
+                lead_max > 0.0 && lead_max <= 0.4 * n_inf as f64,
+                "{}: {lead_max}",
+                w.name()
+            );
+            // With the all-pass: 0.05° to 20 Hz (measured ≤ 0.03° at 400 Hz, 0.002° at
+            // 1000 Hz) and 0.5° to 80 Hz at fs ≥ 1000 Hz (measured ≤ 0.15°).
+            assert!(worst_m.0.abs() < 0.05, "{}: {:?}", w.name(), worst_m);
             if fs >= 1000.0 {
+                assert!(worst_80 < 0.5, "{}: {worst_80}", w.name());
+                // Bilinear, for comparison: within 1° at fs ≥ 1000 Hz (measured ≤ 0.53° at
+                // 1000 Hz, 3.3° at 400 Hz).
                 assert!(worst_b < 1.0, "{}: {worst_b}", w.name());
             }
         }
+    }
+}
+
+/// The all-pass has the group delay it is built for: D = (1 − α)/(1 + α) samples at DC equals
+/// the analog minus the bare sections' group delay at DC (numerical derivative of the phase at
+/// 0.01 Hz).
+#[test]
+fn all_pass_restores_group_delay_at_dc() {
+    let fs = 1000.0;
+    for w in Weighting::ALL {
+        let dm = matched(w, fs);
+        let n = w.sections().sections.len();
+        let bare = SosFilter::new(dm.gain(), dm.sections()[..n].to_vec(), fs);
+        let alpha = dm.sections()[n].a[0];
+        let d = (1.0 - alpha) / (1.0 + alpha);
+        // Phase of bare/analog at a low frequency over ω: the lead in samples.
+        let f = 0.01;
+        let lead = (bare.response(f) / w.response(f)).arg() / (2.0 * PI * f / fs);
+        eprintln!(
+            "{:14} all-pass D = {d:.5} samples, measured lead {lead:.5}",
+            w.name()
+        );
+        // 1e-3 sample: the lead's own variation between DC and 0.01 Hz (quadratic in f) and
+        // rounding of the phase near the 0.4 Hz high-pass zeros.
+        assert!((d - lead).abs() < 1e-3, "{}: {d} vs {lead}", w.name());
     }
 }
 

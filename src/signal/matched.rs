@@ -26,6 +26,11 @@
 //! Matching at DC, fs/4 and fs/2 (rather than at the section's own frequency) keeps the
 //! linear solve well conditioned at every sample rate: the three `φ` vectors are `(1, 0, 0)`,
 //! `(½, ½, 1)`, `(0, 1, 0)`.
+//!
+//! 3. **Phase.** The cascade of such sections leads the analog weighting by a nearly constant
+//!    time (≈ 1.07 samples for the four-block weightings, 0.39 for Sperling B_S at 1 kHz); one
+//!    first-order all-pass at the end of the cascade ([`delay_deficit`]) restores the analog
+//!    group delay at DC, leaving the magnitude untouched.
 
 use realfft::num_complex::Complex64;
 use std::f64::consts::PI;
@@ -141,7 +146,10 @@ fn match_omegas(d: usize, zero_at_dc: bool) -> Option<Vec<f64>> {
 
 /// Matched biquad of `sec` at `fs_hz`; `None` when no real minimum-phase factor meets the
 /// magnitude targets (never the case for the comfort weightings above their minimum rate).
-pub(crate) fn matched_biquad(sec: &AnalogSection, fs_hz: f64) -> Option<Biquad> {
+///
+/// Also returns the section's group-delay deficit at DC, samples: analog minus digital group
+/// delay at `f → 0` (see [`delay_deficit`]).
+pub(crate) fn matched_biquad(sec: &AnalogSection, fs_hz: f64) -> Option<(Biquad, f64)> {
     let t = 1.0 / fs_hz;
     let den = trimmed(&sec.a);
     let num_full = trimmed(&sec.b);
@@ -159,7 +167,8 @@ pub(crate) fn matched_biquad(sec: &AnalogSection, fs_hz: f64) -> Option<Biquad> 
     let d = deg_den - deg_num;
 
     let a = matched_roots(den, t);
-    let mut z: ZPoly = matched_roots(num, t);
+    let z_finite: ZPoly = matched_roots(num, t);
+    let mut z = z_finite.clone();
     for _ in 0..n_dc {
         z = mul(&z, &[1.0, -1.0]);
     }
@@ -211,8 +220,37 @@ pub(crate) fn matched_biquad(sec: &AnalogSection, fs_hz: f64) -> Option<Biquad> 
         [coef(&b, 0), coef(&b, 1), coef(&b, 2)],
         [coef(&a, 1), coef(&a, 2)],
     );
-    bq.b.iter()
-        .chain(&bq.a)
-        .all(|c| c.is_finite())
-        .then_some(bq)
+    // Group delays at DC, samples. Analog: a polynomial c0 + c1 s + … (after its s^m factor,
+    // whose phase is constant) has phase ≈ ω c1/c0, i.e. delay −c1/c0. Digital: a polynomial
+    // Σ p_k z⁻ᵏ has delay Σ k p_k / Σ p_k; each (1 − z⁻¹) from a zero at s = 0 adds ½.
+    let ratio = |c: &[f64]| if c.len() > 1 { c[1] / c[0] } else { 0.0 };
+    let tau_analog = fs_hz * (ratio(den) - ratio(num));
+    let tau_digital = poly_delay(&z_finite) + 0.5 * n_dc as f64 + poly_delay(&e) - poly_delay(&a);
+    let deficit = tau_analog - tau_digital;
+    (bq.b.iter().chain(&bq.a).all(|c| c.is_finite()) && deficit.is_finite())
+        .then_some((bq, deficit))
+}
+
+/// Group delay at DC of `Σ p_k z⁻ᵏ`, samples (infinite when `Σ p_k = 0`).
+fn poly_delay(p: &[f64]) -> f64 {
+    let sum: f64 = p.iter().sum();
+    let moment: f64 = p.iter().enumerate().map(|(k, c)| k as f64 * c).sum();
+    moment / sum
+}
+
+/// The first-order all-pass `(α + z⁻¹)/(1 + α z⁻¹)`, `α = (1 − D)/(1 + D)`, whose group delay
+/// at DC is `D` samples and is maximally flat there (Thiran); `None` unless `D > 0` (`|α| < 1`).
+///
+/// The matched sections lead the analog weighting: each zero at infinity is realised by a
+/// minimum-phase factor instead of the analog roll-off, and each matched pole or finite zero
+/// is about half a sample short of (or over) the analog delay. The deficit is nearly constant
+/// over the band (0.31–0.39 sample per zero at infinity), so this all-pass, with `D` the
+/// summed deficit at DC, restores the analog phase to within hundredths of a degree below
+/// 20 Hz without touching the magnitude.
+pub(crate) fn delay_deficit(deficit_samples: f64) -> Option<Biquad> {
+    let d = deficit_samples;
+    (d.is_finite() && d > 1e-9).then(|| {
+        let alpha = (1.0 - d) / (1.0 + d);
+        Biquad::new([alpha, 1.0, 0.0], [alpha, 0.0])
+    })
 }

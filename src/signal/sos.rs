@@ -17,7 +17,7 @@ use realfft::num_complex::Complex64;
 
 use crate::error::Invalid;
 use crate::signal::SignalError;
-use crate::signal::matched::matched_biquad;
+use crate::signal::matched::{delay_deficit, matched_biquad};
 
 /// How each analog section is turned into a digital biquad.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize)]
@@ -25,8 +25,9 @@ pub enum Discretisation {
     /// Matched sections (the default): poles and finite zeros by the matched-z transform
     /// `z = e^{sT}`, the zeros at infinity as a minimum-phase numerator factor whose magnitude
     /// matches the analog `|H|` exactly at DC, fs/4 and fs/2 (after M. Vicanek, *Matched Second
-    /// Order Digital Filters*, 2016). No frequency compression: within 0.25 % of `|W|` up to
-    /// 80 Hz at fs = 1000 Hz for every comfort weighting.
+    /// Order Digital Filters*, 2016), then a first-order all-pass restoring the analog group
+    /// delay at DC. No frequency compression: within 0.25 % of `|W|` up to 80 Hz at
+    /// fs = 1000 Hz for every comfort weighting; phase within 0.01° of the analog below 20 Hz.
     #[default]
     Matched,
     /// Bilinear transform per section, pre-warped at the section's natural frequency (the
@@ -154,16 +155,19 @@ impl AnalogSos {
     }
 
     /// Matched discretisation, section by section, at sample rate `fs_hz` (see
-    /// [`Discretisation::Matched`]).
+    /// [`Discretisation::Matched`]): one biquad per analog section, followed by one
+    /// first-order all-pass that restores the analog group delay at DC (omitted when the
+    /// matched sections do not lead).
     ///
     /// Errors as [`bilinear`](Self::bilinear) for the sample rate (same minimum), and when a
     /// section has no real minimum-phase numerator meeting its magnitude targets (not the case
     /// for any comfort weighting above its minimum rate).
     pub fn matched(&self, fs_hz: f64, what: &str) -> Result<SosFilter, SignalError> {
         self.check_rate(fs_hz, what)?;
-        let mut biquads = Vec::with_capacity(self.sections.len());
+        let mut biquads = Vec::with_capacity(self.sections.len() + 1);
+        let mut deficit = 0.0;
         for (i, sec) in self.sections.iter().enumerate() {
-            let bq = matched_biquad(sec, fs_hz).ok_or_else(|| {
+            let (bq, lead) = matched_biquad(sec, fs_hz).ok_or_else(|| {
                 Invalid::new(
                     what,
                     "fs_hz",
@@ -175,7 +179,10 @@ impl AnalogSos {
                 )
             })?;
             biquads.push(bq);
+            deficit += lead;
         }
+        // Restore the analog group delay at DC (magnitude 1).
+        biquads.extend(delay_deficit(deficit));
         Ok(SosFilter::new(self.gain, biquads, fs_hz))
     }
 

@@ -1,9 +1,9 @@
-//! Comfort evaluation cost: 300 s at 1 kHz for 3 positions (the benchmark), plus the
-//! pieces (weighting filters, Welch).
+//! Comfort evaluation cost: 300 s at 1 kHz for 3 positions (the benchmark, default
+//! matched weightings), plus the pieces (weighting filters by both discretisations, Welch).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use railride::comfort::{ComfortAccumulator, evaluate};
-use railride::signal::{Weighting, welch};
+use railride::signal::{Discretisation, Weighting, welch};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -41,16 +41,18 @@ fn bench(c: &mut Criterion) {
             black_box(acc.count())
         })
     });
-    g.bench_function("EN Wb filter 300 s @ 1 kHz", |b| {
-        let mut f = Weighting::EnWb.digital(FS).unwrap();
-        b.iter(|| {
-            let mut s = 0.0;
-            for &v in &x[0] {
-                s += f.process(v);
-            }
-            black_box(s)
-        })
-    });
+    for m in Discretisation::ALL {
+        g.bench_function(format!("EN Wb filter ({}) 300 s @ 1 kHz", m.name()), |b| {
+            let mut f = Weighting::EnWb.digital_with(FS, m).unwrap();
+            b.iter(|| {
+                let mut s = 0.0;
+                for &v in &x[0] {
+                    s += f.process(v);
+                }
+                black_box(s)
+            })
+        });
+    }
     g.bench_function("welch 300 s @ 1 kHz nperseg 5000", |b| {
         b.iter(|| black_box(welch(&x[0], FS, 5000, 2500).unwrap()))
     });

@@ -167,7 +167,7 @@ fn poles_matched_and_minimum_phase() {
 }
 
 /// Every weighting has a matched filter at every rate above its minimum, up to 50 kHz: stable
-/// poles and a finite response.
+/// poles, a finite response, and accurate magnitude in the comfort band at high rates.
 #[test]
 fn matched_exists_at_all_rates() {
     for w in Weighting::ALL {
@@ -181,6 +181,15 @@ fn matched_exists_at_all_rates() {
             }
             for f in [0.5, 10.0, fs / 4.0] {
                 assert!(d.response(f).norm().is_finite());
+            }
+            // Accurate at high rates too (no loss to poles crowding z = 1): 0.1 % at 1 and
+            // 10 Hz once fs ≥ 1000 Hz (the error there falls as (f/fs)², measured ≤ 4.2e-5 at
+            // 1000 Hz; rounding stays far below at 50 kHz).
+            if fs >= 1000.0 {
+                for f in [1.0, 10.0] {
+                    let e = d.response(f).norm() / w.magnitude(f) - 1.0;
+                    assert!(e.abs() < 1e-3, "{} at fs {fs}, {f} Hz: {e}", w.name());
+                }
             }
             fs *= 1.07;
         }

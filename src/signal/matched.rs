@@ -29,7 +29,7 @@
 //!
 //! 3. **Phase.** The cascade of such sections leads the analog weighting by a nearly constant
 //!    time (≈ 1.07 samples for the four-block weightings, 0.39 for Sperling B_S at 1 kHz); one
-//!    first-order all-pass at the end of the cascade ([`delay_deficit`]) restores the analog
+//!    first-order all-pass at the end of the cascade ([`group_delay_all_pass`]) restores the analog
 //!    group delay at DC, leaving the magnitude untouched.
 
 use realfft::num_complex::Complex64;
@@ -148,7 +148,7 @@ fn match_omegas(d: usize, zero_at_dc: bool) -> Option<Vec<f64>> {
 /// magnitude targets (never the case for the comfort weightings above their minimum rate).
 ///
 /// Also returns the section's group-delay deficit at DC, samples: analog minus digital group
-/// delay at `f → 0` (see [`delay_deficit`]).
+/// delay at `f → 0` (see [`group_delay_all_pass`]).
 pub(crate) fn matched_biquad(sec: &AnalogSection, fs_hz: f64) -> Option<(Biquad, f64)> {
     let t = 1.0 / fs_hz;
     let den = trimmed(&sec.a);
@@ -247,7 +247,7 @@ fn poly_delay(p: &[f64]) -> f64 {
 /// over the band (0.31–0.39 sample per zero at infinity), so this all-pass, with `D` the
 /// summed deficit at DC, restores the analog phase to within hundredths of a degree below
 /// 20 Hz without touching the magnitude.
-pub(crate) fn delay_deficit(deficit_samples: f64) -> Option<Biquad> {
+pub(crate) fn group_delay_all_pass(deficit_samples: f64) -> Option<Biquad> {
     let d = deficit_samples;
     (d.is_finite() && d > 1e-9).then(|| {
         let alpha = (1.0 - d) / (1.0 + d);

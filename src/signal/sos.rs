@@ -17,7 +17,7 @@ use realfft::num_complex::Complex64;
 
 use crate::error::Invalid;
 use crate::signal::SignalError;
-use crate::signal::matched::{delay_deficit, matched_biquad};
+use crate::signal::matched::{group_delay_all_pass, matched_biquad};
 
 /// How each analog section is turned into a digital biquad.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize)]
@@ -182,7 +182,7 @@ impl AnalogSos {
             deficit += lead;
         }
         // Restore the analog group delay at DC (magnitude 1).
-        biquads.extend(delay_deficit(deficit));
+        biquads.extend(group_delay_all_pass(deficit));
         Ok(SosFilter::new(self.gain, biquads, fs_hz))
     }
 

@@ -24,8 +24,8 @@
 //!   0.00444 p³)` (low confidence: one public implementation adds a further factor).
 //!
 //! Each weighting is a cascade of sections. Digital filters: [`Discretisation::Matched`]
-//! (default) or [`Discretisation::PrewarpedBilinear`], each section pre-warped at its own
-//! natural frequency (`ω1`, `ω2`, `ω4`, `√(ω5 ω6)`; for Sperling the natural frequency of each
+//! (default) or [`Discretisation::PrewarpedBilinear`] (each section pre-warped at its own
+//! natural frequency: `ω1`, `ω2`, `ω4`, `√(ω5 ω6)`; for Sperling the natural frequency of each
 //! pole pair or real pole).
 
 use realfft::num_complex::Complex64;

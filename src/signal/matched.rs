@@ -32,7 +32,7 @@
 //!    first-order all-pass at the end of the cascade ([`group_delay_all_pass`]) restores the analog
 //!    group delay at DC, leaving the magnitude untouched.
 
-use realfft::num_complex::Complex64;
+use rustfft::num_complex::Complex64;
 use std::f64::consts::PI;
 
 use crate::signal::sos::{AnalogSection, Biquad};

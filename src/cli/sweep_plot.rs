@@ -54,9 +54,26 @@ pub fn psd_plot(
     speed_kmh: f64,
     spectra: &[(String, PositionSpectrum)],
 ) -> Result<()> {
+    // The geometric filtering of the wheelsets puts deep zeros in the spectrum; show six
+    // decades below the highest value (deeper values are drawn at that floor).
+    let top = spectra
+        .iter()
+        .flat_map(|(_, s)| s.psd_wb.iter().copied())
+        .fold(0.0, f64::max);
+    let floor = top * 1e-6;
     let series: Vec<(String, Vec<f64>, Vec<f64>)> = spectra
         .iter()
-        .map(|(v, s)| (v.clone(), s.frequency_hz.clone(), s.psd_wb.clone()))
+        .map(|(v, s)| {
+            // The weighting band, 0.4–100 Hz (the weighted PSD is zero outside it).
+            let (f, psd): (Vec<f64>, Vec<f64>) = s
+                .frequency_hz
+                .iter()
+                .zip(&s.psd_wb)
+                .filter(|(f, _)| (0.4..=100.0).contains(*f))
+                .map(|(f, p)| (*f, p.max(floor)))
+                .unzip();
+            (v.clone(), f, psd)
+        })
         .collect();
     let title = format!(
         "{} on {} at {speed_kmh} km/h: Wb-weighted acceleration PSD at the centre, (m/s²)²/Hz",

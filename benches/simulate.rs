@@ -1,7 +1,7 @@
 //! Speed of a time-domain run and of the spectral method on the shipped coach.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railride::integrate::IntegratorKind;
+use railride::integrate::{IntegratorKind, build};
 use railride::linear::spectrum::SpectralGrid;
 use railride::model::VehicleModel;
 use railride::sim::run::{RunOptions, Simulator};
@@ -45,6 +45,36 @@ fn bench(c: &mut Criterion) {
         b.iter(|| spectral_run(&vehicle, &track, 300.0, &SpectralGrid::default()).unwrap())
     });
     group.finish();
+
+    // One exact step (state update + all outputs) against the state size: the coach with mode
+    // cut-offs of 100, 300 (default) and 1000 Hz.
+    let mut steps = c.benchmark_group("exact step");
+    let path = data("vehicles/coach.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    for cutoff in [100.0, 300.0, 1000.0] {
+        let t = text.replace(
+            "mode_cutoff_hz = 300.0",
+            &format!("mode_cutoff_hz = {cutoff:.1}"),
+        );
+        let v = VehicleModel::from_text(t, &path, Some("bars-12hz")).unwrap();
+        let outputs = v.outputs();
+        let mut integ = build(IntegratorKind::Exact, v.system(), &outputs, 1e-3).unwrap();
+        let nw = v.system().wheelsets();
+        let state = 2 * v.system().dof();
+        let mut y = vec![0.0; outputs.len()];
+        let mut u = vec![0.0; 2 * nw];
+        let mut k = 0u64;
+        steps.bench_function(format!("state {state}, {} outputs", outputs.len()), |b| {
+            b.iter(|| {
+                k += 1;
+                u[0] = (k as f64 * 1e-3).sin() * 1e-3;
+                integ.step(&u);
+                integ.outputs(&mut y);
+                y[0]
+            })
+        });
+    }
+    steps.finish();
 }
 
 criterion_group!(benches, bench);

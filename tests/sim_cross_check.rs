@@ -215,3 +215,38 @@ fn welch_psd_matches_spectral_psd_in_third_octaves() {
     }
     eprintln!("worst band ratio {worst:.3}");
 }
+
+/// Grid convergence of the spectral method: the default grid (0.04 Hz, 12 points per
+/// geometric-filter period) gives the indices of a grid eight times finer within 0.3 % at every
+/// position, for the coach with and without bars at 60, 160 and 300 km/h (the trapezoid rule on
+/// resonances resolved by ≥ 6 points a half-power width).
+#[test]
+fn spectral_grid_converges() {
+    let track = TrackModel::load(&data("tracks/ore-b176-low.toml")).unwrap();
+    let fine = SpectralGrid {
+        max_df_hz: 0.005,
+        points_per_geometric_period: 96.0,
+        ..SpectralGrid::default()
+    };
+    for variant in [None, Some("bars-12hz")] {
+        let vehicle = VehicleModel::load(&data("vehicles/coach.toml"), variant).unwrap();
+        for speed in [60.0, 160.0, 300.0] {
+            let a = spectral_run(&vehicle, &track, speed, &SpectralGrid::default()).unwrap();
+            let b = spectral_run(&vehicle, &track, speed, &fine).unwrap();
+            for (p, q) in a.positions.iter().zip(&b.positions) {
+                for (name, x, y) in [
+                    ("rms", p.comfort.rms_m_s2, q.comfort.rms_m_s2),
+                    ("rms_wb", p.comfort.rms_wb_m_s2, q.comfort.rms_wb_m_s2),
+                    ("wz", p.comfort.wz, q.comfort.wz),
+                    ("a_w", p.comfort.a_w_iso, q.comfort.a_w_iso),
+                ] {
+                    assert!(
+                        (x / y - 1.0).abs() < 3e-3,
+                        "{variant:?} {speed} km/h {} {name}: {x} vs {y}",
+                        p.name
+                    );
+                }
+            }
+        }
+    }
+}

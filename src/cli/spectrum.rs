@@ -55,7 +55,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )
     } else {
         let head = format!(
-            "{} ({}) on {} at {} km/h: spectral method, {} points over {}–{} Hz (a_P95 taken as the rms)\n\
+            "{} ({}) on {} at {} km/h: spectral method, {} points over {:.2}–{:.2} Hz (a_P95 taken as the rms)\n\
              carbody first bending: {}\n\n",
             result.vehicle,
             result.variant,

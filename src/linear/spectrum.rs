@@ -14,50 +14,72 @@ use crate::track::TrackModel;
 /// The frequency grid of the spectral method.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpectralGrid {
-    /// Lowest frequency, Hz (default 0.05 Hz: below the 0.4 Hz band limit of every weighting).
+    /// Lowest frequency, Hz (default 0.4 Hz: the weightings' lower band limit, where the
+    /// comfort integrals start).
     pub f_min_hz: f64,
     /// Highest frequency, Hz (default 100 Hz: the weightings' upper band limit).
     pub f_max_hz: f64,
-    /// Largest spacing, Hz (default 0.02 Hz: a 2 %-damped 8 Hz resonance, half-power width
-    /// 0.32 Hz, gets 16 points).
+    /// Largest spacing, Hz (default 0.04 Hz: the narrowest resonance of the shipped coach, the
+    /// first bending mode at 8 Hz with 3.3 % damping, half-power width 0.53 Hz, gets 13 points;
+    /// the carbody bounce, 0.25 Hz wide, 6; the grid-convergence test shows the indices settled
+    /// to 0.3 %).
     pub max_df_hz: f64,
+    /// Points per period `v/d_max` of the wheelsets' geometric filtering (default 12).
+    pub points_per_geometric_period: f64,
 }
 
 impl Default for SpectralGrid {
     fn default() -> Self {
         SpectralGrid {
-            f_min_hz: 0.05,
+            f_min_hz: 0.4,
             f_max_hz: 100.0,
-            max_df_hz: 0.02,
+            max_df_hz: 0.04,
+            points_per_geometric_period: 12.0,
         }
     }
 }
 
 impl SpectralGrid {
-    /// The uniform grid for speed `v` (m/s) and wheelset spread `max_offset_m`: the spacing
-    /// also resolves the geometric filtering of the wheelsets (period `v/d_max` in frequency)
-    /// with at least 16 points a period.
-    pub fn frequencies(&self, speed_m_s: f64, max_offset_m: f64) -> Result<Vec<f64>> {
-        if !(self.f_min_hz > 0.0 && self.f_max_hz > self.f_min_hz && self.max_df_hz > 0.0) {
+    /// The uniform grid over `[f_min, f_max] ∩ band_hz` (`band_hz`: where the track PSD is
+    /// non-zero at this speed, `v/λ_max … v/λ_min`) for speed `v` (m/s) and wheelset spread
+    /// `max_offset_m`: the spacing also resolves the geometric filtering of the wheelsets
+    /// (period `v/d_max` in frequency) with `points_per_geometric_period` points a period.
+    pub fn frequencies(
+        &self,
+        speed_m_s: f64,
+        max_offset_m: f64,
+        band_hz: (f64, f64),
+    ) -> Result<Vec<f64>> {
+        if !(self.f_min_hz > 0.0
+            && self.f_max_hz > self.f_min_hz
+            && self.max_df_hz > 0.0
+            && self.points_per_geometric_period > 0.0)
+        {
             return Err(Invalid::option(
                 "spectral grid",
                 format!(
                     "{}..{} Hz step {}",
                     self.f_min_hz, self.f_max_hz, self.max_df_hz
                 ),
-                "needs 0 < f_min < f_max and a positive step",
+                "needs 0 < f_min < f_max and positive steps",
             )
             .into());
         }
+        let lo = self.f_min_hz.max(band_hz.0);
+        let hi = self.f_max_hz.min(band_hz.1);
+        if hi <= lo || hi.is_nan() || lo.is_nan() {
+            // The track has no content in the analysed band at this speed.
+            return Ok(vec![self.f_min_hz, self.f_max_hz]);
+        }
         let geometric = if max_offset_m > 0.0 {
-            speed_m_s / max_offset_m / 16.0
+            speed_m_s / max_offset_m / self.points_per_geometric_period
         } else {
             f64::INFINITY
         };
         let df = self.max_df_hz.min(geometric);
-        let n = ((self.f_max_hz - self.f_min_hz) / df).ceil() as usize + 1;
-        let step = (self.f_max_hz - self.f_min_hz) / (n - 1) as f64;
-        Ok((0..n).map(|i| self.f_min_hz + i as f64 * step).collect())
+        let n = (((hi - lo) / df).ceil() as usize + 1).max(2);
+        let step = (hi - lo) / (n - 1) as f64;
+        Ok((0..n).map(|i| lo + i as f64 * step).collect())
     }
 }
 

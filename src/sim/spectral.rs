@@ -24,7 +24,8 @@ pub struct SpectralResult {
     pub speed_kmh: f64,
     /// Always `spectral`.
     pub method: &'static str,
-    /// Frequency range integrated, Hz.
+    /// Frequency range of the grid, Hz: the weighting band (0.4–100 Hz) where the track has
+    /// content at this speed (`v/λ_max … v/λ_min`).
     pub frequency_range_hz: (f64, f64),
     /// Number of frequency points.
     pub frequency_points: usize,
@@ -52,7 +53,8 @@ pub fn spectral_run(
         .iter()
         .copied()
         .fold(0.0, f64::max);
-    let freq = grid.frequencies(v, max_offset)?;
+    let (lambda_min, lambda_max) = track.band_m();
+    let freq = grid.frequencies(v, max_offset, (v / lambda_max, v / lambda_min))?;
     let psd = acceleration_psd(vehicle, track, v, &freq)?;
     let mut positions = Vec::new();
     let mut spectra = Vec::new();
@@ -81,7 +83,7 @@ pub fn spectral_run(
         track: track.name().to_string(),
         speed_kmh,
         method: "spectral",
-        frequency_range_hz: (grid.f_min_hz, grid.f_max_hz),
+        frequency_range_hz: (freq[0], freq[freq.len() - 1]),
         frequency_points: freq.len(),
         carbody_first_bending_hz: vehicle.carbody_first_bending_hz(),
         positions,

@@ -2,8 +2,11 @@
 //! independent Python reader (`mcap` with CRC validation, `jsonschema`) against the CSV trace
 //! of the same run.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+
+use std::path::Path;
+
+use common::python_read;
 
 use assert_cmd::Command as Cli;
 
@@ -11,39 +14,6 @@ fn railride() -> Cli {
     let mut c = Cli::cargo_bin("railride").unwrap();
     c.current_dir(env!("CARGO_MANIFEST_DIR"));
     c
-}
-
-/// Runs tests/read_mcap.py; `None` when Python or its packages are missing outside CI (skipped
-/// with a notice); in CI (`CI` set) their absence fails the test.
-fn python_read(args: &[String]) -> Option<serde_json::Value> {
-    let ok = Command::new("python3")
-        .args(["-c", "import mcap, jsonschema"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI is set but python3 with mcap and jsonschema is not available"
-        );
-        eprintln!(
-            "NOTICE: skipping the Python MCAP reader check (python3 mcap/jsonschema missing)"
-        );
-        return None;
-    }
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
-    let out = Command::new("python3")
-        .arg(script)
-        .args(args)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "read_mcap.py failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    Some(serde_json::from_str(&stdout).unwrap())
 }
 
 fn csv_rows(path: &Path) -> usize {

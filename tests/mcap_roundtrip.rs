@@ -2,6 +2,8 @@
 //! `jsonschema` packages (`tests/read_mcap.py`), on synthetic traces laid out like the
 //! simulator's (the sinks never see the simulator).
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -633,45 +635,11 @@ fn bad_input_is_refused() {
     );
 }
 
-fn python_available() -> Result<(), String> {
-    let out = Command::new("python3")
-        .args(["-c", "import mcap, jsonschema"])
-        .output()
-        .map_err(|e| format!("python3 not runnable: {e}"))?;
-    if out.status.success() {
-        Ok(())
-    } else {
-        Err(format!(
-            "python3 lacks mcap/jsonschema: {}",
-            String::from_utf8_lossy(&out.stderr)
-        ))
-    }
-}
-
-/// Runs tests/read_mcap.py; `None` when Python is unavailable outside CI (skipped with a
-/// notice). In CI (`CI` set) a missing Python or package fails the test.
-fn python_read(args: &[&Path], extra: &[String]) -> Option<serde_json::Value> {
-    if let Err(why) = python_available() {
-        if std::env::var_os("CI").is_some() {
-            panic!("CI is set but the Python MCAP reader cannot run: {why}");
-        }
-        eprintln!("NOTICE: skipping the Python MCAP reader check: {why}");
-        return None;
-    }
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
-    let out = Command::new("python3")
-        .arg(script)
-        .args(args)
-        .args(extra)
-        .output()
-        .expect("python3 runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "read_mcap.py failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    Some(serde_json::from_str(&stdout).expect("read_mcap.py prints JSON"))
+/// The shared reader call with the file first.
+fn python_read(files: &[&Path], extra: &[String]) -> Option<serde_json::Value> {
+    let mut args: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    args.extend(extra.iter().cloned());
+    common::python_read(&args)
 }
 
 /// Independent reader (Python `mcap`, CRCs validated; `jsonschema`): every message validates

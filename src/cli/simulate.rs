@@ -167,8 +167,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )
     } else {
         let head = format!(
-            "{} ({}) on {} at {} km/h: {} s recorded at {} Hz after {:.1} s settling, {} integrator, seed {}\n\
-             carbody first bending: {}\n\n",
+            "{} ({}) on {} at {} km/h: {} s recorded at {} Hz after {:.1} s settling, {} integrator, seed {}\n",
             result.vehicle,
             result.variant,
             result.track,
@@ -178,14 +177,12 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             result.settle_s,
             result.integrator,
             result.seed,
-            result
-                .carbody_first_bending_hz
-                .map(|f| format!("{f:.2} Hz"))
-                .unwrap_or_else(|| "none (rigid carbody)".into())
         );
         emit(
             out,
-            &(head + &super::table::comfort_table(&result.positions)),
+            &(head
+                + &super::table::bending_line(result.carbody_first_bending_hz)
+                + &super::table::comfort_table(&result.positions)),
         )
     }
 }

@@ -55,8 +55,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )
     } else {
         let head = format!(
-            "{} ({}) on {} at {} km/h: spectral method, {} points over {:.2}–{:.2} Hz (a_P95 taken as the rms)\n\
-             carbody first bending: {}\n\n",
+            "{} ({}) on {} at {} km/h: spectral method, {} points over {:.2}–{:.2} Hz (a_P95 taken as the rms)\n",
             result.vehicle,
             result.variant,
             result.track,
@@ -64,14 +63,12 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             result.frequency_points,
             result.frequency_range_hz.0,
             result.frequency_range_hz.1,
-            result
-                .carbody_first_bending_hz
-                .map(|f| format!("{f:.2} Hz"))
-                .unwrap_or_else(|| "none (rigid carbody)".into())
         );
         emit(
             out,
-            &(head + &super::table::comfort_table(&result.positions)),
+            &(head
+                + &super::table::bending_line(result.carbody_first_bending_hz)
+                + &super::table::comfort_table(&result.positions)),
         )
     }
 }

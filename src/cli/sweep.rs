@@ -49,15 +49,9 @@ pub struct Args {
     /// Run only the K-th of N slices of the run list (join the outputs with `railride merge`).
     #[arg(long)]
     pub shard: Option<String>,
-    /// Write the sweep's JSON document to this file (what `railride merge` reads).
-    #[arg(long)]
-    pub output: Option<PathBuf>,
-    /// Write one row per run and position to this CSV file.
-    #[arg(long)]
-    pub csv: Option<PathBuf>,
-    /// Write an SVG plot of comfort against speed (one panel per position).
-    #[arg(long)]
-    pub plot: Option<PathBuf>,
+    /// The result files.
+    #[command(flatten)]
+    pub files: OutputFiles,
     /// Also plot the centre Wb-weighted PSD per variant at this speed (km/h) to
     /// `<plot>-psd.svg`.
     #[arg(long, allow_negative_numbers = true)]
@@ -79,15 +73,47 @@ pub struct MergeArgs {
     /// Shard outputs (`railride sweep --shard K/N --output FILE`).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Write the merged JSON document to this file.
+    /// The result files.
+    #[command(flatten)]
+    pub out: OutputFiles,
+}
+
+/// The result files of `sweep` and `merge`.
+#[derive(Debug, clap::Args)]
+pub struct OutputFiles {
+    /// Write the sweep's JSON document to this file (what `railride merge` reads).
     #[arg(long)]
     pub output: Option<PathBuf>,
     /// Write one row per run and position to this CSV file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// Write an SVG plot of comfort against speed.
+    /// Write an SVG plot of comfort against speed (one panel per position).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+}
+
+/// The result files, opened (so checked writable) before any run.
+struct OpenFiles<'a> {
+    output: Option<AtomicFile>,
+    csv: Option<AtomicFile>,
+    plot: Option<&'a Path>,
+}
+
+impl OutputFiles {
+    fn open(&self) -> Result<OpenFiles<'_>> {
+        let create = |path: &Option<PathBuf>, option: &str| {
+            output_option(path.as_deref().map(AtomicFile::create).transpose(), option)
+        };
+        let output = create(&self.output, "--output")?;
+        let csv = create(&self.csv, "--csv")?;
+        // The plot is written by the plotting code: check the path now, write it at the end.
+        drop(create(&self.plot, "--plot")?);
+        Ok(OpenFiles {
+            output,
+            csv,
+            plot: self.plot.as_deref(),
+        })
+    }
 }
 
 /// Runs `railride sweep`.
@@ -106,7 +132,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     if let Some(s) = args.psd_speed {
         railride::sim::run::check_speed(s)
             .map_err(|_| Invalid::option("--psd-speed", s, "must be in (0, 500] km/h"))?;
-        if args.plot.is_none() {
+        if args.files.plot.is_none() {
             return Err(Invalid::option("--psd-speed", s, "needs --plot FILE.svg").into());
         }
     }
@@ -124,19 +150,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             )
         })?;
     // Outputs are checked writable before any run starts.
-    let output = output_option(
-        args.output.as_deref().map(AtomicFile::create).transpose(),
-        "--output",
-    )?;
-    let csv = output_option(
-        args.csv.as_deref().map(AtomicFile::create).transpose(),
-        "--csv",
-    )?;
-    let plot = output_option(
-        args.plot.as_deref().map(AtomicFile::create).transpose(),
-        "--plot",
-    )?;
-    drop(plot);
+    let files = args.files.open()?;
     let track = TrackModel::load(&track_path)?;
     let sweep = pool.install(|| {
         Sweep::new(
@@ -166,8 +180,8 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     if let Some(m) = mcap {
         m.write(sinks)?;
     }
-    finish_outputs(&result, output, csv, args.plot.as_deref())?;
-    if let (Some(plot), Some(speed)) = (&args.plot, args.psd_speed) {
+    finish_outputs(&result, files)?;
+    if let (Some(plot), Some(speed)) = (&args.files.plot, args.psd_speed) {
         let spectra = pool.install(|| sweep.centre_psd_wb(speed))?;
         super::sweep_plot::psd_plot(&psd_plot_path(plot), &result, speed, &spectra)?;
     }
@@ -176,14 +190,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
 
 /// Runs `railride merge`.
 pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
-    let output = output_option(
-        args.output.as_deref().map(AtomicFile::create).transpose(),
-        "--output",
-    )?;
-    let csv = output_option(
-        args.csv.as_deref().map(AtomicFile::create).transpose(),
-        "--csv",
-    )?;
+    let files = args.out.open()?;
     let mut parts = Vec::new();
     for f in &args.files {
         let text = std::fs::read_to_string(f).map_err(|e| railride::Error::Read {
@@ -203,7 +210,7 @@ pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
         parts.push((f.display().to_string(), part));
     }
     let merged = merge(parts)?;
-    finish_outputs(&merged, output, csv, args.plot.as_deref())?;
+    finish_outputs(&merged, files)?;
     report(&merged, json, out)
 }
 
@@ -229,12 +236,8 @@ fn progress_bar(len: u64, quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
-fn finish_outputs(
-    result: &SweepOutput,
-    output: Option<AtomicFile>,
-    csv: Option<AtomicFile>,
-    plot: Option<&Path>,
-) -> Result<()> {
+fn finish_outputs(result: &SweepOutput, files: OpenFiles<'_>) -> Result<()> {
+    let OpenFiles { output, csv, plot } = files;
     if let Some(mut file) = output {
         let text = serde_json::to_string_pretty(result).expect("sweep output serialises");
         file.write_all(text.as_bytes())

@@ -40,3 +40,13 @@ pub fn comfort_table(positions: &[PositionResult]) -> String {
     }
     s
 }
+
+/// The line naming the first bending frequency (or the rigid carbody) under a run's header.
+pub fn bending_line(first_bending_hz: Option<f64>) -> String {
+    format!(
+        "carbody first bending: {}\n\n",
+        first_bending_hz
+            .map(|f| format!("{f:.2} Hz"))
+            .unwrap_or_else(|| "none (rigid carbody)".into())
+    )
+}

@@ -84,3 +84,39 @@ pub fn disp_output(sys: &LinearSystem, i: usize) -> OutputDef {
     o.unit = "m";
     o
 }
+
+/// Runs the independent MCAP reader `tests/read_mcap.py` (Python `mcap` with CRC validation,
+/// `jsonschema`) on `args` and returns the JSON report it prints. `None` when python3 or its
+/// packages are missing outside CI (skipped with a notice); in CI (`CI` set) their absence fails
+/// the test.
+pub fn python_read(args: &[String]) -> Option<serde_json::Value> {
+    use std::process::Command;
+    let probe = Command::new("python3")
+        .args(["-c", "import mcap, jsonschema"])
+        .output();
+    let ok = matches!(&probe, Ok(o) if o.status.success());
+    if !ok {
+        let why = match probe {
+            Ok(o) => String::from_utf8_lossy(&o.stderr).into_owned(),
+            Err(e) => e.to_string(),
+        };
+        if std::env::var_os("CI").is_some() {
+            panic!("CI is set but the Python MCAP reader cannot run: {why}");
+        }
+        eprintln!("NOTICE: skipping the Python MCAP reader check: {why}");
+        return None;
+    }
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/read_mcap.py");
+    let out = Command::new("python3")
+        .arg(script)
+        .args(args)
+        .output()
+        .expect("python3 runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "read_mcap.py failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some(serde_json::from_str(&stdout).expect("read_mcap.py prints JSON"))
+}

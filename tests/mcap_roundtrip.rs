@@ -5,8 +5,7 @@
 mod common;
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 use railride::io::csv::CsvSink;
 use railride::io::mcap::{McapOptions, McapSink, McapWriter, log_time_ns};

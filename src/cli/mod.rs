@@ -88,9 +88,12 @@ pub type Out<'a> = &'a mut dyn Write;
 
 /// Writes to the command's output stream; a closed stdout is not an input error.
 pub fn emit(out: Out<'_>, text: &str) -> Result<()> {
-    out.write_all(text.as_bytes())
-        .map_err(|e| railride::io::IoError::write(Path::new("<stdout>"), e))?;
-    Ok(())
+    match out.write_all(text.as_bytes()) {
+        // The reader went away (`railride … | head`): nothing left to say to it.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(railride::io::IoError::write(Path::new("<stdout>"), e).into()),
+        Ok(()) => Ok(()),
+    }
 }
 
 /// Prints a JSON document (pretty, one document, trailing newline).

@@ -193,3 +193,54 @@ fn cli_shards_merge_to_the_unsharded_result() {
         &["different sweeps"],
     );
 }
+
+/// The indices `simulate` reports equal the same indices computed independently from its own
+/// trace CSV (read back from the file; the CSV's numbers round-trip exactly, so the equality is
+/// exact).
+#[test]
+fn simulate_indices_equal_indices_from_its_trace_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("trace.csv");
+    let out = railride()
+        .args([
+            "simulate",
+            "--speed",
+            "220",
+            "--duration",
+            "30",
+            "--variant",
+            "bars-10hz",
+            "--json",
+        ])
+        .args(["--csv", csv.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    for p in report["positions"].as_array().unwrap() {
+        let name = p["name"].as_str().unwrap();
+        let col = header
+            .iter()
+            .position(|h| *h == format!("{name}_az_m_s2"))
+            .unwrap();
+        let a: Vec<f64> = rows.iter().map(|r| r[col].parse().unwrap()).collect();
+        let c = railride::comfort::evaluate(&a, 1000.0).unwrap();
+        for (key, value) in [
+            ("rms_m_s2", c.rms_m_s2),
+            ("rms_wb_m_s2", c.rms_wb_m_s2),
+            ("n_mvz", c.n_mvz),
+            ("wz", c.wz),
+            ("a_w_iso", c.a_w_iso),
+        ] {
+            assert_eq!(p[key].as_f64().unwrap(), value, "{name} {key}");
+        }
+    }
+}

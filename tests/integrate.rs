@@ -81,11 +81,13 @@ fn exact_matches_harmonic_steady_state() {
     let sys = common::base_oscillator(1000.0, 2.0e3, 4.0e6); // f0 ≈ 10 Hz, ζ ≈ 1.6 %
     for f in [1.0, 5.0, 10.07, 20.0] {
         let err = harmonic_error(IntegratorKind::Exact, &sys, f, 1e-3, 3000);
+        eprintln!("oscillator, {f} Hz: relative error {err:.2e}");
         assert!(err < 5e-3, "f = {f} Hz: relative error {err}");
     }
     let car = common::quarter_car(400.0, 2.0e4, 1.5e3, 40.0, 2.0e5, 0.0);
     for f in [1.1, 3.0, 11.5] {
         let err = harmonic_error(IntegratorKind::Exact, &car, f, 1e-3, 3000);
+        eprintln!("quarter car, {f} Hz: relative error {err:.2e}");
         assert!(err < 5e-3, "quarter car, f = {f} Hz: relative error {err}");
     }
 }
@@ -128,6 +130,7 @@ fn newmark_converges_to_exact_at_second_order() {
         .iter()
         .map(|&dt| harmonic_error(newmark, &sys, f, dt, (2.0 / dt) as usize))
         .collect();
+    eprintln!("newmark errors at 2, 1, 0.5 ms: {errors:?}");
     for w in errors.windows(2) {
         let ratio = w[0] / w[1];
         assert!(

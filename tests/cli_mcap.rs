@@ -210,3 +210,50 @@ fn bad_mcap_options_exit_2() {
             .exists()
     );
 }
+
+/// A sweep's MCAP file is the same, byte for byte, for one and for three worker threads (runs
+/// spool in parallel, batches are appended in run order).
+#[test]
+fn sweep_mcap_is_independent_of_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut files = Vec::new();
+    for jobs in ["1", "3"] {
+        let path = dir.path().join(format!("sweep-{jobs}.mcap"));
+        let out = railride()
+            .args([
+                "sweep",
+                "--speeds",
+                "100:250:50",
+                "--variants",
+                "base,bars-14hz",
+                "--duration",
+                "5",
+                "--quiet",
+            ])
+            .args([
+                "--jobs",
+                jobs,
+                "--mcap",
+                path.to_str().unwrap(),
+                "--mcap-rate",
+                "50",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        files.push(std::fs::read(&path).unwrap());
+    }
+    assert!(
+        files[0] == files[1],
+        "MCAP files differ between --jobs 1 and --jobs 3"
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        2,
+        "no spool files left behind"
+    );
+}

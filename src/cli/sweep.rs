@@ -170,15 +170,23 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let todo = shard.map_or(total, |s| s.range(total).len());
     let bar = progress_bar(todo as u64, args.quiet);
     let result = pool.install(|| {
-        sweep.run_with_sinks(shard, &|| bar.inc(1), &|key| match &mcap {
-            Some(m) => m.sink_for(&sweep, key).map(Some),
-            None => Ok(None),
-        })
+        sweep.run_with_sinks(
+            shard,
+            &|| bar.inc(1),
+            &|key| match &mcap {
+                Some(m) => m.sink_for(&sweep, key).map(Some),
+                None => Ok(None),
+            },
+            &mut |sink| match (&mcap, sink) {
+                (Some(m), Some(s)) => m.append(s),
+                _ => Ok(()),
+            },
+        )
     });
     bar.finish_and_clear();
-    let (result, sinks) = result?;
+    let result = result?;
     if let Some(m) = mcap {
-        m.write(sinks)?;
+        m.close()?;
     }
     finish_outputs(&result, files)?;
     if let (Some(plot), Some(speed)) = (&args.files.plot, args.psd_speed) {

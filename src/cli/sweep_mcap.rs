@@ -1,6 +1,6 @@
 //! `sweep --mcap`: every time-domain run's trace in one MCAP file, topics prefixed per run
-//! (`/v270/bars-12hz/carbody/acceleration`). Runs spool in parallel; the file is written in
-//! run-list order afterwards, so it is the same for any thread count.
+//! (`/v270/bars-12hz/carbody/acceleration`). Runs spool in parallel, a batch at a time; each
+//! batch is appended in run-list order, so the file is the same for any thread count.
 
 use railride::io::mcap::{
     McapOptions, McapSink, McapSpooler, McapWriter, check_rate, sweep_prefix,
@@ -12,7 +12,9 @@ use super::sweep::Args;
 
 /// The MCAP output of a sweep.
 pub struct SweepMcap {
-    writer: McapWriter,
+    /// Appended to from the sweep's calling thread only; the lock lets the sink factory borrow
+    /// the same value at the same time.
+    writer: std::sync::Mutex<McapWriter>,
     spooler: McapSpooler,
     rate_hz: Option<f64>,
 }
@@ -39,7 +41,7 @@ impl SweepMcap {
         let writer = super::output_option(McapWriter::create(path), "--mcap")?;
         let spooler = writer.spooler();
         Ok(Some(SweepMcap {
-            writer,
+            writer: std::sync::Mutex::new(writer),
             spooler,
             rate_hz: args.mcap_rate,
         }))
@@ -59,11 +61,19 @@ impl SweepMcap {
         })
     }
 
-    /// Writes the runs' sinks in run order and renames the file into place.
-    pub fn write(mut self, sinks: Vec<Option<McapSink>>) -> Result<()> {
-        for sink in sinks.into_iter().flatten() {
-            self.writer.append(sink)?;
-        }
-        self.writer.close()
+    /// Writes a finished run's spooled sink into the file (call in run order).
+    pub fn append(&self, sink: McapSink) -> Result<()> {
+        self.writer
+            .lock()
+            .expect("the MCAP writer is used from one thread")
+            .append(sink)
+    }
+
+    /// Writes the summary and renames the file into place.
+    pub fn close(self) -> Result<()> {
+        self.writer
+            .into_inner()
+            .expect("the MCAP writer is used from one thread")
+            .close()
     }
 }

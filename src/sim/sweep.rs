@@ -374,19 +374,20 @@ impl Sweep {
     /// Runs the sweep (or one shard) on the current rayon pool, without keeping traces.
     /// `progress` is called once per finished run.
     pub fn run(&self, shard: Option<Shard>, progress: &(dyn Fn() + Sync)) -> Result<SweepOutput> {
-        let (out, _) = self.run_with_sinks(shard, progress, &|_| Ok(None::<NullSink>))?;
-        Ok(out)
+        self.run_with_sinks(shard, progress, &|_| Ok(None::<NullSink>), &mut |_| Ok(()))
     }
 
     /// Runs the sweep (or one shard), sending each time-domain run's trace to the sink that
     /// `sink_for` makes for it (called once per run, on the worker that computes it). The sinks
-    /// come back in run-list order, so that the caller can write them out deterministically.
+    /// are handed to `finished` in run-list order (after each batch of runs), so that the caller
+    /// can write them out deterministically with bounded temporary storage.
     pub fn run_with_sinks<S: TraceSink + Send>(
         &self,
         shard: Option<Shard>,
         progress: &(dyn Fn() + Sync),
         sink_for: &(dyn Fn(&RunKey) -> Result<Option<S>> + Sync),
-    ) -> Result<(SweepOutput, Vec<Option<S>>)> {
+        finished: &mut dyn FnMut(Option<S>) -> Result<()>,
+    ) -> Result<SweepOutput> {
         let keys = self.plan.runs();
         let total = keys.len();
         let range = shard.map_or(0..total, |s| s.range(total));
@@ -405,16 +406,26 @@ impl Sweep {
             ),
             Method::Spectral => None,
         };
-        let done: Vec<(SweepRun, Option<S>)> = keys[range]
-            .par_iter()
-            .map(|key| {
-                let mut sink = sink_for(key)?;
-                let run = self.run_one(key, simulators.as_deref(), sink.as_mut())?;
-                progress();
-                Ok((run, sink))
-            })
-            .collect::<Result<_>>()?;
-        let (runs, sinks): (Vec<SweepRun>, Vec<Option<S>>) = done.into_iter().unzip();
+        // Batches of a few runs per worker: each batch runs in parallel, then its sinks are
+        // handed over in run order, so a caller writing them out (MCAP) keeps only one batch of
+        // spooled traces at a time and the result does not depend on the thread count.
+        let batch = 2 * rayon::current_num_threads().max(1);
+        let mut runs = Vec::with_capacity(range.len());
+        for chunk in keys[range].chunks(batch) {
+            let done: Vec<(SweepRun, Option<S>)> = chunk
+                .par_iter()
+                .map(|key| {
+                    let mut sink = sink_for(key)?;
+                    let run = self.run_one(key, simulators.as_deref(), sink.as_mut())?;
+                    progress();
+                    Ok((run, sink))
+                })
+                .collect::<Result<_>>()?;
+            for (run, sink) in done {
+                runs.push(run);
+                finished(sink)?;
+            }
+        }
         let bending_hz = self
             .models
             .iter()
@@ -433,7 +444,7 @@ impl Sweep {
             runs,
             comparison,
         };
-        Ok((output, sinks))
+        Ok(output)
     }
 
     fn run_one<S: TraceSink>(

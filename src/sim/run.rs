@@ -27,8 +27,8 @@ pub const MAX_SPEED_KMH: f64 = 500.0;
 /// Lowest sample rate accepted, Hz: the comfort weightings' pre-warped discretisation stays
 /// within 1.2 % up to 31.5 Hz from 400 Hz on (`docs/comfort.md`).
 pub const MIN_SAMPLE_RATE_HZ: f64 = 400.0;
-/// Memory the track profile of one run may take, bytes.
-pub const MAX_PROFILE_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
+/// Memory the comfort statistics (5-s block rms list) of one run may take, bytes.
+pub const MAX_COMFORT_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
 
 /// Options of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -297,15 +297,16 @@ impl<'a> Simulator<'a> {
         let travel = v * (n_settle + n_record) as f64 * dt;
         let start = -max_offset - 1.0;
         let length = travel + max_offset + 2.0;
-        check_profile_memory(length)?;
-        let profile = track.synthesise(start, length, options.seed, None)?;
+        check_run_memory(options.duration_s, self.vehicle.positions().len())?;
+        let mut profile = track.stream(start, length, options.seed, None, max_offset)?;
 
         let mut u = vec![0.0; 2 * nw];
-        let input_at = |k: usize, u: &mut [f64]| {
+        let mut input_at = |k: usize, u: &mut [f64]| {
             let s = v * k as f64 * dt;
             for (j, d) in offsets.iter().enumerate() {
-                u[j] = profile.elevation(s - d);
-                u[nw + j] = v * profile.slope(s - d);
+                let (eta, slope) = profile.elevation_and_slope(s - d);
+                u[j] = eta;
+                u[nw + j] = v * slope;
             }
         };
         let mut integ: Box<dyn Integrator> = match (&self.disc, self.integrator) {
@@ -453,19 +454,19 @@ fn slowest_time_constant(ss: &StateSpace) -> f64 {
     }
 }
 
-/// Refuses, before running, a profile that would not fit in memory.
-fn check_profile_memory(length_m: f64) -> Result<()> {
-    // The synthesis holds the profile and its FFT buffers: about 32 bytes per sample at the
-    // finest default spacing (0.05 m).
-    let bytes = length_m / 0.05 * 32.0;
-    if bytes > MAX_PROFILE_BYTES {
+/// Refuses, before running, a run whose comfort statistics would not fit in memory. The track
+/// is streamed in blocks (`track::stream`) and takes the same memory whatever the duration; what
+/// still grows is the list of 5-s block rms values per comfort position (8 bytes each).
+fn check_run_memory(duration_s: f64, positions: usize) -> Result<()> {
+    let bytes = (duration_s / 5.0).ceil() * positions.max(1) as f64 * 8.0;
+    if bytes > MAX_COMFORT_BYTES {
         return Err(Invalid::option(
             "--duration",
-            format!("{length_m:.0} m of track"),
+            duration_s,
             format!(
-                "needs about {:.1} GiB for the track profile, more than the {:.0} GiB allowed: shorten the run",
+                "needs about {:.1} GiB for the 5-s comfort blocks, more than the {:.0} GiB allowed: shorten the run",
                 bytes / 1024f64.powi(3),
-                MAX_PROFILE_BYTES / 1024f64.powi(3)
+                MAX_COMFORT_BYTES / 1024f64.powi(3)
             ),
         )
         .into());

@@ -12,6 +12,8 @@
 //! - [`Profile`]: cubic Hermite between nodes with exact node slopes; slope = d(elevation)/ds.
 //! - [`measured`]: a CSV of distance and elevation, resampled to the run's grid.
 //! - [`defect`]: raised-cosine dips and bumps superposed on the profile.
+//! - [`stream`]: the profile of a run of any length in bounded memory: the one-shot synthesis
+//!   for a run that fits in one block, cross-faded independent blocks past it.
 //! - [`check`]: Welch PSD of a profile per one-third-octave band against the target.
 //!
 //! All wheelsets read **one** profile, delayed by their distance behind the leading wheelset;
@@ -25,6 +27,7 @@ mod model;
 mod profile;
 pub mod psd;
 pub mod spec;
+pub mod stream;
 pub mod synth;
 mod validate;
 
@@ -36,3 +39,4 @@ pub use model::{
 };
 pub use profile::{Extension, Profile};
 pub use psd::Psd;
+pub use stream::ProfileStream;

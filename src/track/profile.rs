@@ -154,6 +154,22 @@ impl Profile {
         (self.elevation(s_m), self.slope(s_m))
     }
 
+    /// Elevation (m) and slope (m/m) of the random (or measured) part alone at `s_m`, without
+    /// the defects: the same cubic Hermite as [`elevation`](Self::elevation).
+    pub(crate) fn base_elevation_and_slope(&self, s_m: f64) -> (f64, f64) {
+        match self.locate(s_m) {
+            Located::Inside { i, j, t } => hermite(
+                self.spacing_m,
+                t,
+                self.base[i],
+                self.base_slope[i],
+                self.base[j],
+                self.base_slope[j],
+            ),
+            Located::Held(i) => (self.base[i], 0.0),
+        }
+    }
+
     /// The interval holding `s`: nodes i, j and the local coordinate t ∈ [0, 1].
     fn locate(&self, s_m: f64) -> Located {
         let n = self.base.len();
@@ -190,6 +206,23 @@ impl Profile {
             }
         }
     }
+}
+
+/// The cubic Hermite on an interval of length `h` (m) with end values `z0`, `z1` (m) and end
+/// slopes `m0`, `m1` (m/m), at local coordinate `t` ∈ [0, 1]: (elevation m, slope m/m).
+pub(crate) fn hermite(h: f64, t: f64, z0: f64, m0: f64, z1: f64, m1: f64) -> (f64, f64) {
+    let t2 = t * t;
+    let t3 = t2 * t;
+    let z = (2.0 * t3 - 3.0 * t2 + 1.0) * z0
+        + (t3 - 2.0 * t2 + t) * h * m0
+        + (-2.0 * t3 + 3.0 * t2) * z1
+        + (t3 - t2) * h * m1;
+    let m = ((6.0 * t2 - 6.0 * t) * z0
+        + (3.0 * t2 - 4.0 * t + 1.0) * h * m0
+        + (-6.0 * t2 + 6.0 * t) * z1
+        + (3.0 * t2 - 2.0 * t) * h * m1)
+        / h;
+    (z, m)
 }
 
 enum Located {

@@ -72,17 +72,36 @@ pub fn grid_points(min_period_m: f64, spacing_m: f64) -> usize {
 /// change of band keeps the phases of the lines it keeps.
 pub fn random_phase_series(
     psd: impl Fn(f64) -> f64,
-    (omega_lo, omega_hi): (f64, f64),
+    band: (f64, f64),
     n: usize,
     spacing_m: f64,
     seed: u64,
 ) -> (Vec<f64>, Vec<f64>) {
     debug_assert!(n >= 4 && n.is_multiple_of(2));
-    let d_omega = 2.0 * PI / (n as f64 * spacing_m);
-    let mut rng = phase_rng(seed);
     let mut y = vec![Complex64::new(0.0, 0.0); n];
+    random_phase_spectrum(psd, band, spacing_m, &mut phase_rng(seed), &mut y);
+    let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(n);
+    fft.process(&mut y);
+    y.into_iter().map(|c| (c.re, c.im)).unzip()
+}
+
+/// The packed spectrum `Y_k = X_k + i·D_k` of [`random_phase_series`] written into `y` (its
+/// length is N, even): after an unnormalised inverse FFT, `Re y` holds the node elevations (m)
+/// and `Im y` the node slopes (m/m). Phases are drawn from `rng`, one per line k = 1 … N/2−1 in
+/// order. Every entry of `y` is overwritten, so a buffer can be reused from block to block.
+pub fn random_phase_spectrum(
+    psd: impl Fn(f64) -> f64,
+    (omega_lo, omega_hi): (f64, f64),
+    spacing_m: f64,
+    rng: &mut ChaCha20Rng,
+    y: &mut [Complex64],
+) {
+    let n = y.len();
+    debug_assert!(n >= 4 && n.is_multiple_of(2));
+    y.fill(Complex64::new(0.0, 0.0));
+    let d_omega = 2.0 * PI / (n as f64 * spacing_m);
     for k in 1..n / 2 {
-        let phi = 2.0 * PI * unit_uniform(&mut rng);
+        let phi = 2.0 * PI * unit_uniform(rng);
         let omega = k as f64 * d_omega;
         let w = ((omega + 0.5 * d_omega).min(omega_hi) - (omega - 0.5 * d_omega).max(omega_lo))
             .max(0.0);
@@ -95,9 +114,6 @@ pub fn random_phase_series(
             y[n - k] = x.conj() * (1.0 + omega);
         }
     }
-    let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(n);
-    fft.process(&mut y);
-    y.into_iter().map(|c| (c.re, c.im)).unzip()
 }
 
 #[cfg(test)]

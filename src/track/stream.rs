@@ -1,0 +1,440 @@
+//! A track profile read as a bounded-memory stream, for runs of any length.
+//!
+//! [`TrackModel::synthesise`] builds a run's whole profile at once: one random-phase period at
+//! least as long as the run, ≈ 47 bytes per grid point at its peak, so its memory grows with the
+//! run's duration. [`ProfileStream`] gives the same profile for a run that fits in one block and,
+//! past it, a profile made of independent blocks, holding at most two of them.
+//!
+//! **First block.** A PSD track's first block is exactly `synthesise(start, length, seed,
+//! spacing)` whenever its grid (`synth::grid_points(max(length, 10·λ_max), Δx)`) has at most
+//! [`BLOCK_POINTS`] points (52.4 km at the default 0.1 m spacing, more than any standard run:
+//! 300 s at 500 km/h is 41.7 km): a run of that length reads bit for bit the numbers the one-shot
+//! synthesis gives. It owns `[start, start + P₀)`, P₀ its period. A longer run's first block is a
+//! block like the others (N_B = [`BLOCK_POINTS`] points, seed stream 0, so it equals
+//! `synthesise(start, N_B·Δx)` until the first cross-fade), owning `[start, start + N_B·Δx − O)`.
+//!
+//! **Blocks.** Block k ≥ 1 is one period of the same random-phase series ([`synth`]) on N_B
+//! points, its phases drawn from ChaCha20 keyed by the seed (as [`synth::phase_rng`]) on stream
+//! (nonce) k — a specified, portable generator, so a seed gives the same stream on every machine
+//! and blocks are independent of each other and of the order they are asked for. Its nodes start
+//! at `a_k` = start + (owned length of block 0) + (k − 1)·(N_B·Δx − O); it owns `[a_k, a_{k+1})`.
+//! Within a block the profile is the block's cubic Hermite interpolant, as in [`Profile`].
+//!
+//! **Cross-fade.** Over `[a_k, a_k + O]` the random part is
+//! `η = cos θ(τ)·z_{k−1} + sin θ(τ)·z_k`, τ = (s − a_k)/O, θ = (π/2)(3τ² − 2τ³): the weights are
+//! power-complementary (`cos² + sin² = 1`), so for two independent zero-mean blocks of variance σ²
+//! the variance is σ² at every point — exactly, not only on average. θ′ vanishes at both ends,
+//! so elevation and slope are continuous (C¹) across the joins. The slope is the exact
+//! derivative, `η′ = cos θ·z′_{k−1} + sin θ·z′_k + θ′·(cos θ·z_k − sin θ·z_{k−1})`. The PSD is kept:
+//! multiplying a line of wavenumber Ω by the window spreads it over a width ≈ 2π/O around Ω;
+//! with O = [`OVERLAP_IN_LAMBDA_MAX`]·λ_max = 10·λ_max that width is a tenth of the band's lowest
+//! wavenumber 2π/λ_max, so every line stays where it was (within a tenth of the lowest
+//! line's wavenumber), while the power of the two blocks adds to σ² at every point. Block k−1 is
+//! read past its owned range up to `a_k + O`; a block of N_B points covers that without
+//! wrapping (a_{k+1} + O = a_k + N_B·Δx); the one-shot first block of a short run is read
+//! through its periodic continuation (the run itself never gets there).
+//!
+//! **Defects** are added analytically at their positions, after the blend, as in [`Profile`].
+//!
+//! **Memory.** Two blocks of N_B complex samples (elevation, slope), an FFT plan and its scratch:
+//! ≈ 4·16·N_B bytes (32 MB at N_B = 2¹⁹) whatever the distance; nothing is allocated per call,
+//! a block's buffer is reused for the next block. The stream is valid for
+//! `s ≥ (furthest s asked so far) − lookback`: a new block is synthesised when the leading
+//! point enters it, and the block before it is kept while trailing points may still read it.
+//!
+//! A measured profile has the file's length and needs no streaming: its stream wraps the
+//! [`Profile`] `synthesise` gives.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlannerScalar};
+
+use super::defect::Defect;
+use super::model::{Excitation, MIN_PERIOD_IN_LAMBDA_MAX, MIN_SAMPLES_PER_LAMBDA_MIN, TrackModel};
+use super::profile::{Profile, hermite};
+use super::psd::Psd;
+use super::synth;
+use crate::error::{Invalid, Result};
+
+/// Grid points of a streamed block (2¹⁹: 52.4 km at the default 0.1 m spacing).
+pub const BLOCK_POINTS: usize = 1 << 19;
+/// The cross-fade between two blocks spans this many longest wavelengths.
+pub const OVERLAP_IN_LAMBDA_MAX: f64 = 10.0;
+
+/// A track profile read at increasing distances with bounded memory (see the module docs).
+pub struct ProfileStream {
+    kind: Kind,
+    defects: Vec<Defect>,
+    furthest_m: f64,
+    lookback_m: f64,
+}
+
+enum Kind {
+    /// A measured profile: the resampled file.
+    Fixed(Profile),
+    /// A PSD track.
+    Blocks(Box<Blocks>),
+}
+
+struct Blocks {
+    psd: Psd,
+    band: (f64, f64),
+    spacing_m: f64,
+    seed: u64,
+    start_m: f64,
+    /// Points per block (k ≥ 1; also block 0 when `first` is `None`).
+    n: usize,
+    /// Cross-fade length O, m.
+    overlap_m: f64,
+    /// Length owned by block 0, m.
+    first_len_m: f64,
+    /// Owned length of each block k ≥ 1, N·Δx − O, m.
+    step_m: f64,
+    /// Block 0 as `synthesise` gives it (a run that fits in one block); dropped once passed.
+    first: Option<Profile>,
+    /// Whether block 0 is `first` (rather than a streamed block).
+    first_is_profile: bool,
+    slots: [Slot; 2],
+    fft: Arc<dyn Fft<f64>>,
+    scratch: Vec<Complex64>,
+}
+
+struct Slot {
+    /// Block index held, `None` when empty.
+    index: Option<u64>,
+    /// Node elevations (re, m) and slopes (im, m/m).
+    data: Vec<Complex64>,
+}
+
+impl TrackModel {
+    /// A stream of this track's profile from `start_m` (m) on, for a run of `length_m` (m): for
+    /// a run that fits in one block (see the [module docs](super::stream)) it reads exactly
+    /// [`synthesise`](Self::synthesise)`(start_m, length_m, seed, spacing_m)`; it can be read
+    /// further than `length_m` (a PSD track goes on in cross-faded blocks; a measured one holds
+    /// its last elevation). `lookback_m` (m, ≥ 0) is how far behind the furthest point read it
+    /// must stay valid (the wheelsets' spread).
+    pub fn stream(
+        &self,
+        start_m: f64,
+        length_m: f64,
+        seed: u64,
+        spacing_m: Option<f64>,
+        lookback_m: f64,
+    ) -> Result<ProfileStream> {
+        self.stream_with_block(start_m, length_m, seed, spacing_m, lookback_m, BLOCK_POINTS)
+    }
+
+    /// [`stream`](Self::stream) with blocks of `block_points` grid points (even, ≥ 16) instead
+    /// of [`BLOCK_POINTS`]: small blocks let tests cross many joins quickly.
+    pub fn stream_with_block(
+        &self,
+        start_m: f64,
+        length_m: f64,
+        seed: u64,
+        spacing_m: Option<f64>,
+        lookback_m: f64,
+        block_points: usize,
+    ) -> Result<ProfileStream> {
+        if !(lookback_m.is_finite() && lookback_m >= 0.0) {
+            return Err(Invalid::option("lookback_m", lookback_m, "must be finite and ≥ 0").into());
+        }
+        if block_points < 16 || !block_points.is_multiple_of(2) || block_points > synth::MAX_POINTS
+        {
+            return Err(Invalid::option(
+                "block_points",
+                block_points,
+                format!("must be even, ≥ 16 and ≤ {}", synth::MAX_POINTS),
+            )
+            .into());
+        }
+        let spacing = spacing_m.unwrap_or_else(|| self.default_spacing_m());
+        let kind = match self.excitation() {
+            Excitation::Measured { .. } => {
+                Kind::Fixed(self.synthesise(start_m, length_m, seed, spacing_m)?)
+            }
+            Excitation::Random {
+                psd,
+                lambda_min_m,
+                lambda_max_m,
+            } => {
+                if !(spacing.is_finite() && spacing > 0.0) {
+                    return Err(
+                        Invalid::option("spacing_m", spacing, "must be finite and > 0").into(),
+                    );
+                }
+                let n_first = if length_m.is_finite() && length_m > 0.0 {
+                    synth::grid_points(
+                        length_m.max(MIN_PERIOD_IN_LAMBDA_MAX * lambda_max_m),
+                        spacing,
+                    )
+                } else {
+                    0 // let `synthesise` report the bad length
+                };
+                let overlap_m = (OVERLAP_IN_LAMBDA_MAX * lambda_max_m / spacing).ceil() * spacing;
+                let step_m = block_points as f64 * spacing - overlap_m;
+                if step_m - overlap_m < lookback_m {
+                    return Err(Invalid::option(
+                        "block_points",
+                        block_points,
+                        format!(
+                            "a block of {} m must hold two cross-fades of {overlap_m} m and the lookback {lookback_m} m",
+                            block_points as f64 * spacing
+                        ),
+                    )
+                    .into());
+                }
+                let (first, first_len_m) = if n_first <= block_points {
+                    let p = self.synthesise(start_m, length_m, seed, spacing_m)?;
+                    let len = p.end_m() - p.start_m();
+                    (Some(p), len)
+                } else {
+                    if !start_m.is_finite() {
+                        return Err(Invalid::option("start_m", start_m, "must be finite").into());
+                    }
+                    let coarsest = lambda_min_m / MIN_SAMPLES_PER_LAMBDA_MIN;
+                    if spacing > coarsest {
+                        return Err(Invalid::option(
+                            "spacing_m",
+                            spacing,
+                            format!(
+                                "too coarse for the band: must be ≤ λ_min/{MIN_SAMPLES_PER_LAMBDA_MIN} = {coarsest} m"
+                            ),
+                        )
+                        .into());
+                    }
+                    (None, step_m)
+                };
+                let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(block_points);
+                let mut blocks = Blocks {
+                    psd: psd.clone(),
+                    band: self.band_rad_per_m(),
+                    spacing_m: spacing,
+                    seed,
+                    start_m,
+                    n: block_points,
+                    overlap_m,
+                    first_len_m,
+                    step_m,
+                    first_is_profile: first.is_some(),
+                    first,
+                    slots: [Slot::empty(), Slot::empty()],
+                    scratch: Vec::new(),
+                    fft,
+                };
+                if !blocks.first_is_profile {
+                    blocks.ensure(0);
+                    let d = &blocks.slots[0].data;
+                    if d.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
+                        return Err(Invalid::new(
+                            self.source_path().display().to_string(),
+                            "psd",
+                            self.label(),
+                            "gives a non-finite profile",
+                        )
+                        .into());
+                    }
+                }
+                Kind::Blocks(Box::new(blocks))
+            }
+        };
+        Ok(ProfileStream {
+            kind,
+            defects: self.defects().to_vec(),
+            furthest_m: f64::NEG_INFINITY,
+            lookback_m,
+        })
+    }
+}
+
+impl Slot {
+    fn empty() -> Slot {
+        Slot {
+            index: None,
+            data: Vec::new(),
+        }
+    }
+}
+
+impl Blocks {
+    /// Distance of block k's first node, m.
+    fn block_start(&self, k: u64) -> f64 {
+        if k == 0 {
+            self.start_m
+        } else {
+            self.start_m + self.first_len_m + (k - 1) as f64 * self.step_m
+        }
+    }
+
+    /// The block owning distance `s_m` (block 0 before the start).
+    fn block_of(&self, s_m: f64) -> u64 {
+        let u = s_m - self.start_m - self.first_len_m;
+        if u.is_nan() || u < 0.0 {
+            0
+        } else {
+            // Saturating float → integer conversion: absurd distances stay finite indices.
+            1 + (u / self.step_m).floor() as u64
+        }
+    }
+
+    /// Makes block k available (synthesising it into the slot not holding the other block in
+    /// use, `k − 1`).
+    fn ensure(&mut self, k: u64) {
+        if k == 0 && self.first_is_profile {
+            return;
+        }
+        if self.slots.iter().any(|s| s.index == Some(k)) {
+            return;
+        }
+        let keep = k.checked_sub(1);
+        let i = if self.slots[0].index.is_some() && self.slots[0].index == keep {
+            1
+        } else if self.slots[1].index.is_some() && self.slots[1].index == keep {
+            0
+        } else {
+            // Neither slot holds k − 1: take the one holding the lower index (or an empty one).
+            match (self.slots[0].index, self.slots[1].index) {
+                (None, _) => 0,
+                (_, None) => 1,
+                (Some(a), Some(b)) => usize::from(b < a),
+            }
+        };
+        let slot = &mut self.slots[i];
+        slot.data.resize(self.n, Complex64::new(0.0, 0.0));
+        let mut rng = synth::phase_rng(self.seed);
+        rng.set_stream(k);
+        let psd = &self.psd;
+        synth::random_phase_spectrum(
+            |o| psd.spatial(o),
+            self.band,
+            self.spacing_m,
+            &mut rng,
+            &mut slot.data,
+        );
+        let need = self.fft.get_inplace_scratch_len();
+        self.scratch.resize(need, Complex64::new(0.0, 0.0));
+        self.fft
+            .process_with_scratch(&mut slot.data, &mut self.scratch);
+        slot.index = Some(k);
+        if k >= 2 {
+            // The one-shot first block is no longer needed once block 2 is reached.
+            self.first = None;
+        }
+    }
+
+    /// Random part of block k at `s_m` (block k must be held): (elevation m, slope m/m).
+    fn base(&self, k: u64, s_m: f64) -> (f64, f64) {
+        if k == 0
+            && let Some(p) = &self.first
+        {
+            return p.base_elevation_and_slope(s_m);
+        }
+        let slot = self
+            .slots
+            .iter()
+            .find(|s| s.index == Some(k))
+            .or_else(|| self.slots.iter().find(|s| s.index.is_some()))
+            .expect("a streamed block is held");
+        let k = slot.index.unwrap_or(k);
+        let n = self.n;
+        let u = ((s_m - self.block_start(k)) / self.spacing_m).rem_euclid(n as f64);
+        let u = if u.is_finite() { u } else { 0.0 };
+        let i = (u.floor() as usize).min(n - 1);
+        let t = (u - i as f64).clamp(0.0, 1.0);
+        let (a, b) = (slot.data[i], slot.data[(i + 1) % n]);
+        hermite(self.spacing_m, t, a.re, a.im, b.re, b.im)
+    }
+
+    /// Random part of the stream at `s_m`, cross-fades included.
+    fn eval(&self, s_m: f64) -> (f64, f64) {
+        let k = self.block_of(s_m);
+        let (z, m) = self.base(k, s_m);
+        if k == 0 {
+            return (z, m);
+        }
+        let x = s_m - self.block_start(k);
+        if x >= self.overlap_m {
+            return (z, m);
+        }
+        let tau = (x / self.overlap_m).clamp(0.0, 1.0);
+        let (zp, mp) = self.base(k - 1, s_m);
+        let theta = 0.5 * PI * tau * tau * (3.0 - 2.0 * tau);
+        let dtheta = 0.5 * PI * 6.0 * tau * (1.0 - tau) / self.overlap_m;
+        let (sn, c) = theta.sin_cos();
+        (
+            c * zp + sn * z,
+            c * mp + sn * m + dtheta * (c * z - sn * zp),
+        )
+    }
+}
+
+impl ProfileStream {
+    /// Elevation η (m) and slope dη/ds (m/m) at `s_m`, valid for
+    /// `s_m ≥ (furthest distance asked so far) − lookback`. Reading further than ever before
+    /// may synthesise the next block; nothing is allocated once both blocks exist.
+    pub fn elevation_and_slope(&mut self, s_m: f64) -> (f64, f64) {
+        let Kind::Blocks(b) = &mut self.kind else {
+            let Kind::Fixed(p) = &self.kind else {
+                unreachable!()
+            };
+            return (p.elevation(s_m), p.slope(s_m));
+        };
+        if s_m > self.furthest_m {
+            self.furthest_m = s_m;
+            let k = b.block_of(s_m);
+            if k >= 1 {
+                b.ensure(k - 1);
+            }
+            b.ensure(k);
+        }
+        debug_assert!(
+            s_m.is_nan()
+                || s_m >= self.furthest_m - self.lookback_m - 1e-9 * self.lookback_m.max(1.0),
+            "stream read at {s_m} m, behind the lookback from {} m",
+            self.furthest_m
+        );
+        if b.first_is_profile
+            && b.block_of(s_m) == 0
+            && let Some(p) = &b.first
+        {
+            // The one-shot profile, read exactly as before streaming.
+            return (p.elevation(s_m), p.slope(s_m));
+        }
+        let (z, m) = b.eval(s_m);
+        let dz: f64 = self.defects.iter().map(|d| d.elevation(s_m)).sum();
+        let dm: f64 = self.defects.iter().map(|d| d.slope(s_m)).sum();
+        (z + dz, m + dm)
+    }
+
+    /// Complex samples (elevation, slope pairs) the stream's buffers can hold, FFT scratch and
+    /// one-shot first block (3 values per node) included: constant once the stream has passed
+    /// its second block, whatever the distance.
+    pub fn capacity_samples(&self) -> usize {
+        match &self.kind {
+            Kind::Fixed(p) => p.samples().len(),
+            Kind::Blocks(b) => {
+                b.slots.iter().map(|s| s.data.capacity()).sum::<usize>()
+                    + b.scratch.capacity()
+                    + b.first.as_ref().map_or(0, |p| p.samples().len())
+            }
+        }
+    }
+
+    /// The cross-fade length O, m (`None` for a measured profile).
+    pub fn overlap_m(&self) -> Option<f64> {
+        match &self.kind {
+            Kind::Fixed(_) => None,
+            Kind::Blocks(b) => Some(b.overlap_m),
+        }
+    }
+
+    /// Distances (m) where the cross-fades into blocks 1 … `count` begin (`a_k`; each lasts
+    /// [`overlap_m`](Self::overlap_m)); empty for a measured profile.
+    pub fn joins_m(&self, count: u64) -> Vec<f64> {
+        match &self.kind {
+            Kind::Fixed(_) => Vec::new(),
+            Kind::Blocks(b) => (1..=count).map(|k| b.block_start(k)).collect(),
+        }
+    }
+}

@@ -7,11 +7,19 @@
 //!
 //! **First block.** A PSD track's first block is exactly `synthesise(start, length, seed,
 //! spacing)` whenever its grid (`synth::grid_points(max(length, 10·λ_max), Δx)`) has at most
-//! [`BLOCK_POINTS`] points (52.4 km at the default 0.1 m spacing, more than any standard run:
-//! 300 s at 500 km/h is 41.7 km): a run of that length reads bit for bit the numbers the one-shot
-//! synthesis gives. It owns `[start, start + P₀)`, P₀ its period. A longer run's first block is a
-//! block like the others (N_B = [`BLOCK_POINTS`] points, seed stream 0, so it equals
-//! `synthesise(start, N_B·Δx)` until the first cross-fade), owning `[start, start + N_B·Δx − O)`.
+//! [`ONE_SHOT_POINTS`] = 2¹⁹ points (52.4 km at the default 0.1 m spacing, more than any standard
+//! run: 300 s at 500 km/h is 41.7 km; the default 300 s at 200 km/h is 17 km): a run of that
+//! length reads bit for bit the numbers the one-shot synthesis gives. It owns `[start, start +
+//! P₀)`, P₀ its period. A longer run's first block is a streamed block like the others (seed
+//! stream 0, so it equals `synthesise(start, N_B·Δx)` until the first cross-fade), owning
+//! `[start, start + N_B·Δx − O)`.
+//!
+//! **Block length.** A streamed block has N_B = [`block_points`] grid points: the smallest power
+//! of two ≥ max(2¹⁷, 100·λ_max/Δx) — 2¹⁸ (26.2 km) for the default 1–150 m band at 0.1 m. At
+//! 100 λ_max the block resolves the band's long end as well as a 100-λ_max one-shot record
+//! (line spacing ≤ λ_max/100 in wavelength at λ_max) and its two cross-fades take ≤ 20 % of it;
+//! a power of two keeps the FFT fast; it is small enough that two blocks and the FFT's working
+//! memory take less than the one-shot synthesis of the longest run it replaces.
 //!
 //! **Blocks.** Block k ≥ 1 is one period of the same random-phase series ([`synth`]) on N_B
 //! points, its phases drawn from ChaCha20 keyed by the seed (as [`synth::phase_rng`]) on stream
@@ -36,11 +44,13 @@
 //!
 //! **Defects** are added analytically at their positions, after the blend, as in [`Profile`].
 //!
-//! **Memory.** Two blocks of N_B complex samples (elevation, slope), an FFT plan and its scratch:
-//! ≈ 4·16·N_B bytes (32 MB at N_B = 2¹⁹) whatever the distance; nothing is allocated per call,
-//! a block's buffer is reused for the next block. The stream is valid for
-//! `s ≥ (furthest s asked so far) − lookback`: a new block is synthesised when the leading
-//! point enters it, and the block before it is kept while trailing points may still read it.
+//! **Memory.** Two blocks of N_B complex samples (elevation, slope), an FFT plan (N_B twiddles)
+//! and its scratch (N_B): ≈ 4·16·N_B bytes (17 MB at N_B = 2¹⁸) whatever the distance; the plan
+//! is made when the first streamed block is, so a one-shot run costs what it did before
+//! streaming. Nothing is allocated per call; a block's buffer is reused for the next block. The
+//! stream is valid for `s ≥ (furthest s asked so far) − lookback`: a new block is synthesised
+//! when the leading point enters it, and the block before it is kept while trailing points may
+//! still read it (the lookback must be ≤ N_B·Δx − 2·O).
 //!
 //! A measured profile has the file's length and needs no streaming: its stream wraps the
 //! [`Profile`] `synthesise` gives.
@@ -58,8 +68,13 @@ use super::psd::Psd;
 use super::synth;
 use crate::error::{Invalid, Result};
 
-/// Grid points of a streamed block (2¹⁹: 52.4 km at the default 0.1 m spacing).
-pub const BLOCK_POINTS: usize = 1 << 19;
+/// A run whose one-shot grid has at most this many points (2¹⁹: 52.4 km at the default 0.1 m
+/// spacing) reads the one-shot synthesis.
+pub const ONE_SHOT_POINTS: usize = 1 << 19;
+/// Fewest grid points of a streamed block (2¹⁷).
+pub const MIN_BLOCK_POINTS: usize = 1 << 17;
+/// A streamed block spans at least this many longest wavelengths.
+pub const BLOCK_IN_LAMBDA_MAX: f64 = 100.0;
 /// The cross-fade between two blocks spans this many longest wavelengths.
 pub const OVERLAP_IN_LAMBDA_MAX: f64 = 10.0;
 
@@ -97,7 +112,8 @@ struct Blocks {
     /// Whether block 0 is `first` (rather than a streamed block).
     first_is_profile: bool,
     slots: [Slot; 2],
-    fft: Arc<dyn Fft<f64>>,
+    /// Planned when the first streamed block is needed (its twiddles take N_B complex values).
+    fft: Option<Arc<dyn Fft<f64>>>,
     scratch: Vec<Complex64>,
 }
 
@@ -123,11 +139,27 @@ impl TrackModel {
         spacing_m: Option<f64>,
         lookback_m: f64,
     ) -> Result<ProfileStream> {
-        self.stream_with_block(start_m, length_m, seed, spacing_m, lookback_m, BLOCK_POINTS)
+        let block_points = match self.excitation() {
+            Excitation::Random { lambda_max_m, .. } => {
+                let dx = spacing_m.unwrap_or_else(|| self.default_spacing_m());
+                block_points(*lambda_max_m, dx)
+            }
+            Excitation::Measured { .. } => MIN_BLOCK_POINTS,
+        };
+        self.stream_impl(
+            start_m,
+            length_m,
+            seed,
+            spacing_m,
+            lookback_m,
+            ONE_SHOT_POINTS,
+            block_points,
+        )
     }
 
-    /// [`stream`](Self::stream) with blocks of `block_points` grid points (even, ≥ 16) instead
-    /// of [`BLOCK_POINTS`]: small blocks let tests cross many joins quickly.
+    /// [`stream`](Self::stream) with blocks of `block_points` grid points (even, ≥ 16), also
+    /// the largest one-shot grid, instead of [`ONE_SHOT_POINTS`] and [`block_points`]: small
+    /// blocks let tests cross many joins quickly.
     pub fn stream_with_block(
         &self,
         start_m: f64,
@@ -135,6 +167,28 @@ impl TrackModel {
         seed: u64,
         spacing_m: Option<f64>,
         lookback_m: f64,
+        block_points: usize,
+    ) -> Result<ProfileStream> {
+        self.stream_impl(
+            start_m,
+            length_m,
+            seed,
+            spacing_m,
+            lookback_m,
+            block_points,
+            block_points,
+        )
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn stream_impl(
+        &self,
+        start_m: f64,
+        length_m: f64,
+        seed: u64,
+        spacing_m: Option<f64>,
+        lookback_m: f64,
+        one_shot_points: usize,
         block_points: usize,
     ) -> Result<ProfileStream> {
         if !(lookback_m.is_finite() && lookback_m >= 0.0) {
@@ -185,7 +239,7 @@ impl TrackModel {
                     )
                     .into());
                 }
-                let (first, first_len_m) = if n_first <= block_points {
+                let (first, first_len_m) = if n_first <= one_shot_points {
                     let p = self.synthesise(start_m, length_m, seed, spacing_m)?;
                     let len = p.end_m() - p.start_m();
                     (Some(p), len)
@@ -206,7 +260,6 @@ impl TrackModel {
                     }
                     (None, step_m)
                 };
-                let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(block_points);
                 let mut blocks = Blocks {
                     psd: psd.clone(),
                     band: self.band_rad_per_m(),
@@ -221,7 +274,7 @@ impl TrackModel {
                     first,
                     slots: [Slot::empty(), Slot::empty()],
                     scratch: Vec::new(),
-                    fft,
+                    fft: None,
                 };
                 if !blocks.first_is_profile {
                     blocks.ensure(0);
@@ -246,6 +299,18 @@ impl TrackModel {
             lookback_m,
         })
     }
+}
+
+/// Grid points of a streamed block for longest wavelength `lambda_max_m` (m) and spacing
+/// `spacing_m` (m): the smallest power of two ≥ max([`MIN_BLOCK_POINTS`],
+/// [`BLOCK_IN_LAMBDA_MAX`]·λ_max/Δx), at most [`synth::MAX_POINTS`] (2¹⁸ = 26.2 km for the
+/// default 1–150 m band at 0.1 m: the two 1.5-km cross-fades take 11 % of a block).
+pub fn block_points(lambda_max_m: f64, spacing_m: f64) -> usize {
+    let wanted = (BLOCK_IN_LAMBDA_MAX * lambda_max_m / spacing_m).ceil();
+    if !(wanted.is_finite() && wanted < synth::MAX_POINTS as f64) {
+        return synth::MAX_POINTS;
+    }
+    (wanted as usize).max(MIN_BLOCK_POINTS).next_power_of_two()
 }
 
 impl Slot {
@@ -312,10 +377,13 @@ impl Blocks {
             &mut rng,
             &mut slot.data,
         );
-        let need = self.fft.get_inplace_scratch_len();
-        self.scratch.resize(need, Complex64::new(0.0, 0.0));
-        self.fft
-            .process_with_scratch(&mut slot.data, &mut self.scratch);
+        let n = self.n;
+        let fft = self
+            .fft
+            .get_or_insert_with(|| FftPlannerScalar::<f64>::new().plan_fft_inverse(n));
+        self.scratch
+            .resize(fft.get_inplace_scratch_len(), Complex64::new(0.0, 0.0));
+        fft.process_with_scratch(&mut slot.data, &mut self.scratch);
         slot.index = Some(k);
         if k >= 2 {
             // The one-shot first block is no longer needed once block 2 is reached.

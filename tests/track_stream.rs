@@ -311,3 +311,27 @@ fn defects_at_their_positions() {
             < 1e-15
     );
 }
+
+/// A measured profile is not streamed: its stream reads the resampled file exactly as
+/// `synthesise` gives it (bit for bit), and it still refuses a run beyond the file.
+#[test]
+fn measured_profile_stream_is_the_profile() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("x_m,z_m\n");
+    for i in 0..=2000 {
+        let x = i as f64 * 0.25;
+        csv.push_str(&format!("{x},{}\n", 1e-3 * (0.05 * x).sin()));
+    }
+    std::fs::write(dir.path().join("m.csv"), csv).unwrap();
+    let path = dir.path().join("m.toml");
+    let t = TrackModel::parse("[profile]\nfile = \"m.csv\"\n", &path).unwrap();
+    let p = t.synthesise(0.0, 400.0, 1, None).unwrap();
+    let mut st = t.stream(0.0, 400.0, 1, None, 20.0).unwrap();
+    for i in 0..4000 {
+        let s = i as f64 * 0.1;
+        let (e, sl) = st.elevation_and_slope(s);
+        assert_eq!(e.to_bits(), p.elevation(s).to_bits());
+        assert_eq!(sl.to_bits(), p.slope(s).to_bits());
+    }
+    assert!(t.stream(0.0, 600.0, 1, None, 20.0).is_err());
+}

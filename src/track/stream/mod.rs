@@ -55,16 +55,13 @@
 //! A measured profile has the file's length and needs no streaming: its stream wraps the
 //! [`Profile`] `synthesise` gives.
 
-use std::f64::consts::PI;
-use std::sync::Arc;
+mod blocks;
 
-use rustfft::num_complex::Complex64;
-use rustfft::{Fft, FftPlannerScalar};
+use blocks::{Blocks, Slot};
 
 use super::defect::Defect;
 use super::model::{Excitation, MIN_PERIOD_IN_LAMBDA_MAX, MIN_SAMPLES_PER_LAMBDA_MIN, TrackModel};
-use super::profile::{Profile, hermite};
-use super::psd::Psd;
+use super::profile::Profile;
 use super::synth;
 use crate::error::{Invalid, Result};
 
@@ -91,37 +88,6 @@ enum Kind {
     Fixed(Profile),
     /// A PSD track.
     Blocks(Box<Blocks>),
-}
-
-struct Blocks {
-    psd: Psd,
-    band: (f64, f64),
-    spacing_m: f64,
-    seed: u64,
-    start_m: f64,
-    /// Points per block (k ≥ 1; also block 0 when `first` is `None`).
-    n: usize,
-    /// Cross-fade length O, m.
-    overlap_m: f64,
-    /// Length owned by block 0, m.
-    first_len_m: f64,
-    /// Owned length of each block k ≥ 1, N·Δx − O, m.
-    step_m: f64,
-    /// Block 0 as `synthesise` gives it (a run that fits in one block); dropped once passed.
-    first: Option<Profile>,
-    /// Whether block 0 is `first` (rather than a streamed block).
-    first_is_profile: bool,
-    slots: [Slot; 2],
-    /// Planned when the first streamed block is needed (its twiddles take N_B complex values).
-    fft: Option<Arc<dyn Fft<f64>>>,
-    scratch: Vec<Complex64>,
-}
-
-struct Slot {
-    /// Block index held, `None` when empty.
-    index: Option<u64>,
-    /// Node elevations (re, m) and slopes (im, m/m).
-    data: Vec<Complex64>,
 }
 
 impl TrackModel {
@@ -311,130 +277,6 @@ pub fn block_points(lambda_max_m: f64, spacing_m: f64) -> usize {
         return synth::MAX_POINTS;
     }
     (wanted as usize).max(MIN_BLOCK_POINTS).next_power_of_two()
-}
-
-impl Slot {
-    fn empty() -> Slot {
-        Slot {
-            index: None,
-            data: Vec::new(),
-        }
-    }
-}
-
-impl Blocks {
-    /// Distance of block k's first node, m.
-    fn block_start(&self, k: u64) -> f64 {
-        if k == 0 {
-            self.start_m
-        } else {
-            self.start_m + self.first_len_m + (k - 1) as f64 * self.step_m
-        }
-    }
-
-    /// The block owning distance `s_m` (block 0 before the start).
-    fn block_of(&self, s_m: f64) -> u64 {
-        let u = s_m - self.start_m - self.first_len_m;
-        if u.is_nan() || u < 0.0 {
-            0
-        } else {
-            // Saturating float → integer conversion: absurd distances stay finite indices.
-            1 + (u / self.step_m).floor() as u64
-        }
-    }
-
-    /// Makes block k available (synthesising it into the slot not holding the other block in
-    /// use, `k − 1`).
-    fn ensure(&mut self, k: u64) {
-        if k == 0 && self.first_is_profile {
-            return;
-        }
-        if self.slots.iter().any(|s| s.index == Some(k)) {
-            return;
-        }
-        let keep = k.checked_sub(1);
-        let i = if self.slots[0].index.is_some() && self.slots[0].index == keep {
-            1
-        } else if self.slots[1].index.is_some() && self.slots[1].index == keep {
-            0
-        } else {
-            // Neither slot holds k − 1: take the one holding the lower index (or an empty one).
-            match (self.slots[0].index, self.slots[1].index) {
-                (None, _) => 0,
-                (_, None) => 1,
-                (Some(a), Some(b)) => usize::from(b < a),
-            }
-        };
-        let slot = &mut self.slots[i];
-        slot.data.resize(self.n, Complex64::new(0.0, 0.0));
-        let mut rng = synth::phase_rng(self.seed);
-        rng.set_stream(k);
-        let psd = &self.psd;
-        synth::random_phase_spectrum(
-            |o| psd.spatial(o),
-            self.band,
-            self.spacing_m,
-            &mut rng,
-            &mut slot.data,
-        );
-        let n = self.n;
-        let fft = self
-            .fft
-            .get_or_insert_with(|| FftPlannerScalar::<f64>::new().plan_fft_inverse(n));
-        self.scratch
-            .resize(fft.get_inplace_scratch_len(), Complex64::new(0.0, 0.0));
-        fft.process_with_scratch(&mut slot.data, &mut self.scratch);
-        slot.index = Some(k);
-        if k >= 2 {
-            // The one-shot first block is no longer needed once block 2 is reached.
-            self.first = None;
-        }
-    }
-
-    /// Random part of block k at `s_m` (block k must be held): (elevation m, slope m/m).
-    fn base(&self, k: u64, s_m: f64) -> (f64, f64) {
-        if k == 0
-            && let Some(p) = &self.first
-        {
-            return p.base_elevation_and_slope(s_m);
-        }
-        let slot = self
-            .slots
-            .iter()
-            .find(|s| s.index == Some(k))
-            .or_else(|| self.slots.iter().find(|s| s.index.is_some()))
-            .expect("a streamed block is held");
-        let k = slot.index.unwrap_or(k);
-        let n = self.n;
-        let u = ((s_m - self.block_start(k)) / self.spacing_m).rem_euclid(n as f64);
-        let u = if u.is_finite() { u } else { 0.0 };
-        let i = (u.floor() as usize).min(n - 1);
-        let t = (u - i as f64).clamp(0.0, 1.0);
-        let (a, b) = (slot.data[i], slot.data[(i + 1) % n]);
-        hermite(self.spacing_m, t, a.re, a.im, b.re, b.im)
-    }
-
-    /// Random part of the stream at `s_m`, cross-fades included.
-    fn eval(&self, s_m: f64) -> (f64, f64) {
-        let k = self.block_of(s_m);
-        let (z, m) = self.base(k, s_m);
-        if k == 0 {
-            return (z, m);
-        }
-        let x = s_m - self.block_start(k);
-        if x >= self.overlap_m {
-            return (z, m);
-        }
-        let tau = (x / self.overlap_m).clamp(0.0, 1.0);
-        let (zp, mp) = self.base(k - 1, s_m);
-        let theta = 0.5 * PI * tau * tau * (3.0 - 2.0 * tau);
-        let dtheta = 0.5 * PI * 6.0 * tau * (1.0 - tau) / self.overlap_m;
-        let (sn, c) = theta.sin_cos();
-        (
-            c * zp + sn * z,
-            c * mp + sn * m + dtheta * (c * z - sn * zp),
-        )
-    }
 }
 
 impl ProfileStream {

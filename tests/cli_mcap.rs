@@ -6,15 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::python_read;
-
-use assert_cmd::Command as Cli;
-
-fn railride() -> Cli {
-    let mut c = Cli::cargo_bin("railride").unwrap();
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
-}
+use common::{python_read, railride};
 
 fn csv_rows(path: &Path) -> usize {
     std::fs::read_to_string(path).unwrap().lines().count() - 1
@@ -27,32 +19,22 @@ fn simulate_mcap_agrees_with_its_csv() {
     let dir = tempfile::tempdir().unwrap();
     let mcap = dir.path().join("run.mcap");
     let csv = dir.path().join("run.csv");
-    let out = railride()
-        .args([
-            "simulate",
-            "--speed",
-            "200",
-            "--duration",
-            "10",
-            "--variant",
-            "bars-12hz",
-            "--seed",
-            "3",
-        ])
-        .args([
-            "--csv",
-            csv.to_str().unwrap(),
-            "--mcap",
-            mcap.to_str().unwrap(),
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::run_ok(&[
+        "simulate",
+        "--speed",
+        "200",
+        "--duration",
+        "10",
+        "--variant",
+        "bars-12hz",
+        "--seed",
+        "3",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(csv_rows(&csv), 10_000);
     let Some(report) = python_read(&[
         mcap.display().to_string(),
@@ -120,25 +102,17 @@ fn simulate_mcap_agrees_with_its_csv() {
 fn decimated_and_sweep_mcap() {
     let dir = tempfile::tempdir().unwrap();
     let mcap = dir.path().join("run.mcap");
-    let out = railride()
-        .args([
-            "simulate",
-            "--speed",
-            "150",
-            "--duration",
-            "6",
-            "--mcap",
-            mcap.to_str().unwrap(),
-            "--mcap-rate",
-            "200",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::run_ok(&[
+        "simulate",
+        "--speed",
+        "150",
+        "--duration",
+        "6",
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--mcap-rate",
+        "200",
+    ]);
     if let Some(report) = python_read(&[
         mcap.display().to_string(),
         "--samples".into(),
@@ -147,25 +121,20 @@ fn decimated_and_sweep_mcap() {
         assert_eq!(report["errors"].as_array().unwrap().len(), 0, "{report}");
     }
     let sweep = dir.path().join("sweep.mcap");
-    let out = railride()
-        .args([
-            "sweep",
-            "--speeds",
-            "100:200:100",
-            "--variants",
-            "base,bars-12hz",
-            "--duration",
-            "6",
-            "--quiet",
-        ])
-        .args(["--mcap", sweep.to_str().unwrap(), "--mcap-rate", "100"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::run_ok(&[
+        "sweep",
+        "--speeds",
+        "100:200:100",
+        "--variants",
+        "base,bars-12hz",
+        "--duration",
+        "6",
+        "--quiet",
+        "--mcap",
+        sweep.to_str().unwrap(),
+        "--mcap-rate",
+        "100",
+    ]);
     if let Some(report) = python_read(&[sweep.display().to_string()]) {
         assert_eq!(report["errors"].as_array().unwrap().len(), 0, "{report}");
         for prefix in [
@@ -219,32 +188,22 @@ fn sweep_mcap_is_independent_of_thread_count() {
     let mut files = Vec::new();
     for jobs in ["1", "3"] {
         let path = dir.path().join(format!("sweep-{jobs}.mcap"));
-        let out = railride()
-            .args([
-                "sweep",
-                "--speeds",
-                "100:250:50",
-                "--variants",
-                "base,bars-14hz",
-                "--duration",
-                "5",
-                "--quiet",
-            ])
-            .args([
-                "--jobs",
-                jobs,
-                "--mcap",
-                path.to_str().unwrap(),
-                "--mcap-rate",
-                "50",
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::run_ok(&[
+            "sweep",
+            "--speeds",
+            "100:250:50",
+            "--variants",
+            "base,bars-14hz",
+            "--duration",
+            "5",
+            "--quiet",
+            "--jobs",
+            jobs,
+            "--mcap",
+            path.to_str().unwrap(),
+            "--mcap-rate",
+            "50",
+        ]);
         files.push(std::fs::read(&path).unwrap());
     }
     assert!(

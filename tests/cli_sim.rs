@@ -1,13 +1,9 @@
 //! The simulate, spectrum, sweep and merge commands at the command line: results, and bad input
 //! exiting with status 2 and a message naming the field, the value and the rule.
 
-use assert_cmd::Command;
+mod common;
 
-fn railride() -> Command {
-    let mut c = Command::cargo_bin("railride").unwrap();
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
-}
+use common::railride;
 
 fn fails_with(args: &[&str], needles: &[&str]) {
     let out = railride().args(args).output().unwrap();
@@ -90,15 +86,7 @@ fn sweep_rejects_bad_options() {
 /// `spectrum` runs on the defaults and reports every position with its indices.
 #[test]
 fn spectrum_reports_every_position() {
-    let out = railride()
-        .args(["spectrum", "--speed", "200", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = common::run_ok(&["spectrum", "--speed", "200", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let names: Vec<&str> = v["positions"]
         .as_array()
@@ -201,25 +189,18 @@ fn cli_shards_merge_to_the_unsharded_result() {
 fn simulate_indices_equal_indices_from_its_trace_csv() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("trace.csv");
-    let out = railride()
-        .args([
-            "simulate",
-            "--speed",
-            "220",
-            "--duration",
-            "30",
-            "--variant",
-            "bars-10hz",
-            "--json",
-        ])
-        .args(["--csv", csv.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = common::run_ok(&[
+        "simulate",
+        "--speed",
+        "220",
+        "--duration",
+        "30",
+        "--variant",
+        "bars-10hz",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();

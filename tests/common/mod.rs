@@ -120,3 +120,22 @@ pub fn python_read(args: &[String]) -> Option<serde_json::Value> {
     );
     Some(serde_json::from_str(&stdout).expect("read_mcap.py prints JSON"))
 }
+
+/// The `railride` binary, run from the source tree (so the shipped defaults resolve).
+pub fn railride() -> assert_cmd::Command {
+    let mut c = assert_cmd::Command::cargo_bin("railride").unwrap();
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+/// Runs `railride` with `args` and returns its output, failing the test (with its stderr) if it
+/// did not succeed.
+pub fn run_ok(args: &[&str]) -> std::process::Output {
+    let out = railride().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "railride {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}

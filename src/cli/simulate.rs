@@ -11,9 +11,7 @@ use railride::sim::trace::TraceSink;
 use railride::track::TrackModel;
 use railride::{Invalid, Result};
 
-use super::{
-    DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, output_option, resolve_data_file,
-};
+use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, output_option, resolve_data_file};
 
 /// Options of `railride simulate`.
 #[derive(Debug, clap::Args)]
@@ -160,29 +158,25 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             .collect();
         railride::io::psd_csv::write_psd_csv(file, &spectra)?;
     }
-    if json {
-        emit_json(
-            out,
-            &serde_json::to_value(&result).expect("result serialises"),
-        )
-    } else {
-        let head = format!(
-            "{} ({}) on {} at {} km/h: {} s recorded at {} Hz after {:.1} s settling, {} integrator, seed {}\n",
-            result.vehicle,
-            result.variant,
-            result.track,
-            result.speed_kmh,
-            result.duration_s,
-            result.sample_rate_hz,
-            result.settle_s,
-            result.integrator,
-            result.seed,
-        );
-        emit(
-            out,
-            &(head
-                + &super::table::bending_line(result.carbody_first_bending_hz)
-                + &super::table::comfort_table(&result.positions)),
-        )
-    }
+    super::table::report(
+        out,
+        json,
+        &result,
+        || {
+            format!(
+                "{} ({}) on {} at {} km/h: {} s recorded at {} Hz after {:.1} s settling, {} integrator, seed {}\n",
+                result.vehicle,
+                result.variant,
+                result.track,
+                result.speed_kmh,
+                result.duration_s,
+                result.sample_rate_hz,
+                result.settle_s,
+                result.integrator,
+                result.seed,
+            )
+        },
+        result.carbody_first_bending_hz,
+        &result.positions,
+    )
 }

@@ -8,9 +8,7 @@ use railride::model::VehicleModel;
 use railride::sim::spectral::spectral_run;
 use railride::track::TrackModel;
 
-use super::{
-    DEFAULT_TRACK, DEFAULT_VEHICLE, Out, emit, emit_json, output_option, resolve_data_file,
-};
+use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, output_option, resolve_data_file};
 
 /// Options of `railride spectrum`.
 #[derive(Debug, clap::Args)]
@@ -48,27 +46,23 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     if let Some(file) = psd_csv {
         railride::io::psd_csv::write_psd_csv(file, &result.spectra)?;
     }
-    if json {
-        emit_json(
-            out,
-            &serde_json::to_value(&result).expect("result serialises"),
-        )
-    } else {
-        let head = format!(
-            "{} ({}) on {} at {} km/h: spectral method, {} points over {:.2}–{:.2} Hz (a_P95 taken as the rms)\n",
-            result.vehicle,
-            result.variant,
-            result.track,
-            result.speed_kmh,
-            result.frequency_points,
-            result.frequency_range_hz.0,
-            result.frequency_range_hz.1,
-        );
-        emit(
-            out,
-            &(head
-                + &super::table::bending_line(result.carbody_first_bending_hz)
-                + &super::table::comfort_table(&result.positions)),
-        )
-    }
+    super::table::report(
+        out,
+        json,
+        &result,
+        || {
+            format!(
+                "{} ({}) on {} at {} km/h: spectral method, {} points over {:.2}–{:.2} Hz (a_P95 taken as the rms)\n",
+                result.vehicle,
+                result.variant,
+                result.track,
+                result.speed_kmh,
+                result.frequency_points,
+                result.frequency_range_hz.0,
+                result.frequency_range_hz.1,
+            )
+        },
+        result.carbody_first_bending_hz,
+        &result.positions,
+    )
 }

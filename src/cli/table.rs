@@ -50,3 +50,23 @@ pub fn bending_line(first_bending_hz: Option<f64>) -> String {
             .unwrap_or_else(|| "none (rigid carbody)".into())
     )
 }
+
+/// Prints a run's result: its JSON document, or `head`, the bending line and the comfort table.
+pub fn report<T: serde::Serialize>(
+    out: super::Out<'_>,
+    json: bool,
+    result: &T,
+    head: impl FnOnce() -> String,
+    first_bending_hz: Option<f64>,
+    positions: &[PositionResult],
+) -> railride::Result<()> {
+    if json {
+        super::emit_json(
+            out,
+            &serde_json::to_value(result).expect("result serialises"),
+        )
+    } else {
+        let text = head() + &bending_line(first_bending_hz) + &comfort_table(positions);
+        super::emit(out, &text)
+    }
+}

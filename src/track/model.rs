@@ -356,17 +356,7 @@ impl TrackModel {
                 lambda_min_m,
                 lambda_max_m,
             } => {
-                let coarsest = lambda_min_m / MIN_SAMPLES_PER_LAMBDA_MIN;
-                if spacing > coarsest {
-                    return Err(Invalid::option(
-                        "spacing_m",
-                        spacing,
-                        format!(
-                            "too coarse for the band: must be ≤ λ_min/{MIN_SAMPLES_PER_LAMBDA_MIN} = {coarsest} m"
-                        ),
-                    )
-                    .into());
-                }
+                check_spacing_for_band(spacing, *lambda_min_m)?;
                 let period = length_m.max(MIN_PERIOD_IN_LAMBDA_MAX * lambda_max_m);
                 let n = synth::grid_points(period, spacing);
                 if n > synth::MAX_POINTS {
@@ -442,4 +432,21 @@ impl TrackModel {
             }
         }
     }
+}
+
+/// A grid spacing must resolve the shortest wavelength of the band with
+/// `MIN_SAMPLES_PER_LAMBDA_MIN` points.
+pub(crate) fn check_spacing_for_band(spacing_m: f64, lambda_min_m: f64) -> Result<()> {
+    let coarsest = lambda_min_m / MIN_SAMPLES_PER_LAMBDA_MIN;
+    if spacing_m > coarsest {
+        return Err(Invalid::option(
+            "spacing_m",
+            spacing_m,
+            format!(
+                "too coarse for the band: must be ≤ λ_min/{MIN_SAMPLES_PER_LAMBDA_MIN} = {coarsest} m"
+            ),
+        )
+        .into());
+    }
+    Ok(())
 }

@@ -60,7 +60,7 @@ mod blocks;
 use blocks::{Blocks, Slot};
 
 use super::defect::Defect;
-use super::model::{Excitation, MIN_PERIOD_IN_LAMBDA_MAX, MIN_SAMPLES_PER_LAMBDA_MIN, TrackModel};
+use super::model::{Excitation, MIN_PERIOD_IN_LAMBDA_MAX, TrackModel, check_spacing_for_band};
 use super::profile::Profile;
 use super::synth;
 use crate::error::{Invalid, Result};
@@ -213,17 +213,7 @@ impl TrackModel {
                     if !start_m.is_finite() {
                         return Err(Invalid::option("start_m", start_m, "must be finite").into());
                     }
-                    let coarsest = lambda_min_m / MIN_SAMPLES_PER_LAMBDA_MIN;
-                    if spacing > coarsest {
-                        return Err(Invalid::option(
-                            "spacing_m",
-                            spacing,
-                            format!(
-                                "too coarse for the band: must be ≤ λ_min/{MIN_SAMPLES_PER_LAMBDA_MIN} = {coarsest} m"
-                            ),
-                        )
-                        .into());
-                    }
+                    check_spacing_for_band(spacing, *lambda_min_m)?;
                     (None, step_m)
                 };
                 let mut blocks = Blocks {

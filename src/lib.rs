@@ -27,6 +27,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod api;
 pub mod comfort;
 pub mod error;
 pub mod integrate;

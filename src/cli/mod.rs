@@ -1,6 +1,7 @@
 //! Command-line interface: clap at the edge, one file per command. The library never prints;
 //! the commands here do. Exit status: 0 success, 2 invalid input or usage, 1 other failures.
 
+mod comfort;
 mod design_bars;
 mod frf;
 mod modes;
@@ -46,6 +47,8 @@ pub enum Command {
     Simulate(simulate::Args),
     /// Comfort indices from the spectral (frequency-domain) response.
     Spectrum(spectrum::Args),
+    /// Comfort indices of an acceleration record (CSV or MCAP), e.g. a measurement.
+    Comfort(comfort::Args),
     /// Speeds × variants × seeds, in parallel (one shard of them with --shard K/N).
     Sweep(sweep::Args),
     /// Joins the outputs of sweep shards into the unsharded result.
@@ -70,6 +73,7 @@ pub fn main() -> ExitCode {
         Command::Track(a) => track::run(a, cli.json, &mut out),
         Command::Simulate(a) => simulate::run(a, cli.json, &mut out),
         Command::Spectrum(a) => spectrum::run(a, cli.json, &mut out),
+        Command::Comfort(a) => comfort::run(a, cli.json, &mut out),
         Command::Sweep(a) => sweep::run(a, cli.json, &mut out),
         Command::Merge(a) => sweep::run_merge(a, cli.json, &mut out),
     };

@@ -1,10 +1,20 @@
 //! The human table of comfort results per position, shared by `simulate`, `spectrum` and
 //! `sweep`.
 
+use railride::comfort::PositionComfort;
 use railride::sim::run::PositionResult;
 
 /// Formats the per-position comfort table.
 pub fn comfort_table(positions: &[PositionResult]) -> String {
+    let rows: Vec<_> = positions
+        .iter()
+        .map(|p| (p.name.as_str(), Some(p.x_m), &p.comfort))
+        .collect();
+    comfort_rows(&rows)
+}
+
+/// Formats the comfort table of `(name, x along the carbody if known, indices)` rows.
+pub fn comfort_rows(rows: &[(&str, Option<f64>, &PositionComfort)]) -> String {
     let mut s = format!(
         "{:<14} {:>7} {:>10} {:>10} {:>7} {:<19} {:>6} {:<26} {:>9} {}\n",
         "position",
@@ -22,12 +32,12 @@ pub fn comfort_table(positions: &[PositionResult]) -> String {
         "{:<14} {:>7} {:>10} {:>10} {:>7} {:<19} {:>6} {:<26} {:>9}\n",
         "", "", "[m/s²]", "[m/s²]", "", "", "", "", "[m/s²]"
     ));
-    for p in positions {
-        let c = &p.comfort;
+    for &(name, x_m, c) in rows {
+        let x = x_m.map_or("-".to_string(), |x| format!("{x:.2}"));
         s.push_str(&format!(
-            "{:<14} {:>7.2} {:>10.4} {:>10.4} {:>7.3} {:<19} {:>6.3} {:<26} {:>9.4} {}\n",
-            p.name,
-            p.x_m,
+            "{:<14} {:>7} {:>10.4} {:>10.4} {:>7.3} {:<19} {:>6.3} {:<26} {:>9.4} {}\n",
+            name,
+            x,
             c.rms_m_s2,
             c.rms_wb_m_s2,
             c.n_mvz,

@@ -16,12 +16,15 @@
 
 mod accumulator;
 mod error;
+mod horizontal;
+pub mod record;
 mod scales;
 mod spectral;
 mod stats;
 
 pub use accumulator::{ComfortAccumulator, evaluate};
 pub use error::ComfortError;
+pub use horizontal::{HorizontalAccumulator, HorizontalComfort, MeanComfort};
 pub use scales::{en12299_scale, iso2631_scale, sperling_comfort_scale, sperling_quality_scale};
 pub use spectral::{from_psd, from_psd_in_band};
 pub use stats::{

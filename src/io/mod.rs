@@ -13,5 +13,6 @@ pub(crate) mod format;
 pub mod mcap;
 pub mod plot;
 pub mod psd_csv;
+pub mod record;
 
 pub use error::IoError;

@@ -91,6 +91,61 @@ impl Vehicle {
         self.model.modes()
     }
 
+    /// The vertical carbody displacement of system mode `index` at each of `xs_m` (m along
+    /// the carbody): `Σ φ_i(x)·ψ_i` over the carbody coordinates, turned to the phase of its
+    /// largest value and normalised to a largest magnitude of 1 (a real shape for a lightly
+    /// damped mode).
+    pub fn mode_shape(&self, index: usize, xs_m: &[f64]) -> Result<Vec<f64>> {
+        let modes = self.model.modes();
+        let mode = modes.get(index).ok_or_else(|| {
+            crate::Invalid::option(
+                "mode",
+                index,
+                format!("the vehicle has {} modes", modes.len()),
+            )
+        })?;
+        let mut w = Vec::with_capacity(xs_m.len());
+        for &x in xs_m {
+            let row = self.model.point_force_input(x, "x_m")?;
+            w.push(
+                row.iter()
+                    .zip(mode.shape.iter())
+                    .map(|(r, s)| s * *r)
+                    .sum::<nalgebra::Complex<f64>>(),
+            );
+        }
+        let largest = w
+            .iter()
+            .copied()
+            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+            .unwrap_or_default();
+        if largest.norm() == 0.0 {
+            return Ok(vec![0.0; w.len()]);
+        }
+        let turn = largest.conj() / largest.norm();
+        Ok(w.iter().map(|v| (v * turn).re / largest.norm()).collect())
+    }
+
+    /// Bar anchor sections `x1, x2` along the carbody, m (empty without bars).
+    pub fn bar_anchors_m(&self) -> Vec<f64> {
+        self.model
+            .bars()
+            .map(|b| vec![b.x1_m, b.x2_m])
+            .unwrap_or_default()
+    }
+
+    /// Where the carbody is supported, m: the bogie pivots `L/2 ∓ a_c`, or the ground springs.
+    pub fn supports_m(&self) -> Vec<f64> {
+        use crate::model::params::Supports;
+        match &self.model.params().supports {
+            Supports::Bogies(b) => {
+                let mid = self.model.length_m() / 2.0;
+                vec![mid - b.half_pivot_m, mid + b.half_pivot_m]
+            }
+            Supports::Ground(springs) => springs.iter().map(|s| s.x_m).collect(),
+        }
+    }
+
     /// First symmetric bending frequency of the carbody in the coupled vehicle, Hz (`None`:
     /// rigid carbody).
     pub fn first_bending_hz(&self) -> Option<f64> {

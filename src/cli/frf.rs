@@ -2,13 +2,12 @@
 
 use std::path::PathBuf;
 
-use nalgebra::Complex;
-use railride::linear::frf::{self, Peak};
-use railride::model::VehicleModel;
+use railride::api::{FrfInput, FrfOptions, FrfResult, Vehicle, frf};
+use railride::io::atomic::AtomicFile;
+use railride::io::plot::{FrfSeries, plot_frf};
 use railride::{Invalid, Result};
-use serde_json::json;
 
-use super::{Out, emit, emit_json};
+use super::{Out, emit, emit_json, output_option};
 
 /// Options of `railride frf`.
 #[derive(Debug, clap::Args)]
@@ -39,135 +38,81 @@ pub struct Args {
     /// Write `frequency_hz,magnitude,phase_deg` to this CSV file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-}
-
-/// Most frequency points accepted.
-const MAX_POINTS: usize = 1_000_000;
-
-fn check_options(a: &Args) -> Result<()> {
-    if !(a.fmin.is_finite() && a.fmin > 0.0) {
-        return Err(Invalid::option("--fmin", a.fmin, "must be a finite frequency > 0 Hz").into());
-    }
-    if !(a.fmax.is_finite() && a.fmax > a.fmin) {
-        return Err(Invalid::option(
-            "--fmax",
-            a.fmax,
-            format!("must be finite and > --fmin = {}", a.fmin),
-        )
-        .into());
-    }
-    if !(2..=MAX_POINTS).contains(&a.points) {
-        return Err(Invalid::option(
-            "--points",
-            a.points,
-            format!("must be between 2 and {MAX_POINTS}"),
-        )
-        .into());
-    }
-    match (a.force_at, a.speed) {
-        (None, None) => Err(Invalid::option(
-            "--force-at/--speed",
-            "none",
-            "give --force-at X (accelerance) or --speed KMH (track input)",
-        )
-        .into()),
-        (_, Some(v)) if !(v.is_finite() && v > 0.0) => {
-            Err(Invalid::option("--speed", v, "must be a finite speed > 0 km/h").into())
-        }
-        _ => Ok(()),
-    }
+    /// Plot the magnitude (log–log, peaks annotated) to this SVG file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Overlay these variants in the plot (comma list, `base` = no variant).
+    #[arg(long, conflicts_with = "variant")]
+    pub variants: Option<String>,
 }
 
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
-    check_options(args)?;
-    let model = VehicleModel::load(&args.vehicle, args.variant.as_deref())?;
-    let sys = model.system();
-    let response = [model.acceleration_output(args.response_at, "--response-at")?];
-    let force = match args.force_at {
-        Some(x) => Some(model.point_force_input(x, "--force-at")?),
-        None => None,
-    };
-    let speed_m_s = args.speed.map(|v| v / 3.6);
-    if speed_m_s.is_some() && !model.has_track_input() {
-        return Err(Invalid::option(
-            "--speed",
-            args.speed.unwrap_or(0.0),
-            "this vehicle stands on ground springs: it has no track input (use --force-at)",
-        )
-        .into());
-    }
-    let h = |f: f64| -> Complex<f64> {
-        match (&force, speed_m_s) {
-            (Some(fv), _) => frf::force_response(sys, &response, fv, f)[0],
-            (None, Some(v)) => frf::track_response(sys, &response, f, v)[0],
-            (None, None) => Complex::new(f64::NAN, 0.0),
+    let input = match (args.force_at, args.speed) {
+        (Some(x), _) => FrfInput::Force { at_m: x },
+        (None, Some(v)) => FrfInput::Track { speed_kmh: v },
+        (None, None) => {
+            return Err(Invalid::option(
+                "--force-at/--speed",
+                "none",
+                "give --force-at X (accelerance) or --speed KMH (track input)",
+            )
+            .into());
         }
     };
-    let freqs = frf::log_grid(args.fmin, args.fmax, args.points);
-    let values: Vec<Complex<f64>> = freqs.iter().map(|&f| h(f)).collect();
-    let mags: Vec<f64> = values.iter().map(|v| v.norm()).collect();
-    let phases: Vec<f64> = values.iter().map(|v| v.arg().to_degrees()).collect();
-    if mags.iter().any(|m| !m.is_finite()) {
-        return Err(railride::model::ModelError::Numerical(
-            "frequency response is not finite (singular dynamic stiffness)".into(),
+    let options = FrfOptions {
+        response_at_m: args.response_at,
+        input,
+        fmin_hz: args.fmin,
+        fmax_hz: args.fmax,
+        points: args.points,
+    };
+    options.validate()?;
+    if args.variants.is_some() && args.plot.is_none() {
+        return Err(Invalid::option(
+            "--variants",
+            args.variants.as_deref().unwrap_or(""),
+            "needs --plot FILE.svg (the overlay is a plot)",
         )
         .into());
     }
-    let peaks: Vec<Peak> = frf::peaks(&freqs, &mags, |f| h(f).norm());
-    let (input, unit) = if force.is_some() {
-        ("force", "m/(N s^2)")
-    } else {
-        ("track", "(m/s^2)/m")
-    };
+    if let Some(p) = &args.plot {
+        drop(output_option(AtomicFile::create(p), "--plot")?);
+    }
+    let vehicle = Vehicle::load(&args.vehicle, args.variant.as_deref())?;
+    let r = frf(&vehicle, &options)?;
     if let Some(path) = &args.csv {
         let mut text = String::from("frequency_hz,magnitude,phase_deg\n");
-        for i in 0..freqs.len() {
+        for i in 0..r.frequency_hz.len() {
             text.push_str(&format!(
                 "{:.9e},{:.9e},{:.6}\n",
-                freqs[i], mags[i], phases[i]
+                r.frequency_hz[i], r.magnitude[i], r.phase_deg[i]
             ));
         }
         railride::io::atomic::write_atomic(path, text.as_bytes())?;
     }
-    if json {
-        return emit_json(
-            out,
-            &json!({
-                "vehicle": model.name(),
-                "variant": model.variant(),
-                "input": input,
-                "force_at_m": args.force_at,
-                "speed_kmh": args.speed,
-                "response_at_m": args.response_at,
-                "unit": unit,
-                "peaks": peaks.iter().map(|p| json!({"frequency_hz": p.frequency_hz, "magnitude": p.magnitude})).collect::<Vec<_>>(),
-                "carbody_first_bending_hz": model.carbody_first_bending_hz(),
-                "frequency_hz": freqs,
-                "magnitude": mags,
-                "phase_deg": phases,
-            }),
-        );
+    if let Some(path) = &args.plot {
+        plot(path, args, &vehicle, &options, &r)?;
     }
-    let what = match (args.force_at, args.speed) {
-        (Some(x), _) => format!("accelerance, force at x = {x} m"),
-        (_, Some(v)) => format!("acceleration per metre of track irregularity at {v} km/h"),
-        _ => String::new(),
+    if json {
+        return emit_json(out, &serde_json::to_value(&r).expect("FRF serialises"));
+    }
+    let unit = r.unit;
+    let what = match input {
+        FrfInput::Force { at_m } => format!("accelerance, force at x = {at_m} m"),
+        FrfInput::Track { speed_kmh } => {
+            format!("acceleration per metre of track irregularity at {speed_kmh} km/h")
+        }
     };
     let mut text = format!(
         "vehicle {} (variant {}): {what}, response at x = {} m, {}-{} Hz, {} points, unit {unit}\n",
-        model.name(),
-        model.variant(),
-        args.response_at,
-        args.fmin,
-        args.fmax,
-        args.points
+        r.vehicle, r.variant, args.response_at, args.fmin, args.fmax, args.points
     );
     text.push_str(&format!(
         "{:>4}  {:>12}  {:>14}\n",
         "peak", "frequency_Hz", "magnitude"
     ));
-    for (i, p) in peaks.iter().enumerate() {
+    for (i, p) in r.peaks.iter().enumerate() {
         text.push_str(&format!(
             "{:>4}  {:>12.4}  {:>14.6e}\n",
             i + 1,
@@ -175,8 +120,65 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             p.magnitude
         ));
     }
-    if let Some(path) = &args.csv {
-        text.push_str(&format!("wrote {}\n", path.display()));
+    for (option, file) in [("csv", &args.csv), ("plot", &args.plot)] {
+        if let Some(path) = file {
+            text.push_str(&format!("wrote {} ({option})\n", path.display()));
+        }
     }
     emit(out, &text)
+}
+
+/// Most peaks labelled per line of the plot.
+const PLOT_PEAK_LABELS: usize = 6;
+
+/// `--plot`: the magnitude of this variant, or of each of `--variants`, overlaid.
+fn plot(
+    path: &std::path::Path,
+    args: &Args,
+    vehicle: &Vehicle,
+    options: &FrfOptions,
+    r: &FrfResult,
+) -> Result<()> {
+    let series_of = |label: String, r: &FrfResult| FrfSeries {
+        label,
+        frequency_hz: r.frequency_hz.clone(),
+        magnitude: r.magnitude.clone(),
+        peaks: r
+            .peaks
+            .iter()
+            .map(|p| (p.frequency_hz, p.magnitude))
+            .collect(),
+    };
+    let series = match &args.variants {
+        None => vec![series_of(r.variant.clone(), r)],
+        Some(list) => list
+            .split(',')
+            .map(str::trim)
+            .map(|v| {
+                let other = vehicle.with_variant((v != "base").then_some(v))?;
+                let label = match other.first_bending_hz() {
+                    Some(f) => format!("{v} (bending {f:.2} Hz)"),
+                    None => v.to_string(),
+                };
+                Ok(series_of(label, &frf(&other, options)?))
+            })
+            .collect::<Result<Vec<_>>>()?,
+    };
+    let (title, y_label) = match options.input {
+        FrfInput::Force { at_m } => (
+            format!(
+                "{}: accelerance, force at x = {at_m} m, response at x = {} m",
+                r.vehicle, r.response_at_m
+            ),
+            "accelerance |a/F| (m/(N·s²))",
+        ),
+        FrfInput::Track { speed_kmh } => (
+            format!(
+                "{}: acceleration per metre of track, x = {} m, {speed_kmh} km/h",
+                r.vehicle, r.response_at_m
+            ),
+            "|a/η| ((m/s²)/m)",
+        ),
+    };
+    plot_frf(path, &title, y_label, &series, PLOT_PEAK_LABELS)
 }

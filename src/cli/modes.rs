@@ -2,11 +2,13 @@
 
 use std::path::PathBuf;
 
-use railride::Result;
-use railride::model::VehicleModel;
+use railride::api::Vehicle;
+use railride::io::atomic::AtomicFile;
+use railride::io::plot::{ModeShape, plot_mode_shapes};
+use railride::{Invalid, Result};
 use serde_json::json;
 
-use super::{Out, emit, emit_json};
+use super::{Out, emit, emit_json, output_option};
 
 /// Options of `railride modes`.
 #[derive(Debug, clap::Args)]
@@ -16,11 +18,67 @@ pub struct Args {
     /// Variant name (default: the base vehicle).
     #[arg(long)]
     pub variant: Option<String>,
+    /// Plot the shapes of the carbody modes along the carbody (anchors and supports marked)
+    /// to this SVG file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Most modes plotted (the lowest carbody modes: bounce, pitch, bending).
+    #[arg(long, default_value_t = 6)]
+    pub plot_modes: usize,
+}
+
+/// Points along the carbody of a plotted mode shape.
+const SHAPE_POINTS: usize = 121;
+
+/// `--plot`: the lowest carbody modes' shapes along the carbody.
+fn plot(path: &std::path::Path, args: &Args, vehicle: &Vehicle) -> Result<()> {
+    if args.plot_modes == 0 {
+        return Err(Invalid::option("--plot-modes", 0, "must be ≥ 1").into());
+    }
+    let l = vehicle.model().length_m();
+    let xs: Vec<f64> = (0..SHAPE_POINTS)
+        .map(|i| l * i as f64 / (SHAPE_POINTS - 1) as f64)
+        .collect();
+    let mut shapes = Vec::new();
+    for (i, m) in vehicle.modes().iter().enumerate() {
+        if !m.label.starts_with("carbody") || shapes.len() == args.plot_modes {
+            continue;
+        }
+        let w = vehicle.mode_shape(i, &xs)?;
+        shapes.push(ModeShape {
+            title: format!(
+                "{:.2} Hz  {}  (ζ {:.1} %)",
+                m.frequency_hz,
+                m.label,
+                100.0 * m.damping_ratio
+            ),
+            points: xs.iter().copied().zip(w).collect(),
+        });
+    }
+    let title = format!(
+        "{} ({}): carbody mode shapes (▲ bar anchors, ■ supports)",
+        vehicle.model().name(),
+        vehicle.model().variant()
+    );
+    plot_mode_shapes(
+        path,
+        &title,
+        &shapes,
+        &vehicle.bar_anchors_m(),
+        &vehicle.supports_m(),
+    )
 }
 
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
-    let model = VehicleModel::load(&args.vehicle, args.variant.as_deref())?;
+    if let Some(p) = &args.plot {
+        drop(output_option(AtomicFile::create(p), "--plot")?);
+    }
+    let vehicle = Vehicle::load(&args.vehicle, args.variant.as_deref())?;
+    if let Some(p) = &args.plot {
+        plot(p, args, &vehicle)?;
+    }
+    let model = vehicle.model();
     let first = model.carbody_first_bending_hz();
     if json {
         let modes: Vec<_> = model

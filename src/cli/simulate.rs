@@ -53,6 +53,10 @@ pub struct Args {
     /// Write raw and weighted acceleration PSDs per position to this CSV file.
     #[arg(long)]
     pub psd_csv: Option<PathBuf>,
+    /// Plot the raw and Wb-weighted acceleration PSD per position (Welch of the trace) to this
+    /// SVG file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Write the trace to this MCAP file.
     #[arg(long)]
     pub mcap: Option<PathBuf>,
@@ -128,6 +132,12 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             .transpose(),
         "--psd-csv",
     )?;
+    if let Some(p) = &args.plot {
+        drop(output_option(
+            railride::io::atomic::AtomicFile::create(p),
+            "--plot",
+        )?);
+    }
     let mut sinks: Vec<&mut dyn TraceSink> = Vec::new();
     if let Some(s) = csv.as_mut() {
         sinks.push(s);
@@ -143,20 +153,30 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     if let Some(s) = mcap {
         s.close()?;
     }
-    if let Some(file) = psd_csv {
-        let spectra: Vec<_> = result
-            .positions
-            .iter()
-            .filter_map(|p| {
-                Some(railride::sim::trace::PositionSpectrum {
-                    position: p.name.clone(),
-                    frequency_hz: p.comfort.psd.as_ref()?.frequency_hz.clone(),
-                    psd: p.comfort.psd.as_ref()?.density.clone(),
-                    psd_wb: p.comfort.psd_wb.as_ref()?.density.clone(),
-                })
+    let spectra: Vec<_> = result
+        .positions
+        .iter()
+        .filter_map(|p| {
+            Some(railride::sim::trace::PositionSpectrum {
+                position: p.name.clone(),
+                frequency_hz: p.comfort.psd.as_ref()?.frequency_hz.clone(),
+                psd: p.comfort.psd.as_ref()?.density.clone(),
+                psd_wb: p.comfort.psd_wb.as_ref()?.density.clone(),
             })
-            .collect();
+        })
+        .collect();
+    if let Some(file) = psd_csv {
         railride::io::psd_csv::write_psd_csv(file, &spectra)?;
+    }
+    if let Some(path) = &args.plot {
+        super::table::psd_plot(
+            path,
+            &format!(
+                "{} ({}) on {} at {} km/h: acceleration PSD (Welch, 5-s segments)",
+                result.vehicle, result.variant, result.track, result.speed_kmh
+            ),
+            &spectra,
+        )?;
     }
     super::table::report(
         out,

@@ -26,6 +26,9 @@ pub struct Args {
     /// Write raw and weighted acceleration PSDs per position to this CSV file.
     #[arg(long)]
     pub psd_csv: Option<PathBuf>,
+    /// Plot the raw and Wb-weighted acceleration PSD per position to this SVG file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 /// Runs the command.
@@ -40,11 +43,27 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             .transpose(),
         "--psd-csv",
     )?;
+    if let Some(p) = &args.plot {
+        drop(output_option(
+            railride::io::atomic::AtomicFile::create(p),
+            "--plot",
+        )?);
+    }
     let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
     let track = TrackModel::load(&track_path)?;
     let result = spectral_run(&vehicle, &track, args.speed, &SpectralGrid::default())?;
     if let Some(file) = psd_csv {
         railride::io::psd_csv::write_psd_csv(file, &result.spectra)?;
+    }
+    if let Some(path) = &args.plot {
+        super::table::psd_plot(
+            path,
+            &format!(
+                "{} ({}) on {} at {} km/h: acceleration PSD (spectral method)",
+                result.vehicle, result.variant, result.track, result.speed_kmh
+            ),
+            &result.spectra,
+        )?;
     }
     super::table::report(
         out,

@@ -80,3 +80,23 @@ pub fn report<T: serde::Serialize>(
         super::emit(out, &text)
     }
 }
+
+/// `--plot` of `simulate` and `spectrum`: raw and Wb-weighted PSD, one panel per position.
+pub fn psd_plot(
+    path: &std::path::Path,
+    title: &str,
+    spectra: &[railride::sim::trace::PositionSpectrum],
+) -> railride::Result<()> {
+    let panels: Vec<_> = spectra
+        .iter()
+        .map(|s| {
+            (
+                s.position.clone(),
+                s.frequency_hz.clone(),
+                s.psd.clone(),
+                s.psd_wb.clone(),
+            )
+        })
+        .collect();
+    railride::io::plot::plot_psd_panels(path, title, &panels)
+}

@@ -1,4 +1,5 @@
-//! SVG plots for sweeps: comfort index against speed per variant, and PSD overlays.
+//! SVG plots: comfort index against speed per variant, PSD overlays and per-position PSD
+//! panels, frequency responses, mode shapes along the carbody, and time series (`Cc(t)`).
 //!
 //! Drawn with plotters' SVG backend without any font library: text is written as SVG `<text>`
 //! elements (`font-family="sans-serif"`) that the viewer renders; plotters only estimates text
@@ -13,6 +14,12 @@ use plotters::prelude::*;
 use crate::error::Result;
 use crate::io::IoError;
 use crate::io::atomic::write_atomic;
+
+mod linear;
+mod time;
+
+pub use linear::{FrfSeries, ModeShape, plot_frf, plot_mode_shapes, plot_psd_panels};
+pub use time::{MAX_LINE_POINTS, plot_time_series, thin_envelope};
 
 /// One line of a panel: a variant's index at each speed.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,11 +55,11 @@ const COLOURS: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
-fn colour(i: usize) -> RGBColor {
+pub(crate) fn colour(i: usize) -> RGBColor {
     COLOURS[i % COLOURS.len()]
 }
 
-fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> IoError + '_ {
+pub(crate) fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> IoError + '_ {
     move |e| IoError::Plot {
         path: path.to_path_buf(),
         message: format!("{e:?}"),
@@ -60,7 +67,10 @@ fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> IoError + '_ {
 }
 
 /// Range `[lo, hi]` of finite values, padded by 5 % (or ±0.5 around a single value).
-fn linear_range(values: impl Iterator<Item = f64>, include_zero: bool) -> Option<Range<f64>> {
+pub(crate) fn linear_range(
+    values: impl Iterator<Item = f64>,
+    include_zero: bool,
+) -> Option<Range<f64>> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.filter(|v| v.is_finite()) {
         lo = lo.min(v);
@@ -85,7 +95,7 @@ fn linear_range(values: impl Iterator<Item = f64>, include_zero: bool) -> Option
 }
 
 /// Range of positive finite values, extended to whole decades.
-fn log_range(values: impl Iterator<Item = f64>) -> Option<Range<f64>> {
+pub(crate) fn log_range(values: impl Iterator<Item = f64>) -> Option<Range<f64>> {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
     for v in values.filter(|v| v.is_finite() && *v > 0.0) {
         lo = lo.min(v);
@@ -229,104 +239,6 @@ pub fn plot_psd_overlay(
             .draw()
             .map_err(&err)?;
         for (i, ((label, _, _), pts)) in series.iter().zip(data).enumerate() {
-            let c = colour(i);
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(&err)?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(&err)?;
-        root.present().map_err(&err)?;
-    }
-    write_atomic(path, svg.as_bytes())
-}
-
-/// Most points drawn per line of [`plot_time_series`]: longer series are thinned to the
-/// minimum and maximum of each bin, which keeps their envelope.
-pub const MAX_LINE_POINTS: usize = 4000;
-
-/// Thins `points` to at most [`MAX_LINE_POINTS`]: each bin keeps its minimum and maximum (in
-/// time order).
-pub fn thin_envelope(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    if points.len() <= MAX_LINE_POINTS {
-        return points.to_vec();
-    }
-    let bin = points.len().div_ceil(MAX_LINE_POINTS / 2);
-    let mut out = Vec::with_capacity(MAX_LINE_POINTS);
-    for chunk in points.chunks(bin) {
-        let lo = chunk.iter().min_by(|a, b| a.1.total_cmp(&b.1));
-        let hi = chunk.iter().max_by(|a, b| a.1.total_cmp(&b.1));
-        if let (Some(&lo), Some(&hi)) = (lo, hi) {
-            if lo.0 <= hi.0 {
-                out.extend([lo, hi]);
-            } else {
-                out.extend([hi, lo]);
-            }
-        }
-    }
-    out
-}
-
-/// Lines against time on linear axes: `(label, [(t s, value)])` per series. `path` is
-/// written atomically.
-pub fn plot_time_series(
-    path: &Path,
-    title: &str,
-    y_label: &str,
-    series: &[(String, Vec<(f64, f64)>)],
-) -> Result<()> {
-    let data: Vec<Vec<(f64, f64)>> = series
-        .iter()
-        .map(|(_, p)| {
-            thin_envelope(
-                &p.iter()
-                    .copied()
-                    .filter(|q| q.0.is_finite() && q.1.is_finite())
-                    .collect::<Vec<_>>(),
-            )
-        })
-        .collect();
-    let (Some(x), Some(y)) = (
-        linear_range(data.iter().flatten().map(|p| p.0), false),
-        linear_range(data.iter().flatten().map(|p| p.1), true),
-    ) else {
-        return Err(IoError::Plot {
-            path: path.to_path_buf(),
-            message: "nothing to plot (no finite values)".into(),
-        }
-        .into());
-    };
-    let mut svg = String::new();
-    {
-        let err = plot_err(path);
-        let root = SVGBackend::with_string(&mut svg, (1000, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(&err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(16)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x, y)
-            .map_err(&err)?;
-        chart
-            .configure_mesh()
-            .x_desc("time (s)")
-            .y_desc(y_label)
-            .label_style(("sans-serif", 13))
-            .axis_desc_style(("sans-serif", 15))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(&err)?;
-        for (i, ((label, _), pts)) in series.iter().zip(data).enumerate() {
             let c = colour(i);
             chart
                 .draw_series(LineSeries::new(pts, c.stroke_width(2)))

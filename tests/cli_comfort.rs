@@ -416,10 +416,9 @@ fn bad_records_and_options() {
         let p = d(name);
         let mut lines: Vec<String> = body.lines().map(str::to_string).collect();
         let t = lines[line - 1].split(',').next().unwrap().to_string();
-        lines[line - 1] = if new.starts_with('=') {
-            new[1..].to_string()
-        } else {
-            format!("{t},{new}")
+        lines[line - 1] = match new.strip_prefix('=') {
+            Some(whole) => whole.to_string(),
+            None => format!("{t},{new}"),
         };
         std::fs::write(&p, lines.join("\n")).unwrap();
         p

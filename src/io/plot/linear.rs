@@ -232,6 +232,10 @@ fn draw_mode(
     Ok(())
 }
 
+/// One panel of [`plot_psd_panels`]: position, frequencies (Hz), raw and Wb-weighted PSD
+/// ((m/s²)²/Hz).
+pub type PsdPanel = (String, Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// Decades of PSD shown below the largest value of [`plot_psd_panels`].
 pub const PSD_DECADES: f64 = 7.0;
 
@@ -239,11 +243,7 @@ pub const PSD_DECADES: f64 = 7.0;
 /// comfort band (0.4–100 Hz, the weightings' band limits) and [`PSD_DECADES`] decades below
 /// the largest value: `(position, frequencies Hz, raw PSD, Wb-weighted PSD)` ((m/s²)²/Hz).
 /// Written atomically.
-pub fn plot_psd_panels(
-    path: &Path,
-    title: &str,
-    positions: &[(String, Vec<f64>, Vec<f64>, Vec<f64>)],
-) -> Result<()> {
+pub fn plot_psd_panels(path: &Path, title: &str, positions: &[PsdPanel]) -> Result<()> {
     let (lo, hi) = crate::comfort::SPECTRAL_BAND_HZ;
     let in_band = |f: &[f64], v: &[f64]| -> Vec<(f64, f64)> {
         positive(f, v)

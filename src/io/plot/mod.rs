@@ -18,7 +18,7 @@ use crate::io::atomic::write_atomic;
 mod linear;
 mod time;
 
-pub use linear::{FrfSeries, ModeShape, plot_frf, plot_mode_shapes, plot_psd_panels};
+pub use linear::{FrfSeries, ModeShape, PsdPanel, plot_frf, plot_mode_shapes, plot_psd_panels};
 pub use time::{MAX_LINE_POINTS, plot_time_series, thin_envelope};
 
 /// One line of a panel: a variant's index at each speed.

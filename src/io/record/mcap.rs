@@ -57,9 +57,9 @@ impl McapRows {
             names: Vec::new(),
         };
         let mut topics: Vec<String> = Vec::new();
-        let first = loop {
+        let first = {
             match rows.next_message()? {
-                Some(m) => break m,
+                Some(m) => m,
                 None => {
                     // Collect the topics for the message.
                     for m in open_reader(path)? {
@@ -123,7 +123,7 @@ impl McapRows {
         for m in self.messages.by_ref() {
             let m = m.map_err(|e| {
                 Error::from(Invalid::new(
-                    &self.path.display().to_string(),
+                    self.path.display().to_string(),
                     "MCAP",
                     "unreadable",
                     format!("not a valid MCAP file: {e}"),

@@ -266,7 +266,7 @@ fn scan_time(path: &Path, options: &RecordOptions, name: &str, scale: f64) -> Re
             t0 = t;
         } else {
             let dt = t - prev;
-            if !(dt > 0.0) {
+            if dt <= 0.0 {
                 return Err(Invalid::new(
                     rows.location(),
                     name,
@@ -387,7 +387,7 @@ pub fn prepare(path: &Path, options: &RecordOptions) -> Result<PreparedRecord> {
     };
     let fs = 1.0 / scan.step_s;
     let needed = min_sample_rate_hz(chans.iter().map(|c| c.2));
-    if !(fs > needed) {
+    if fs <= needed {
         let (field, value) = match &time_field {
             Some(t) => (t.clone(), format!("{fs:.6} Hz (from the time steps)")),
             None => ("--sample-rate".into(), format!("{fs} Hz")),

@@ -459,3 +459,120 @@ fn bad_options() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+/// Bad input of the suspension elements and equipment: exit 2, naming the field.
+#[test]
+fn bad_elements_and_equipment() {
+    let air = "[bogies.secondary_air_spring]\nstiffness_n_m = 1.0e6\nreservoir_stiffness_n_m = 0.6e6\norifice_damping_n_s_m = 5.0e4\n\n[[variant]]";
+    // Both an air spring and a coil spring.
+    bad_file(
+        "both-springs.toml",
+        &replace("\n[[variant]]", &format!("\n{air}")),
+        &["bogies.secondary_stiffness_n_m", "not both"],
+    );
+    // Negative and NaN series stiffness, reservoir and orifice values.
+    for (key, value, shown) in [
+        (
+            "secondary_damper_series_stiffness_n_m",
+            "-6.0e6",
+            "-6000000",
+        ),
+        ("primary_damper_series_stiffness_n_m", "nan", "NaN"),
+    ] {
+        bad_file(
+            &format!("{key}.toml"),
+            &replace(
+                "primary_damping_n_s_m = 26.0e3\n",
+                &format!("primary_damping_n_s_m = 26.0e3\n{key} = {value}\n"),
+            ),
+            &[&format!("bogies.{key}"), shown],
+        );
+    }
+    for (key, value) in [
+        ("reservoir_stiffness_n_m", "-0.6e6"),
+        ("orifice_damping_n_s_m", "nan"),
+        ("stiffness_n_m", "-1.0e6"),
+    ] {
+        let text = coach_text()
+            .replacen("secondary_stiffness_n_m = 1.2e6\n", "", 1)
+            .replacen("\n[[variant]]", &format!("\n{air}"), 1)
+            .replacen(&format!("\n{key} = "), &format!("\n{key} = {value}\n#"), 1);
+        bad_file(
+            &format!("air-{key}.toml"),
+            &text,
+            &[&format!("bogies.secondary_air_spring.{key}")],
+        );
+    }
+    let equipment = |body: &str| {
+        replace(
+            "\n[[variant]]",
+            &format!(
+                "\n[[equipment]]\nname = \"converter\"\nmass_kg = 3000.0\n{body}\n\n[[variant]]"
+            ),
+        )
+    };
+    bad_file(
+        "equipment-off.toml",
+        &equipment("x_m = 27.0\nmount_stiffness_n_m = 1.0e6"),
+        &["equipment[0].x_m", "27", "on the carbody"],
+    );
+    bad_file(
+        "mounts-off.toml",
+        &equipment(
+            "x_m = 25.5\npitch_inertia_kg_m2 = 1500.0\nmount_spacing_m = 2.0\nmount_stiffness_n_m = 1.0e6",
+        ),
+        &["equipment[0].mount_spacing_m", "26.5", "on the carbody"],
+    );
+    bad_file(
+        "neither.toml",
+        &equipment("x_m = 13.0"),
+        &["equipment[0].mount_stiffness_n_m", "mount_tuned_hz"],
+    );
+    bad_file(
+        "both-mount.toml",
+        &equipment("x_m = 13.0\nmount_stiffness_n_m = 1.0e6\nmount_tuned_hz = 7.0"),
+        &["equipment[0].mount_stiffness_n_m", "not both"],
+    );
+    bad_file(
+        "duplicate.toml",
+        &equipment(
+            "x_m = 13.0\nmount_tuned_hz = 7.0\n\n[[equipment]]\nname = \"converter\"\nx_m = 5.0\nmass_kg = 100.0\nmount_tuned_hz = 9.0",
+        ),
+        &["equipment[1].name", "converter", "unique"],
+    );
+    // A variant overriding an unknown bogie key, and a variant's bad value: both name the
+    // variant (appended after the shipped seven: index 7).
+    let extra = |body: &str| {
+        format!(
+            "{}\n[[variant]]\nname = \"extra\"\n[variant.bogies]\n{body}\n",
+            coach_text()
+        )
+    };
+    bad_file(
+        "unknown-bogie-key.toml",
+        &extra("secondary_stifness_n_m = 1.0e6"),
+        &["variant[7].bogies", "secondary_stifness_n_m"],
+    );
+    bad_file(
+        "variant-bad-series.toml",
+        &extra("secondary_damper_series_stiffness_n_m = -1.0"),
+        &[
+            "variant[7].bogies.secondary_damper_series_stiffness_n_m",
+            "-1",
+        ],
+    );
+}
+
+/// Every variant is validated at load, the bar target's reachability included, whichever is
+/// run: an unreachable `bars_target_bending_hz` in variant 1 fails `modes` of the base vehicle.
+#[test]
+fn unreachable_bar_target_in_any_variant_fails_the_load() {
+    bad_file(
+        "unreachable.toml",
+        &replace(
+            "name = \"bars-12hz\"\n",
+            "name = \"bars-12hz\"\nbars_target_bending_hz = 40.0\n",
+        ),
+        &["variant[1]", "target_bending_hz", "40"],
+    );
+}

@@ -348,3 +348,34 @@ fn outputs_start_with_accelerations_per_position() {
     assert!(outs.iter().any(|o| o.name == "bogie-front_pitch_rad"));
     assert!(outs.iter().any(|o| o.name == "primary-4_force_n"));
 }
+
+/// Degenerate modes get independent shapes: the two bogie-pitch modes of the symmetric coach
+/// share one frequency (each bogie pitches on its own primary springs), and their shapes must
+/// be mass-orthogonal (|x̄ᵀMy| ≤ 1e-6·‖x‖_M‖y‖_M) rather than the same vector twice; between
+/// them they cover both bogies.
+#[test]
+fn degenerate_bogie_pitch_modes_are_mass_orthogonal() {
+    let model = railride::model::VehicleModel::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/coach.toml"),
+        None,
+    )
+    .unwrap();
+    let pitch: Vec<_> = model
+        .modes()
+        .iter()
+        .filter(|m| m.class == railride::model::system::ModeClass::BogiePitch)
+        .collect();
+    assert_eq!(pitch.len(), 2);
+    assert!(
+        (pitch[0].frequency_hz - pitch[1].frequency_hz).abs() < 1e-9 * pitch[0].frequency_hz,
+        "not degenerate: {} {}",
+        pitch[0].frequency_hz,
+        pitch[1].frequency_hz
+    );
+    let m = model.system().mass.map(|v| nalgebra::Complex::new(v, 0.0));
+    let (x, y) = (&pitch[0].shape, &pitch[1].shape);
+    let dot = (&m * y).dotc(x).norm();
+    let nx = (&m * x).dotc(x).norm().sqrt();
+    let ny = (&m * y).dotc(y).norm().sqrt();
+    assert!(dot <= 1e-6 * nx * ny, "x̄ᵀMy = {dot}, norms {nx} {ny}");
+}

@@ -335,3 +335,27 @@ fn measured_profile_stream_is_the_profile() {
     }
     assert!(t.stream(0.0, 600.0, 1, None, 20.0).is_err());
 }
+
+/// A stream read behind its lookback gives the profile there (the block asked for is
+/// synthesised again), never another block's data: after reading five blocks ahead, points in
+/// block 2 equal a fresh stream's, bit for bit.
+#[test]
+fn reading_behind_the_lookback_never_reads_another_block() {
+    let t = track(ORE_LOW);
+    let mut fresh = small_stream(&t, 11);
+    let mut ahead = small_stream(&t, 11);
+    let joins = ahead.joins_m(6);
+    let (a2, a3) = (joins[1], joins[2]);
+    let probe: Vec<f64> = (0..20)
+        .map(|i| a2 + (a3 - a2) * (i as f64 + 0.5) / 20.0)
+        .collect();
+    let expected: Vec<(f64, f64)> = probe
+        .iter()
+        .map(|&s| fresh.elevation_and_slope(s))
+        .collect();
+    ahead.elevation_and_slope(joins[5] + 1.0);
+    for (&s, e) in probe.iter().zip(&expected) {
+        let got = ahead.elevation_and_slope(s);
+        assert_eq!(got, *e, "at {s} m (stream read up to {} m)", joins[5] + 1.0);
+    }
+}

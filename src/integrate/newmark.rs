@@ -8,6 +8,19 @@
 //! ```
 //! Reference: H. M. Hilber, T. J. R. Hughes, R. L. Taylor, Earthquake Eng. Struct. Dyn. 5 (1977)
 //! 283–292. The effective matrix is inverted once; a step is five small mat-vecs.
+//!
+//! First-order internal states `C_z ż + K_zz z + K_qzᵀ q = E_zd η` (force elements' massless
+//! nodes) are advanced by the trapezoidal rule, coupled with the HHT step in one implicit solve:
+//!
+//! ```text
+//! M a_{k+1} + (1−α)(C v_{k+1} + K d_{k+1} + K_qz z_{k+1}) + α(C v_k + K d_k + K_qz z_k) = …,
+//! C_z (z_{k+1} − z_k)/Δt + ½ (K_zz (z_{k+1} + z_k) + K_qzᵀ (d_{k+1} + d_k)) = ½ E_zd (η_{k+1} + η_k),
+//! ```
+//! with `d_{k+1} = d̃ + βΔt² a_{k+1}` (`d̃` the Newmark predictor), so the unknowns
+//! `[a_{k+1}; z_{k+1}]` solve one linear system whose matrix is inverted once. The coupling
+//! term is weighted like the stiffness term it belongs to (HHT), the first-order equation with
+//! the trapezoidal weights; both are second-order accurate and A-stable, so the combined scheme
+//! is second order in displacement (tested against the exact integrator's convergence).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -25,10 +38,31 @@ pub struct NewmarkIntegrator {
     gamma: f64,
     n: usize,
     nw: usize,
+    nz: usize,
     c: DMatrix<f64>,
     k: DMatrix<f64>,
     input: DMatrix<f64>,
+    /// Inverse of the effective matrix of the unknowns `[a_{k+1}; z_{k+1}]`.
     s_inv: DMatrix<f64>,
+    /// `K_qz` (n × n_z).
+    kqz: DMatrix<f64>,
+    /// `K_qzᵀ` (n_z × n).
+    kzq: DMatrix<f64>,
+    /// `C_z/Δt − ½K_zz` (n_z × n_z): weight of `z_k` in the internal-state right-hand side.
+    z_old: DMatrix<f64>,
+    /// `E_zd` (n_z × n_w).
+    ezd: DMatrix<f64>,
+    /// Quasi-static internal states `[Z_q, Z_η]` for `set_state`.
+    z_static: DMatrix<f64>,
+    /// Internal states `z`.
+    z: DVector<f64>,
+    /// Right-hand side and solution of the coupled solve (n + n_z).
+    rhs_full: DVector<f64>,
+    sol_full: DVector<f64>,
+    /// `d_k + d̃` (n).
+    d_sum: DVector<f64>,
+    /// `η_k` (n_w).
+    eta_old: DVector<f64>,
     m_inv: DMatrix<f64>,
     out_s: DMatrix<f64>,
     out_u: DMatrix<f64>,
@@ -59,6 +93,7 @@ impl NewmarkIntegrator {
         let nw = system.wheelsets();
         let beta = (1.0 + alpha).powi(2) / 4.0;
         let gamma = 0.5 + alpha;
+        let nz = system.internal_states();
         let c = system.damping_time.clone();
         let k = system.stiffness.clone();
         let eff = &system.mass + (&c * (gamma * dt_s) + &k * (beta * dt_s * dt_s)) * (1.0 - alpha);
@@ -70,7 +105,32 @@ impl NewmarkIntegrator {
                 "must be symmetric positive definite",
             )
         };
-        let s_inv = eff.cholesky().ok_or_else(not_spd)?.inverse();
+        let st = &system.internal;
+        let kqz = st.coupling.clone();
+        let kzq = kqz.transpose();
+        let s_inv = if nz == 0 {
+            eff.cholesky().ok_or_else(not_spd)?.inverse()
+        } else {
+            let mut full = DMatrix::zeros(n + nz, n + nz);
+            full.view_mut((0, 0), (n, n)).copy_from(&eff);
+            full.view_mut((0, n), (n, nz))
+                .copy_from(&(&kqz * (1.0 - alpha)));
+            full.view_mut((n, 0), (nz, n))
+                .copy_from(&(&kzq * (0.5 * beta * dt_s * dt_s)));
+            full.view_mut((n, n), (nz, nz))
+                .copy_from(&(&st.damping / dt_s + &st.stiffness * 0.5));
+            full.try_inverse().ok_or_else(|| {
+                Invalid::new(
+                    "model",
+                    "internal states",
+                    "C_z",
+                    "the coupled HHT/trapezoidal matrix must be non-singular",
+                )
+            })?
+        };
+        let z_old = &st.damping / dt_s - &st.stiffness * 0.5;
+        let ezd = st.track_displacement.clone();
+        let z_static = crate::integrate::state_space::StateSpace::new(system, &[])?.z_static;
         let m_inv = system
             .mass
             .clone()
@@ -84,13 +144,16 @@ impl NewmarkIntegrator {
         input
             .view_mut((0, nw), (n, nw))
             .copy_from(&system.track_velocity);
-        let mut out_s = DMatrix::zeros(outputs.len(), 3 * n);
+        let mut out_s = DMatrix::zeros(outputs.len(), 3 * n + nz);
         let mut out_u = DMatrix::zeros(outputs.len(), 2 * nw);
         for (i, o) in outputs.iter().enumerate() {
             for j in 0..n {
                 out_s[(i, j)] = o.q[j];
                 out_s[(i, n + j)] = o.qd[j];
                 out_s[(i, 2 * n + j)] = o.qdd[j];
+            }
+            for j in 0..nz {
+                out_s[(i, 3 * n + j)] = o.z[j];
             }
             for j in 0..nw {
                 out_u[(i, j)] = o.eta[j];
@@ -104,14 +167,25 @@ impl NewmarkIntegrator {
             gamma,
             n,
             nw,
+            nz,
             c,
             k,
             input,
             s_inv,
+            kqz,
+            kzq,
+            z_old,
+            ezd,
+            z_static,
+            z: DVector::zeros(nz),
+            rhs_full: DVector::zeros(n + nz),
+            sol_full: DVector::zeros(n + nz),
+            d_sum: DVector::zeros(n),
+            eta_old: DVector::zeros(nw),
             m_inv,
             out_s,
             out_u,
-            s: DVector::zeros(3 * n),
+            s: DVector::zeros(3 * n + nz),
             f: DVector::zeros(n),
             f_next: DVector::zeros(n),
             u: DVector::zeros(2 * nw),
@@ -129,12 +203,26 @@ impl Integrator for NewmarkIntegrator {
         self.s.rows_mut(0, n).copy_from_slice(q);
         self.s.rows_mut(n, n).copy_from_slice(qd);
         self.f.gemv(1.0, &self.input, &self.u, 0.0);
-        // a₀ = M⁻¹ (f₀ − C v₀ − K d₀)
+        if self.nz > 0 {
+            // Internal states at their quasi-static value for (q, η).
+            let nw = self.nw;
+            let mut qe = DVector::zeros(n + nw);
+            qe.rows_mut(0, n).copy_from_slice(q);
+            qe.rows_mut(n, nw).copy_from_slice(&u[..nw]);
+            self.z = &self.z_static * qe;
+            self.eta_old.copy_from_slice(&u[..nw]);
+        }
+        // a₀ = M⁻¹ (f₀ − C v₀ − K d₀ − K_qz z₀)
         self.rhs.copy_from(&self.f);
         self.rhs.gemv(-1.0, &self.c, &self.s.rows(n, n), 1.0);
         self.rhs.gemv(-1.0, &self.k, &self.s.rows(0, n), 1.0);
+        if self.nz > 0 {
+            self.rhs.gemv(-1.0, &self.kqz, &self.z, 1.0);
+        }
         let a0 = &self.m_inv * &self.rhs;
         self.s.rows_mut(2 * n, n).copy_from(&a0);
+        let nz = self.nz;
+        self.s.rows_mut(3 * n, nz).copy_from(&self.z);
     }
 
     fn step(&mut self, u_next: &[f64]) {
@@ -158,8 +246,30 @@ impl Integrator for NewmarkIntegrator {
         }
         self.rhs.gemv(-1.0, &self.c, &self.blend_v, 1.0);
         self.rhs.gemv(-1.0, &self.k, &self.blend_d, 1.0);
-        // a_{k+1} = S⁻¹ rhs, written into blend_d (no longer needed) to avoid allocation.
-        self.blend_d.gemv(1.0, &self.s_inv, &self.rhs, 0.0);
+        if self.nz > 0 {
+            let (nz, nw) = (self.nz, self.nw);
+            self.rhs.gemv(-al, &self.kqz, &self.z, 1.0);
+            // d_k + d̃ (the predictor), for the trapezoidal internal-state equation.
+            for i in 0..n {
+                let d = self.s[i];
+                let pred = d + dt * self.s[n + i] + dt * dt * (0.5 - self.beta) * self.s[2 * n + i];
+                self.d_sum[i] = d + pred;
+            }
+            self.rhs_full.rows_mut(0, n).copy_from(&self.rhs);
+            let mut rz = self.rhs_full.rows_mut(n, nz);
+            rz.gemv(1.0, &self.z_old, &self.z, 0.0);
+            rz.gemv(-0.5, &self.kzq, &self.d_sum, 1.0);
+            rz.gemv(0.5, &self.ezd, &self.u.rows(0, nw), 1.0);
+            rz.gemv(0.5, &self.ezd, &self.eta_old, 1.0);
+            self.sol_full.gemv(1.0, &self.s_inv, &self.rhs_full, 0.0);
+            self.blend_d.copy_from(&self.sol_full.rows(0, n));
+            self.z.copy_from(&self.sol_full.rows(n, nz));
+            self.eta_old.copy_from(&self.u.rows(0, nw));
+            self.s.rows_mut(3 * n, nz).copy_from(&self.z);
+        } else {
+            // a_{k+1} = S⁻¹ rhs, written into blend_d (no longer needed) to avoid allocation.
+            self.blend_d.gemv(1.0, &self.s_inv, &self.rhs, 0.0);
+        }
         for i in 0..n {
             let a_old = self.s[2 * n + i];
             let a_new = self.blend_d[i];
@@ -188,6 +298,6 @@ impl Integrator for NewmarkIntegrator {
     }
 
     fn is_finite(&self) -> bool {
-        self.s.iter().all(|v| v.is_finite())
+        self.s.iter().all(|v| v.is_finite()) && self.z.iter().all(|v| v.is_finite())
     }
 }

@@ -1,5 +1,11 @@
 //! Frequency responses: `(K + i·K_h − ω²M + iωC)·X = F` per frequency (complex LU), with the
-//! hysteretic stiffness exact. Outputs `y = (c_q + iω c_q̇ − ω² c_q̈)·X + (c_η + iω c_η̇)·η̂`.
+//! hysteretic stiffness exact. Outputs `y = (c_q + iω c_q̇ − ω² c_q̈)·X + c_z·Z + (c_η + iω c_η̇)·η̂`.
+//!
+//! Internal states are condensed exactly per frequency: from
+//! `(K_zz + iωC_z) Z = E_zd η̂ − K_qzᵀ X`, the coordinates solve
+//! `(D − K_qz W⁻¹ K_qzᵀ) X = F − K_qz W⁻¹ E_zd η̂` with `W = K_zz + iωC_z`; each force element
+//! thereby contributes its exact dynamic stiffness (e.g. `iωc·k/(k + iωc)` for a damper on
+//! series bushes).
 
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -28,6 +34,7 @@ pub fn dynamic_stiffness(sys: &LinearSystem, omega: f64) -> DMatrix<Complex<f64>
 fn evaluate(
     out: &OutputDef,
     x: &DVector<Complex<f64>>,
+    z: &DVector<Complex<f64>>,
     omega: f64,
     eta: &[Complex<f64>],
 ) -> Complex<f64> {
@@ -36,6 +43,9 @@ fn evaluate(
     for (i, xi) in x.iter().enumerate() {
         let c = Complex::new(out.q[i] - omega * omega * out.qdd[i], omega * out.qd[i]);
         y += c * xi;
+    }
+    for (i, zi) in z.iter().enumerate() {
+        y += zi * out.z[i];
     }
     for (j, e) in eta.iter().enumerate() {
         y += (Complex::new(out.eta[j], 0.0) + iw * out.etad[j]) * e;
@@ -100,13 +110,42 @@ fn solve_outputs(
     f: DVector<Complex<f64>>,
     eta: &[Complex<f64>],
 ) -> Vec<Complex<f64>> {
-    let d = dynamic_stiffness(sys, omega);
+    let nan = || vec![Complex::new(f64::NAN, f64::NAN); outputs.len()];
+    let mut d = dynamic_stiffness(sys, omega);
+    let nz = sys.internal_states();
+    if nz == 0 {
+        return match d.lu().solve(&f) {
+            Some(x) => outputs
+                .iter()
+                .map(|o| evaluate(o, &x, &DVector::zeros(0), omega, eta))
+                .collect(),
+            None => nan(),
+        };
+    }
+    // Condense the internal states (module docs).
+    let st = &sys.internal;
+    let c = |m: &nalgebra::DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
+    let w = DMatrix::from_fn(nz, nz, |i, j| {
+        Complex::new(st.stiffness[(i, j)], omega * st.damping[(i, j)])
+    });
+    let Some(w_inv) = w.try_inverse() else {
+        return nan();
+    };
+    let kqz = c(&st.coupling);
+    let eta_v = DVector::from_column_slice(eta);
+    let ze = &w_inv * (c(&st.track_displacement) * &eta_v);
+    let w_kzq = &w_inv * kqz.transpose();
+    d -= &kqz * &w_kzq;
+    let f = f - &kqz * &ze;
     match d.lu().solve(&f) {
-        Some(x) => outputs
-            .iter()
-            .map(|o| evaluate(o, &x, omega, eta))
-            .collect(),
-        None => vec![Complex::new(f64::NAN, f64::NAN); outputs.len()],
+        Some(x) => {
+            let z = ze - w_kzq * &x;
+            outputs
+                .iter()
+                .map(|o| evaluate(o, &x, &z, omega, eta))
+                .collect()
+        }
+        None => nan(),
     }
 }
 

@@ -1,16 +1,25 @@
-//! System modes of `M q̈ + C q̇ + K q = 0` from the first-order state matrix, with the time-domain
-//! damping `C + C_h` (so loss factors appear as the viscous ratio `η/2`).
+//! System modes of `M q̈ + C q̇ + K q + K_qz z = 0`, `C_z ż + K_zz z + K_qzᵀ q = 0` from the
+//! first-order state matrix (built by [`StateSpace`], the one place it is formed), with the
+//! time-domain damping `C + C_h` (so loss factors appear as the viscous ratio `η/2`).
 //!
-//! Eigenvalues `λ` of `A = [[0, I], [−M⁻¹K, −M⁻¹C]]` by the real Schur form; for each complex pair
-//! (`Im λ > 0`) the mode shape `x` is the null vector of `λ²M + λC + K`, found by inverse
-//! iteration. The natural frequency is `|λ|/2π`, the damping ratio `−Re λ/|λ|`. The label is the
-//! label of the coordinates holding most of the mode's kinetic energy `Re(x̄ᵢ (M x)ᵢ)`.
-//! Real eigenvalues (overdamped motions) are not listed.
+//! Eigenvalues `λ` of `A` by the real Schur form; for each complex pair (`Im λ > 0`) the mode
+//! shape `x` is the null vector of `λ²M + λC + K − K_qz (K_zz + λC_z)⁻¹ K_qzᵀ` (the internal
+//! states condensed), found by inverse iteration. Where several eigenvalues coincide (to 1e-7
+//! relative; e.g. the two bogie-pitch modes of a symmetric coach), the iteration of each later
+//! one is kept mass-orthogonal (`x̄ᵀ M y = 0`) to the shapes already found in the cluster, so
+//! that a degenerate eigenspace gets independent, mass-orthogonal shapes. The natural frequency
+//! is `|λ|/2π`, the damping ratio `−Re λ/|λ|`. The class is the class of the coordinates holding
+//! most of the mode's kinetic energy `Re(x̄ᵢ (M x)ᵢ)`. Real eigenvalues (overdamped motions and
+//! the internal states' relaxations) are not listed.
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+use crate::integrate::state_space::StateSpace;
 use crate::model::ModelError;
-use crate::model::system::LinearSystem;
+use crate::model::system::{LinearSystem, ModeClass};
+
+/// Relative distance below which two eigenvalues are treated as one degenerate cluster.
+pub const DEGENERATE_TOLERANCE: f64 = 1e-7;
 
 /// One system mode.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,60 +28,64 @@ pub struct SystemMode {
     pub frequency_hz: f64,
     /// Damping ratio `−Re λ / |λ|`.
     pub damping_ratio: f64,
-    /// Where the mode's kinetic energy sits, e.g. `carbody bending 1 (symmetric)`.
+    /// Where the mode's kinetic energy sits (typed).
+    pub class: ModeClass,
+    /// `class.label()`, e.g. `carbody bending 1 (symmetric)`.
     pub label: String,
-    /// Share of the kinetic energy in the coordinates carrying `label` (0–1).
+    /// Share of the kinetic energy in the coordinates of `class` (0–1).
     pub share: f64,
     /// Mode shape in the system coordinates (complex, normalised to unit largest entry).
     pub shape: DVector<Complex<f64>>,
 }
 
-/// The system modes, sorted by frequency. `labels` gives a label per coordinate.
-pub fn system_modes(sys: &LinearSystem, labels: &[String]) -> Result<Vec<SystemMode>, ModelError> {
+/// The system modes, sorted by frequency. `classes` gives the class of each coordinate.
+pub fn system_modes(
+    sys: &LinearSystem,
+    classes: &[ModeClass],
+) -> Result<Vec<SystemMode>, ModelError> {
     let n = sys.dof();
     if n == 0 {
         return Ok(Vec::new());
     }
-    let minv = sys
-        .mass
-        .clone()
-        .cholesky()
-        .ok_or_else(|| ModelError::Numerical("mass matrix not positive definite".into()))?;
-    let mk = minv.solve(&sys.stiffness);
-    let mc = minv.solve(&sys.damping_time);
-    let mut a = DMatrix::zeros(2 * n, 2 * n);
-    for i in 0..n {
-        a[(i, n + i)] = 1.0;
-    }
-    a.view_mut((n, 0), (n, n)).copy_from(&(-mk));
-    a.view_mut((n, n), (n, n)).copy_from(&(-mc));
-    let schur = nalgebra::Schur::try_new(a, 1e-14, 100_000)
+    let ss = StateSpace::new(sys, &[])
+        .map_err(|_| ModelError::Numerical("mass matrix not positive definite".into()))?;
+    let schur = nalgebra::Schur::try_new(ss.a, 1e-14, 100_000)
         .ok_or_else(|| ModelError::Numerical("state-matrix eigenvalues did not converge".into()))?;
     let eig = schur.complex_eigenvalues();
+    let mass = sys.mass.map(|v| Complex::new(v, 0.0));
+    let mut found: Vec<(Complex<f64>, DVector<Complex<f64>>)> = Vec::new();
     let mut modes = Vec::new();
     for lam in eig.iter() {
         if lam.im <= 1e-9 * lam.norm().max(1e-30) {
             continue;
         }
-        let x = null_vector(sys, *lam)?;
-        let mx = sys.mass.map(|v| Complex::new(v, 0.0)) * &x;
+        let cluster: Vec<&DVector<Complex<f64>>> = found
+            .iter()
+            .filter(|(l, _)| (l - lam).norm() <= DEGENERATE_TOLERANCE * lam.norm())
+            .map(|(_, x)| x)
+            .collect();
+        let x = null_vector(sys, *lam, &mass, &cluster)?;
+        let mx = &mass * &x;
         let energy: Vec<f64> = (0..n).map(|i| (x[i].conj() * mx[i]).re).collect();
         let total: f64 = energy.iter().sum();
-        let mut best = (String::new(), f64::MIN);
-        for label in labels {
+        let mut best: (Option<&ModeClass>, f64) = (None, f64::MIN);
+        for class in classes {
             let e: f64 = (0..n)
-                .filter(|&i| &labels[i] == label)
+                .filter(|&i| &classes[i] == class)
                 .map(|i| energy[i])
                 .sum();
             if e > best.1 {
-                best = (label.clone(), e);
+                best = (Some(class), e);
             }
         }
+        let class = best.0.cloned().unwrap_or(ModeClass::CarbodyBounce);
         let freq = lam.norm() / (2.0 * std::f64::consts::PI);
+        found.push((*lam, x.clone()));
         modes.push(SystemMode {
             frequency_hz: freq,
             damping_ratio: -lam.re / lam.norm(),
-            label: best.0,
+            label: class.label(),
+            class,
             share: if total > 0.0 { best.1 / total } else { 0.0 },
             shape: x,
         });
@@ -81,28 +94,55 @@ pub fn system_modes(sys: &LinearSystem, labels: &[String]) -> Result<Vec<SystemM
     Ok(modes)
 }
 
-/// Null vector of `λ²M + λC + K` by inverse iteration from a slightly shifted `λ`.
-fn null_vector(sys: &LinearSystem, lam: Complex<f64>) -> Result<DVector<Complex<f64>>, ModelError> {
+/// The condensed quadratic matrix `λ²M + λC + K − K_qz (K_zz + λC_z)⁻¹ K_qzᵀ` at `s`.
+fn quadratic(sys: &LinearSystem, s: Complex<f64>) -> Result<DMatrix<Complex<f64>>, ModelError> {
+    let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
+    let mut q = c(&sys.mass) * (s * s) + c(&sys.damping_time) * s + c(&sys.stiffness);
+    if sys.internal_states() > 0 {
+        let st = &sys.internal;
+        let w = c(&st.stiffness) + c(&st.damping) * s;
+        let kqz = c(&st.coupling);
+        let w_inv = w
+            .try_inverse()
+            .ok_or_else(|| ModelError::Numerical("internal-state matrix singular".into()))?;
+        q -= &kqz * w_inv * kqz.transpose();
+    }
+    Ok(q)
+}
+
+/// Null vector of the condensed quadratic matrix at `λ` by inverse iteration from a slightly
+/// shifted `λ`, kept mass-orthogonal to the shapes `previous` of the same degenerate cluster.
+fn null_vector(
+    sys: &LinearSystem,
+    lam: Complex<f64>,
+    mass: &DMatrix<Complex<f64>>,
+    previous: &[&DVector<Complex<f64>>],
+) -> Result<DVector<Complex<f64>>, ModelError> {
     let n = sys.dof();
     let s = lam * (1.0 + 1e-9);
-    let q = sys.mass.map(|v| Complex::new(v, 0.0)) * (s * s)
-        + sys.damping_time.map(|v| Complex::new(v, 0.0)) * s
-        + sys.stiffness.map(|v| Complex::new(v, 0.0));
-    let lu = q.lu();
+    let lu = quadratic(sys, s)?.lu();
+    let failed = || ModelError::Numerical("mode shape inverse iteration failed".into());
     let mut x = DVector::from_fn(n, |i, _| {
         Complex::new(1.0 + 0.1 * i as f64, 0.05 * i as f64)
     });
-    for _ in 0..3 {
-        let Some(y) = lu.solve(&x) else {
-            return Err(ModelError::Numerical(
-                "mode shape inverse iteration failed".into(),
-            ));
+    let project = |x: &mut DVector<Complex<f64>>| {
+        for p in previous {
+            let mp = mass * *p;
+            let num = mp.dotc(x);
+            let den = mp.dotc(p);
+            *x -= *p * (num / den);
+        }
+    };
+    project(&mut x);
+    let iterations = if previous.is_empty() { 3 } else { 6 };
+    for _ in 0..iterations {
+        let Some(mut y) = lu.solve(&x) else {
+            return Err(failed());
         };
+        project(&mut y);
         let big = y.iter().map(|v| v.norm()).fold(0.0, f64::max);
         if !(big.is_finite() && big > 0.0) {
-            return Err(ModelError::Numerical(
-                "mode shape inverse iteration failed".into(),
-            ));
+            return Err(failed());
         }
         x = y.map(|v| v / big);
     }

@@ -92,8 +92,7 @@ pub fn acceleration_psd(
     frequency_hz: &[f64],
 ) -> Result<Vec<Vec<f64>>> {
     let np = vehicle.positions().len();
-    // The first outputs are the comfort-position accelerations, in position order.
-    let outputs: Vec<_> = vehicle.outputs().into_iter().take(np).collect();
+    let outputs = vehicle.position_accelerations();
     let sys = vehicle.system();
     let mut psd = vec![Vec::with_capacity(frequency_hz.len()); np];
     for &f in frequency_hz {

@@ -48,13 +48,32 @@ pub fn first_bending_at(p: &VehicleParams, k: f64) -> Result<f64> {
     })
 }
 
-/// Sizes the bars of `p` for `target_hz`. `source` and `field` name the target in errors.
-pub fn size_bars(
-    p: &VehicleParams,
-    target_hz: f64,
-    source: &str,
-    field: &str,
-) -> Result<BarDesign> {
+/// The bracket of a bar sizing: the frequencies with bars of zero stiffness and with rigid bars,
+/// and the stiffness scale of the bisection.
+struct Bracket {
+    k_ref: f64,
+    u_max: f64,
+    f_lo: f64,
+    f_hi: f64,
+}
+
+impl Bracket {
+    fn k_of(&self, u: f64) -> f64 {
+        if u >= 1.0 {
+            f64::INFINITY
+        } else {
+            self.k_ref * u / (1.0 - u)
+        }
+    }
+}
+
+/// Checks that `target_hz` can be reached by sizing the bars of `p` (between the first bending
+/// frequency with bars of zero stiffness and with rigid bars); two model builds, no bisection.
+pub fn check_reachable(p: &VehicleParams, target_hz: f64, source: &str, field: &str) -> Result<()> {
+    bracket(p, target_hz, source, field).map(|_| ())
+}
+
+fn bracket(p: &VehicleParams, target_hz: f64, source: &str, field: &str) -> Result<Bracket> {
     let bad = |value: f64, rule: String| -> crate::Error {
         Invalid::new(source, field, value, rule).into()
     };
@@ -97,7 +116,6 @@ pub fn size_bars(
     };
     let f_lo = first_bending_at(p, 0.0)?;
     let f_hi = first_bending_at(p, k_of(u_max))?;
-    let mut evaluations = 2;
     let limit_text = if k_max.is_finite() {
         format!(
             "the {f_hi:.4} Hz that rigid bars on these anchorages ({:.4e} N/m per end) reach",
@@ -115,6 +133,29 @@ pub fn size_bars(
             format!("target is below the {f_lo:.4} Hz of the carbody with bars of zero stiffness"),
         ));
     }
+    Ok(Bracket {
+        k_ref,
+        u_max,
+        f_lo,
+        f_hi,
+    })
+}
+
+/// Sizes the bars of `p` for `target_hz`. `source` and `field` name the target in errors.
+pub fn size_bars(
+    p: &VehicleParams,
+    target_hz: f64,
+    source: &str,
+    field: &str,
+) -> Result<BarDesign> {
+    let br = bracket(p, target_hz, source, field)?;
+    let (u_max, f_lo, f_hi) = (br.u_max, br.f_lo, br.f_hi);
+    let k_of = |u: f64| br.k_of(u);
+    let bars = p
+        .bars
+        .as_ref()
+        .ok_or_else(|| ModelError::Numerical("bar sizing without bars".into()))?;
+    let mut evaluations = 2;
     let (mut lo, mut hi) = (0.0, u_max);
     let (mut u, mut f) = if (target_hz - f_hi).abs() <= FREQUENCY_TOLERANCE * target_hz {
         (u_max, f_hi)

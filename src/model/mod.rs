@@ -14,6 +14,7 @@
 pub mod assembly;
 pub mod beam;
 pub mod design;
+pub mod elements;
 mod error;
 pub mod params;
 pub mod spec;

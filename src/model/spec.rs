@@ -26,6 +26,9 @@ pub struct VehicleSpec {
     /// Comfort positions in addition to the defaults.
     #[serde(default)]
     pub position: Vec<PositionSpec>,
+    /// Elastically suspended equipment under the carbody.
+    #[serde(default)]
+    pub equipment: Vec<EquipmentSpec>,
     /// Variants: overrides of the base vehicle.
     #[serde(default)]
     pub variant: Vec<VariantSpec>,
@@ -179,20 +182,152 @@ pub struct BogiesSpec {
     pub frame_mass_kg: f64,
     /// Bogie frame pitch inertia, kg·m².
     pub frame_pitch_inertia_kg_m2: f64,
-    /// Secondary vertical stiffness per bogie (both sides together), N/m.
-    pub secondary_stiffness_n_m: f64,
-    /// Secondary vertical damping per bogie (both sides together), N·s/m.
+    /// Secondary vertical stiffness per bogie (both sides together), N/m (or
+    /// `secondary_air_spring`, not both).
+    #[serde(default)]
+    pub secondary_stiffness_n_m: Option<f64>,
+    /// Secondary air spring per bogie (both sides together), instead of `secondary_stiffness_n_m`.
+    #[serde(default)]
+    pub secondary_air_spring: Option<AirSpringSpec>,
+    /// Secondary vertical damping per bogie (both sides together), N·s/m (a damper in parallel
+    /// with the spring; may be 0).
     pub secondary_damping_n_s_m: f64,
+    /// Stiffness of the secondary dampers' end bushes in series with them, per bogie, N/m
+    /// (absent: rigid bushes).
+    #[serde(default)]
+    pub secondary_damper_series_stiffness_n_m: Option<f64>,
     /// Primary vertical stiffness per wheelset (both sides together), N/m.
     pub primary_stiffness_n_m: f64,
     /// Primary vertical damping per wheelset (both sides together), N·s/m.
     pub primary_damping_n_s_m: f64,
+    /// Stiffness of the primary dampers' end bushes in series with them, per wheelset, N/m
+    /// (absent: rigid bushes).
+    #[serde(default)]
+    pub primary_damper_series_stiffness_n_m: Option<f64>,
     /// Wheelset mass, kg (with `contact_stiffness_n_m`: elastic contact; else rigid on track).
     #[serde(default)]
     pub wheelset_mass_kg: Option<f64>,
     /// Linearised wheel–rail contact stiffness per wheelset (two wheels), N/m.
     #[serde(default)]
     pub contact_stiffness_n_m: Option<f64>,
+}
+
+/// A linear three-element air spring (per bogie, both sides together).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirSpringSpec {
+    /// Bag stiffness (effective area and volume), N/m.
+    pub stiffness_n_m: f64,
+    /// Reservoir stiffness, in series with the orifice, N/m.
+    pub reservoir_stiffness_n_m: f64,
+    /// Orifice (surge pipe) damping, N·s/m.
+    pub orifice_damping_n_s_m: f64,
+}
+
+/// A variant's overrides of `[bogies]`: any subset of its keys.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BogiesOverrideSpec {
+    /// Override of `bogies.pivot_distance_m`.
+    pub pivot_distance_m: Option<f64>,
+    /// Override of `bogies.wheelbase_m`.
+    pub wheelbase_m: Option<f64>,
+    /// Override of `bogies.frame_mass_kg`.
+    pub frame_mass_kg: Option<f64>,
+    /// Override of `bogies.frame_pitch_inertia_kg_m2`.
+    pub frame_pitch_inertia_kg_m2: Option<f64>,
+    /// Override of `bogies.secondary_stiffness_n_m` (removes an air spring).
+    pub secondary_stiffness_n_m: Option<f64>,
+    /// Override of `bogies.secondary_air_spring` (replaces the coil spring).
+    pub secondary_air_spring: Option<AirSpringSpec>,
+    /// Override of `bogies.secondary_damping_n_s_m`.
+    pub secondary_damping_n_s_m: Option<f64>,
+    /// Override of `bogies.secondary_damper_series_stiffness_n_m`.
+    pub secondary_damper_series_stiffness_n_m: Option<f64>,
+    /// Override of `bogies.primary_stiffness_n_m`.
+    pub primary_stiffness_n_m: Option<f64>,
+    /// Override of `bogies.primary_damping_n_s_m`.
+    pub primary_damping_n_s_m: Option<f64>,
+    /// Override of `bogies.primary_damper_series_stiffness_n_m`.
+    pub primary_damper_series_stiffness_n_m: Option<f64>,
+    /// Override of `bogies.wheelset_mass_kg`.
+    pub wheelset_mass_kg: Option<f64>,
+    /// Override of `bogies.contact_stiffness_n_m`.
+    pub contact_stiffness_n_m: Option<f64>,
+}
+
+impl BogiesOverrideSpec {
+    /// Applies the overrides to `base`. A secondary spring given replaces the other kind.
+    pub fn apply(&self, base: &mut BogiesSpec) {
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(v) = self.$f { base.$f = v; } )* };
+        }
+        macro_rules! set_opt {
+            ($($f:ident),*) => { $( if self.$f.is_some() { base.$f = self.$f.clone(); } )* };
+        }
+        set!(
+            pivot_distance_m,
+            wheelbase_m,
+            frame_mass_kg,
+            frame_pitch_inertia_kg_m2,
+            secondary_damping_n_s_m,
+            primary_stiffness_n_m,
+            primary_damping_n_s_m
+        );
+        set_opt!(
+            secondary_damper_series_stiffness_n_m,
+            primary_damper_series_stiffness_n_m,
+            wheelset_mass_kg,
+            contact_stiffness_n_m
+        );
+        match (&self.secondary_stiffness_n_m, &self.secondary_air_spring) {
+            (Some(_), Some(_)) => {
+                // Both given: kept, so that validation reports the conflict.
+                base.secondary_stiffness_n_m = self.secondary_stiffness_n_m;
+                base.secondary_air_spring = self.secondary_air_spring.clone();
+            }
+            (Some(k), None) => {
+                base.secondary_stiffness_n_m = Some(*k);
+                base.secondary_air_spring = None;
+            }
+            (None, Some(a)) => {
+                base.secondary_stiffness_n_m = None;
+                base.secondary_air_spring = Some(a.clone());
+            }
+            (None, None) => {}
+        }
+    }
+}
+
+/// Elastically suspended equipment (e.g. a traction converter) under the carbody.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EquipmentSpec {
+    /// Name (unique), e.g. `converter`.
+    pub name: String,
+    /// Centre of mass along the carbody, m from the front end.
+    pub x_m: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Pitch inertia about the centre of mass, kg·m² (with `mount_spacing_m`; omit both for one
+    /// mount, bounce only).
+    #[serde(default)]
+    pub pitch_inertia_kg_m2: Option<f64>,
+    /// Distance between the two mounts at `x_m ± spacing/2`, m.
+    #[serde(default)]
+    pub mount_spacing_m: Option<f64>,
+    /// Stiffness per mount, N/m (or `mount_tuned_hz`, not both).
+    #[serde(default)]
+    pub mount_stiffness_n_m: Option<f64>,
+    /// Bounce frequency on rigid ground, Hz: sets the mount stiffness `m·(2πf)²/n_mounts`.
+    #[serde(default)]
+    pub mount_tuned_hz: Option<f64>,
+    /// Viscous damping per mount, N·s/m (default 0).
+    #[serde(default)]
+    pub mount_damping_n_s_m: Option<f64>,
+    /// Loss factor of the mounts (hysteretic, default 0).
+    #[serde(default)]
+    pub mount_loss_factor: Option<f64>,
 }
 
 /// A spring from the carbody to the ground.
@@ -248,6 +383,18 @@ pub struct VariantSpec {
     /// A rigid carbody (mass and pitch inertia from the beam's mass distribution).
     #[serde(default)]
     pub rigid_carbody: bool,
+    /// Override of `carbody.mass_kg` (e.g. the distributed mass less added equipment), kg.
+    #[serde(default)]
+    pub carbody_mass_kg: Option<f64>,
+    /// Overrides of `[bogies]` keys.
+    #[serde(default)]
+    pub bogies: Option<BogiesOverrideSpec>,
+    /// Equipment added, or replacing the base item of the same name.
+    #[serde(default)]
+    pub equipment: Vec<EquipmentSpec>,
+    /// Names of base equipment items to remove.
+    #[serde(default)]
+    pub remove_equipment: Vec<String>,
     /// Override of `carbody.modal_damping_default`.
     #[serde(default)]
     pub modal_damping_default: Option<f64>,

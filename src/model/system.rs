@@ -5,8 +5,11 @@
 //! coordinates), with the vertical track profile `η_j(t)` under each wheelset `j`:
 //!
 //! ```text
-//! M q̈ + C q̇ + K q = E_d η(t) + E_v η̇(t) + f(t)
+//! M q̈ + C q̇ + K q + K_qz z = E_d η(t) + E_v η̇(t) + f(t)
+//! C_z ż + K_zz z + K_qzᵀ q  = E_zd η(t)
 //! ```
+//! where `z` are the first-order internal states of force elements (massless nodes: a damper's
+//! stroke behind its rubber bushes, an air spring's reservoir branch), see [`InternalStates`].
 //!
 //! In the frequency domain the stiffness is complex, `K + i·K_h`, where `K_h` collects the
 //! hysteretic (loss-factor) terms; in the time domain `K_h` is replaced by the equivalent viscous
@@ -43,6 +46,50 @@ pub struct LinearSystem {
     pub wheelset_offsets_m: Vec<f64>,
     /// What each coordinate is (same order as the rows of `M`).
     pub coordinates: Vec<Coordinate>,
+    /// First-order internal states of the force elements (none for Kelvin suspensions).
+    pub internal: InternalStates,
+}
+
+/// First-order internal states `z` (n_z of them) of force elements:
+/// `C_z ż + K_zz z + K_qzᵀ q = E_zd η`, and the coupling `K_qz z` on the second-order side.
+/// The combined stiffness `[[K, K_qz], [K_qzᵀ, K_zz]]` is symmetric (it comes from an energy);
+/// `C_z` is positive definite (every internal state has a damper). Units: m for the states
+/// (strokes), N·s/m, N/m.
+#[derive(Debug, Clone)]
+pub struct InternalStates {
+    /// `C_z` (n_z × n_z), N·s/m.
+    pub damping: DMatrix<f64>,
+    /// `K_zz` (n_z × n_z), N/m.
+    pub stiffness: DMatrix<f64>,
+    /// `K_qz` (n × n_z), the coupling to the coordinates.
+    pub coupling: DMatrix<f64>,
+    /// `E_zd` (n_z × n_w): force per metre of `η_j` on the internal states.
+    pub track_displacement: DMatrix<f64>,
+    /// What each internal state is, e.g. `secondary-front damper stroke`.
+    pub names: Vec<String>,
+}
+
+impl InternalStates {
+    /// No internal states, for a system of `n` coordinates and `nw` track inputs.
+    pub fn none(n: usize, nw: usize) -> Self {
+        InternalStates {
+            damping: DMatrix::zeros(0, 0),
+            stiffness: DMatrix::zeros(0, 0),
+            coupling: DMatrix::zeros(n, 0),
+            track_displacement: DMatrix::zeros(0, nw),
+            names: Vec::new(),
+        }
+    }
+
+    /// Number of internal states `n_z`.
+    pub fn len(&self) -> usize {
+        self.damping.nrows()
+    }
+
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 impl LinearSystem {
@@ -54,6 +101,47 @@ impl LinearSystem {
     /// Number of wheelsets (track inputs) `n_w`.
     pub fn wheelsets(&self) -> usize {
         self.wheelset_offsets_m.len()
+    }
+
+    /// Number of first-order internal states `n_z`.
+    pub fn internal_states(&self) -> usize {
+        self.internal.len()
+    }
+
+    /// Size of the first-order state `[q; q̇; z]`, `2n + n_z`.
+    pub fn state_size(&self) -> usize {
+        2 * self.dof() + self.internal_states()
+    }
+
+    /// Static equilibrium `(q, z)` on constant track elevations `eta`: `K q + K_qz z = E_d η`,
+    /// `K_zz z + K_qzᵀ q = E_zd η` (the internal states relax, so a damper in series carries no
+    /// static load). `None` when the static stiffness is singular (a free structure).
+    pub fn static_equilibrium(&self, eta: &[f64]) -> Option<(DVector<f64>, DVector<f64>)> {
+        let n = self.dof();
+        let nz = self.internal_states();
+        let eta = DVector::from_column_slice(eta);
+        let mut k = DMatrix::zeros(n + nz, n + nz);
+        k.view_mut((0, 0), (n, n)).copy_from(&self.stiffness);
+        k.view_mut((0, n), (n, nz))
+            .copy_from(&self.internal.coupling);
+        k.view_mut((n, 0), (nz, n))
+            .copy_from(&self.internal.coupling.transpose());
+        k.view_mut((n, n), (nz, nz))
+            .copy_from(&self.internal.stiffness);
+        let mut rhs = DVector::zeros(n + nz);
+        rhs.rows_mut(0, n)
+            .copy_from(&(&self.track_displacement * &eta));
+        rhs.rows_mut(n, nz)
+            .copy_from(&(&self.internal.track_displacement * &eta));
+        let x = if nz == 0 {
+            k.cholesky()?.solve(&rhs)
+        } else {
+            k.lu().solve(&rhs)?
+        };
+        if !x.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        Some((x.rows(0, n).into_owned(), x.rows(n, nz).into_owned()))
     }
 }
 
@@ -87,10 +175,119 @@ pub enum Coordinate {
         /// 0 = leading wheelset.
         wheelset: usize,
     },
+    /// Suspended equipment bounce at its centre of mass, m.
+    EquipmentBounce {
+        /// Equipment name.
+        name: String,
+    },
+    /// Suspended equipment pitch, rad.
+    EquipmentPitch {
+        /// Equipment name.
+        name: String,
+    },
 }
 
-/// A recorded signal, linear in the coordinates and the track input:
-/// `y = q·c_q + q̇·c_qd + q̈·c_qdd + η·c_eta + η̇·c_etad` (dot products).
+impl Coordinate {
+    /// The class of motion this coordinate carries (what a system mode dominated by it is).
+    pub fn class(
+        &self,
+        carbody_kind: Option<crate::model::structure::CarbodyModeKind>,
+    ) -> ModeClass {
+        use crate::model::structure::CarbodyModeKind as K;
+        match self {
+            Coordinate::CarbodyMode { .. } => match carbody_kind {
+                Some(K::Bounce) | None => ModeClass::CarbodyBounce,
+                Some(K::Pitch) => ModeClass::CarbodyPitch,
+                Some(K::Bending { number, symmetric }) => {
+                    ModeClass::CarbodyBending { number, symmetric }
+                }
+                Some(K::Bar { .. }) => ModeClass::Bar,
+            },
+            Coordinate::CarbodyBounce => ModeClass::CarbodyBounce,
+            Coordinate::CarbodyPitch => ModeClass::CarbodyPitch,
+            Coordinate::BogieBounce { .. } => ModeClass::BogieBounce,
+            Coordinate::BogiePitch { .. } => ModeClass::BogiePitch,
+            Coordinate::WheelsetBounce { .. } => ModeClass::Wheelset,
+            Coordinate::EquipmentBounce { name } => {
+                ModeClass::EquipmentBounce { name: name.clone() }
+            }
+            Coordinate::EquipmentPitch { name } => ModeClass::EquipmentPitch { name: name.clone() },
+        }
+    }
+}
+
+/// The typed class of a coordinate and of the system modes it dominates.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum ModeClass {
+    /// Carbody bounce (rigid translation).
+    CarbodyBounce,
+    /// Carbody pitch (rigid rotation).
+    CarbodyPitch,
+    /// Carbody bending mode `number` (1-based among bending modes).
+    CarbodyBending {
+        /// 1-based index among the bending modes.
+        number: usize,
+        /// Symmetric about mid-length.
+        symmetric: bool,
+    },
+    /// A local mode of the anti-bending bars.
+    Bar,
+    /// Bogie frame bounce.
+    BogieBounce,
+    /// Bogie frame pitch.
+    BogiePitch,
+    /// Wheelset bounce on the contact spring.
+    Wheelset,
+    /// Suspended equipment bounce.
+    EquipmentBounce {
+        /// Equipment name.
+        name: String,
+    },
+    /// Suspended equipment pitch.
+    EquipmentPitch {
+        /// Equipment name.
+        name: String,
+    },
+}
+
+impl ModeClass {
+    /// The label at the interface (`modes` JSON): `carbody bounce`, `carbody bending 1
+    /// (symmetric)`, `bar`, `bogie pitch`, `wheelset`, `equipment NAME bounce`, ….
+    pub fn label(&self) -> String {
+        match self {
+            ModeClass::CarbodyBounce => "carbody bounce".into(),
+            ModeClass::CarbodyPitch => "carbody pitch".into(),
+            ModeClass::CarbodyBending { number, symmetric } => format!(
+                "carbody bending {number} ({})",
+                if *symmetric {
+                    "symmetric"
+                } else {
+                    "antisymmetric"
+                }
+            ),
+            ModeClass::Bar => "bar".into(),
+            ModeClass::BogieBounce => "bogie bounce".into(),
+            ModeClass::BogiePitch => "bogie pitch".into(),
+            ModeClass::Wheelset => "wheelset".into(),
+            ModeClass::EquipmentBounce { name } => format!("equipment {name} bounce"),
+            ModeClass::EquipmentPitch { name } => format!("equipment {name} pitch"),
+        }
+    }
+
+    /// True for symmetric carbody bending.
+    pub fn is_symmetric_bending(&self) -> bool {
+        matches!(
+            self,
+            ModeClass::CarbodyBending {
+                symmetric: true,
+                ..
+            }
+        )
+    }
+}
+
+/// A recorded signal, linear in the coordinates, the internal states and the track input:
+/// `y = q·c_q + q̇·c_qd + q̈·c_qdd + z·c_z + η·c_eta + η̇·c_etad` (dot products).
 #[derive(Debug, Clone)]
 pub struct OutputDef {
     /// Column name in the trace CSV, e.g. `centre_az_m_s2`, `bogie-front_bounce_m`.
@@ -111,6 +308,60 @@ pub struct OutputDef {
     pub eta: DVector<f64>,
     /// Coefficients on `η̇` (length n_w).
     pub etad: DVector<f64>,
+    /// Coefficients on the internal states `z` (length n_z).
+    pub z: DVector<f64>,
+    /// What the signal is (typed: which position, body or element).
+    pub quantity: Quantity,
+}
+
+impl OutputDef {
+    /// A zero output for `n` coordinates, `nz` internal states and `nw` track inputs.
+    pub fn zeros(
+        name: String,
+        group: ChannelGroup,
+        field: String,
+        unit: &'static str,
+        quantity: Quantity,
+        (n, nz, nw): (usize, usize, usize),
+    ) -> Self {
+        OutputDef {
+            name,
+            group,
+            field,
+            unit,
+            q: DVector::zeros(n),
+            qd: DVector::zeros(n),
+            qdd: DVector::zeros(n),
+            eta: DVector::zeros(nw),
+            etad: DVector::zeros(nw),
+            z: DVector::zeros(nz),
+            quantity,
+        }
+    }
+}
+
+/// What a recorded signal is: the typed trace layout (no module assumes channels by position).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Quantity {
+    /// Vertical carbody acceleration at comfort position `position` (index into the vehicle's
+    /// positions), m/s².
+    CarbodyAcceleration {
+        /// Index of the comfort position.
+        position: usize,
+    },
+    /// Vertical carbody displacement at comfort position `position`, m.
+    CarbodyDisplacement {
+        /// Index of the comfort position.
+        position: usize,
+    },
+    /// A body coordinate (bogie, wheelset or equipment motion), m or rad.
+    Body,
+    /// A force element's deflection, m.
+    Deflection,
+    /// A force element's (or suspension's) force, N.
+    Force,
+    /// Anything else (user-built outputs).
+    Other,
 }
 
 /// Groups of recorded channels; each is one MCAP topic.
@@ -132,6 +383,8 @@ pub enum ChannelGroup {
     SuspensionSecondary,
     /// Primary suspension deflections (m) and forces (N).
     SuspensionPrimary,
+    /// Suspended equipment: bounce (m), pitch (rad), mount deflections (m) and forces (N).
+    Equipment,
     /// EN 12299 continuous comfort `C_c(t)` per comfort position, m/s²; undefined (NaN in the
     /// trace, left out of the MCAP message, an empty CSV cell) until the first 5-s window is
     /// complete.
@@ -150,6 +403,7 @@ impl ChannelGroup {
             ChannelGroup::Wheelset => "/wheelset",
             ChannelGroup::SuspensionSecondary => "/suspension/secondary",
             ChannelGroup::SuspensionPrimary => "/suspension/primary",
+            ChannelGroup::Equipment => "/equipment",
             ChannelGroup::ComfortContinuous => "/comfort/continuous",
         }
     }

@@ -10,7 +10,7 @@ use super::assembly::{self, CarbodyRep};
 use super::params::{self, BarParams, CarbodyParams, Supports, VehicleParams};
 use super::spec::VehicleSpec;
 use super::structure::{self, CarbodyModeKind};
-use super::system::{ChannelGroup, LinearSystem, OutputDef};
+use super::system::{ChannelGroup, LinearSystem, OutputDef, Quantity};
 use crate::error::{Error, Invalid, Result};
 use crate::linear::modes::{SystemMode, system_modes};
 
@@ -77,6 +77,18 @@ pub fn parse_spec(text: &str, source: &str) -> Result<VehicleSpec> {
             }
             None => (None, None, None),
         };
+        // Inside `[[variant]]` tables, name the variant by its index (`variant[2].bogies`).
+        let header = header.map(|h| match (h.strip_prefix("variant"), &span) {
+            (Some(rest), Some(r)) => {
+                let index = text[..r.start]
+                    .lines()
+                    .filter(|l| l.trim() == "[[variant]]")
+                    .count()
+                    .saturating_sub(1);
+                format!("variant[{index}]{rest}")
+            }
+            _ => h,
+        });
         let name = msg.split('`').nth(1).map(str::to_string).or(line_key);
         let field = match (header, name) {
             (Some(h), Some(n)) => format!("{h}.{n}"),
@@ -136,11 +148,11 @@ pub fn build(p: &VehicleParams) -> Result<Parts> {
             pitch_inertia_kg_m2: *pitch_inertia_kg_m2,
         },
     };
-    let assembled = assembly::assemble(&carbody, &p.supports, &p.positions)?;
-    let modes = system_modes(&assembled.system, &assembled.labels)?;
+    let assembled = assembly::assemble(&carbody, &p.supports, &p.positions, &p.equipment)?;
+    let modes = system_modes(&assembled.system, &assembled.classes)?;
     let first_bending_hz = modes
         .iter()
-        .find(|m| m.label.starts_with("carbody bending") && m.label.ends_with("(symmetric)"))
+        .find(|m| m.class.is_symmetric_bending())
         .map(|m| m.frequency_hz);
     Ok(Parts {
         carbody,
@@ -166,9 +178,24 @@ impl VehicleModel {
     pub fn from_text(text: String, path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
         let source = path.display().to_string();
         let spec = parse_spec(&text, &source)?;
-        // Every variant must be valid, whichever is built.
-        for v in &spec.variant {
-            params::resolve(&spec, Some(&v.name), &source)?;
+        // Every variant must be valid, whichever is built: its parameters, and whether a bar
+        // target frequency can be reached (two model builds each, no bisection).
+        params::resolve(&spec, None, &source)?;
+        for (i, v) in spec.variant.iter().enumerate() {
+            let p = params::resolve(&spec, Some(&v.name), &source)?;
+            if v.name != variant.unwrap_or("base")
+                && let Some(target) = p.bars.as_ref().and_then(|b| b.target_bending_hz)
+                && matches!(p.carbody, CarbodyParams::Beam(_))
+            {
+                let field = if v.bars_target_bending_hz.is_some() {
+                    format!("variant[{i}].bars_target_bending_hz")
+                } else if v.bars.is_some() {
+                    format!("variant[{i}].bars.target_bending_hz")
+                } else {
+                    format!("variant[{i}] (bars.target_bending_hz)")
+                };
+                super::design::check_reachable(&p, target, &source, &field)?;
+            }
         }
         let p = params::resolve(&spec, variant, &source)?;
         let name = path
@@ -271,9 +298,25 @@ impl VehicleModel {
     }
 
     /// The recorded channels: vertical acceleration per comfort position first (in
-    /// [`Self::positions`] order), then displacements, bogies, wheelsets, suspensions.
+    /// [`Self::positions`] order), then displacements, bogies, wheelsets, suspensions,
+    /// equipment. Each says what it is ([`OutputDef::quantity`]).
     pub fn outputs(&self) -> Vec<OutputDef> {
         self.parts.assembled.outputs.clone()
+    }
+
+    /// The vertical carbody acceleration output of each comfort position, in
+    /// [`Self::positions`] order (found by their typed quantity, not by place).
+    pub fn position_accelerations(&self) -> Vec<OutputDef> {
+        (0..self.positions().len())
+            .filter_map(|ip| {
+                self.parts
+                    .assembled
+                    .outputs
+                    .iter()
+                    .find(|o| o.quantity == Quantity::CarbodyAcceleration { position: ip })
+                    .cloned()
+            })
+            .collect()
     }
 
     /// System modes, by frequency.
@@ -329,19 +372,17 @@ impl VehicleModel {
     /// The vertical carbody acceleration (m/s²) at `x` (m) as an output.
     pub fn acceleration_output(&self, x: f64, field: &str) -> Result<OutputDef> {
         let f = self.point_force_input(x, field)?;
-        let n = f.len();
-        let nw = self.system().wheelsets();
-        Ok(OutputDef {
-            name: format!("x{x}_az_m_s2"),
-            group: ChannelGroup::CarbodyAcceleration,
-            field: format!("x{x}"),
-            unit: "m/s^2",
-            q: DVector::zeros(n),
-            qd: DVector::zeros(n),
-            qdd: f,
-            eta: DVector::zeros(nw),
-            etad: DVector::zeros(nw),
-        })
+        let sys = self.system();
+        let mut o = OutputDef::zeros(
+            format!("x{x}_az_m_s2"),
+            ChannelGroup::CarbodyAcceleration,
+            format!("x{x}"),
+            "m/s^2",
+            Quantity::Other,
+            (sys.dof(), sys.internal_states(), sys.wheelsets()),
+        );
+        o.qdd = f;
+        Ok(o)
     }
 
     /// The free–free carbody mode kinds (empty for a rigid carbody).

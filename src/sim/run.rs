@@ -353,10 +353,27 @@ impl<'a> Simulator<'a> {
             .map(|_| ComfortAccumulator::new(fs))
             .collect::<Result<_>>()?;
         let mut values = vec![0.0; layout.channels.len()];
-        for k in 1..=(n_settle + n_record) {
-            input_at(k, &mut u);
-            integ.step(&u);
-            if k <= n_settle {
+        let accelerations: Vec<usize> = (0..np)
+            .map(|i| {
+                layout.acceleration_channel(i).ok_or_else(|| {
+                    crate::Error::from(Invalid::new(
+                        "model",
+                        "outputs",
+                        &positions[i].name,
+                        "every comfort position needs an acceleration output",
+                    ))
+                })
+            })
+            .collect::<Result<_>>()?;
+        // Sample `k` is at `t = k·Δt − T_settle`, where the leading wheelset is at `s = v·k·Δt`;
+        // the record keeps `k = n_settle … n_settle + n_record − 1`, so row `t` reads the profile
+        // at `s = v·(t + T_settle)`.
+        for k in 0..(n_settle + n_record) {
+            if k > 0 {
+                input_at(k, &mut u);
+                integ.step(&u);
+            }
+            if k < n_settle {
                 if k % 1024 == 0 && !integ.is_finite() {
                     return Err(SimError::NonFinite {
                         time_s: (k as f64 - n_settle as f64) * dt,
@@ -366,7 +383,7 @@ impl<'a> Simulator<'a> {
                 }
                 continue;
             }
-            let t = (k - n_settle - 1) as f64 * dt;
+            let t = (k - n_settle) as f64 * dt;
             integ.outputs(&mut values[..n_out]);
             for j in 0..nw {
                 values[n_out + j] = u[j];
@@ -374,7 +391,7 @@ impl<'a> Simulator<'a> {
             }
             let base = n_out + 2 * nw;
             for (i, acc) in comfort.iter_mut().enumerate() {
-                values[base + i] = acc.push(values[i]);
+                values[base + i] = acc.push(values[accelerations[i]]);
                 values[base + np + i] = acc.continuous_comfort().unwrap_or(f64::NAN);
             }
             if let Some(i) = values[..base + np].iter().position(|x| !x.is_finite()) {
@@ -421,15 +438,13 @@ impl<'a> Simulator<'a> {
         })
     }
 
-    /// Static equilibrium `K q = E_d η` on the initial elevations (zero if `K` is singular).
+    /// Static equilibrium on the initial elevations, internal states relaxed (zero if the
+    /// static stiffness is singular).
     fn static_equilibrium(&self, eta: &[f64]) -> DVector<f64> {
         let sys = self.vehicle.system();
-        let n = sys.dof();
-        let rhs = &sys.track_displacement * DVector::from_column_slice(eta);
-        match sys.stiffness.clone().cholesky() {
-            Some(ch) => ch.solve(&rhs),
-            None => DVector::zeros(n),
-        }
+        sys.static_equilibrium(eta)
+            .map(|(q, _)| q)
+            .unwrap_or_else(|| DVector::zeros(sys.dof()))
     }
 }
 

@@ -21,16 +21,26 @@ pub struct Channel {
 }
 
 /// The channels of a trace, in the order of the values passed to [`TraceSink::sample`].
-/// The comfort-position accelerations come first, one per position, in position order.
+/// Channels are found by what they are ([`TraceLayout::acceleration_channel`]), not by place.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TraceLayout {
     /// The channels.
     pub channels: Vec<Channel>,
-    /// Comfort positions: name and `x` along the carbody, m. Channel `i` (for `i` below the
-    /// number of positions) is the vertical acceleration at position `i`.
+    /// Comfort positions: name and `x` along the carbody, m.
     pub positions: Vec<(String, f64)>,
     /// Sample rate of the recorded samples, Hz.
     pub sample_rate_hz: f64,
+}
+
+impl TraceLayout {
+    /// The channel holding the raw vertical acceleration at comfort position `position` (the
+    /// [`ChannelGroup::CarbodyAcceleration`] channel whose field is the position's name).
+    pub fn acceleration_channel(&self, position: usize) -> Option<usize> {
+        let (name, _) = self.positions.get(position)?;
+        self.channels
+            .iter()
+            .position(|c| c.group == ChannelGroup::CarbodyAcceleration && &c.field == name)
+    }
 }
 
 /// Parameters of a run, recorded with it (MCAP metadata, CSV headers, JSON).

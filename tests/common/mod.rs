@@ -2,7 +2,9 @@
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, DVector};
-use railride::model::system::{ChannelGroup, Coordinate, LinearSystem, OutputDef};
+use railride::model::system::{
+    ChannelGroup, Coordinate, InternalStates, LinearSystem, OutputDef, Quantity,
+};
 
 /// A mass on a spring and damper whose base follows the track:
 /// `m ẍ + c ẋ + k x = k η + c η̇`.
@@ -38,7 +40,9 @@ pub fn system(
     offsets: Vec<f64>,
 ) -> LinearSystem {
     let n = mass.nrows();
+    let nw = offsets.len();
     LinearSystem {
+        internal: InternalStates::none(n, nw),
         hysteretic: DMatrix::zeros(n, n),
         damping_time: damping.clone(),
         mass,
@@ -58,21 +62,16 @@ pub fn system(
 
 /// The acceleration of coordinate `i` as an output.
 pub fn accel_output(sys: &LinearSystem, i: usize) -> OutputDef {
-    let n = sys.dof();
-    let nw = sys.wheelsets();
-    let mut qdd = DVector::zeros(n);
-    qdd[i] = 1.0;
-    OutputDef {
-        name: format!("q{i}_acc"),
-        group: ChannelGroup::CarbodyAcceleration,
-        field: format!("q{i}"),
-        unit: "m/s^2",
-        q: DVector::zeros(n),
-        qd: DVector::zeros(n),
-        qdd,
-        eta: DVector::zeros(nw),
-        etad: DVector::zeros(nw),
-    }
+    let mut o = OutputDef::zeros(
+        format!("q{i}_acc"),
+        ChannelGroup::CarbodyAcceleration,
+        format!("q{i}"),
+        "m/s^2",
+        Quantity::Other,
+        (sys.dof(), sys.internal_states(), sys.wheelsets()),
+    );
+    o.qdd[i] = 1.0;
+    o
 }
 
 /// The displacement of coordinate `i` as an output.

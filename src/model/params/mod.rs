@@ -6,6 +6,7 @@
 mod bars;
 mod carbody;
 mod check;
+mod equipment;
 mod resolve;
 mod supports;
 
@@ -34,6 +35,29 @@ pub struct VehicleParams {
     pub supports: Supports,
     /// Comfort positions (defaults first).
     pub positions: Vec<super::Position>,
+    /// Elastically suspended equipment on the carbody, in file order.
+    pub equipment: Vec<EquipmentParams>,
+}
+
+/// Elastically suspended underframe equipment: a rigid mass on one or two mounts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EquipmentParams {
+    /// Name (unique; modes `equipment NAME bounce|pitch`).
+    pub name: String,
+    /// Centre of mass along the carbody, m.
+    pub x_m: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Pitch inertia about the centre of mass, kg·m² (`None`: one mount, bounce only).
+    pub pitch_inertia_kg_m2: Option<f64>,
+    /// Mount positions along the carbody, m (one, or two at `x ± spacing/2`).
+    pub mounts_x_m: Vec<f64>,
+    /// Stiffness per mount, N/m (given, or from `mount_tuned_hz`).
+    pub mount_stiffness_n_m: f64,
+    /// Viscous damping per mount, N·s/m.
+    pub mount_damping_n_s_m: f64,
+    /// Loss factor of the mounts.
+    pub mount_loss_factor: f64,
 }
 
 /// The carbody.
@@ -199,8 +223,14 @@ pub struct BogieParams {
     pub frame_mass_kg: f64,
     /// Frame pitch inertia, kg·m².
     pub frame_pitch_inertia_kg_m2: f64,
-    /// Secondary stiffness per bogie, N/m.
+    /// Secondary stiffness per bogie, N/m (the air spring's bag stiffness when there is one).
     pub k_secondary: f64,
+    /// Secondary air spring per bogie, replacing the coil spring `k_secondary`.
+    pub air_spring: Option<crate::model::elements::AirSpring>,
+    /// Series (end bush) stiffness of the secondary dampers per bogie, N/m (`None`: rigid).
+    pub secondary_damper_series_stiffness_n_m: Option<f64>,
+    /// Series (end bush) stiffness of the primary dampers per wheelset, N/m (`None`: rigid).
+    pub primary_damper_series_stiffness_n_m: Option<f64>,
     /// Secondary damping per bogie, N·s/m.
     pub c_secondary: f64,
     /// Primary stiffness per wheelset, N/m.

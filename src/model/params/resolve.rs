@@ -3,10 +3,11 @@
 use super::bars::bar_params;
 use super::carbody::carbody_params;
 use super::check::Check;
+use super::equipment::equipment as equipment_params;
 use super::supports::{positions, supports};
 use super::{CarbodyParams, VehicleParams};
 use crate::error::{Invalid, Result};
-use crate::model::spec::{BarsSpec, CarbodySpec, VariantSpec, VehicleSpec};
+use crate::model::spec::{BarsSpec, CarbodySpec, EquipmentSpec, VariantSpec, VehicleSpec};
 
 /// Applies the variant `name` (`None`: the base vehicle) to the file's spec and validates the
 /// result.
@@ -17,6 +18,14 @@ pub fn resolve(spec: &VehicleSpec, variant: Option<&str>, source: &str) -> Resul
     let mut bars = spec.bars.clone();
     let mut bars_field = "bars".to_string();
     let mut rigid = false;
+    let mut bogies = spec.bogies.clone();
+    let mut bogies_field = "bogies".to_string();
+    let mut equipment: Vec<(EquipmentSpec, String)> = spec
+        .equipment
+        .iter()
+        .enumerate()
+        .map(|(j, e)| (e.clone(), format!("equipment[{j}]")))
+        .collect();
     if let Some(name) = variant.filter(|n| *n != "base") {
         let Some((i, v)) = spec
             .variant
@@ -41,6 +50,43 @@ pub fn resolve(spec: &VehicleSpec, variant: Option<&str>, source: &str) -> Resul
             &mut rigid,
             &check,
         )?;
+        let prefix = format!("variant[{i}]");
+        if let Some(c) = v.carbody_mass_kg {
+            carbody.mass_kg = Some(check.positive(&format!("{prefix}.carbody_mass_kg"), c)?);
+        }
+        if let Some(o) = &v.bogies {
+            let Some(b) = bogies.as_mut() else {
+                return Err(check
+                    .err(
+                        &format!("{prefix}.bogies"),
+                        "[variant.bogies]",
+                        "the base vehicle has no [bogies] to override",
+                    )
+                    .into());
+            };
+            o.apply(b);
+            bogies_field = format!("{prefix}.bogies");
+        }
+        for (j, name) in v.remove_equipment.iter().enumerate() {
+            let before = equipment.len();
+            equipment.retain(|(e, _)| &e.name != name);
+            if equipment.len() == before {
+                return Err(check
+                    .err(
+                        &format!("{prefix}.remove_equipment[{j}]"),
+                        name,
+                        "names no equipment of the base vehicle",
+                    )
+                    .into());
+            }
+        }
+        for (j, e) in v.equipment.iter().enumerate() {
+            let item = (e.clone(), format!("{prefix}.equipment[{j}]"));
+            match equipment.iter_mut().find(|(b, _)| b.name == e.name) {
+                Some(slot) => *slot = item,
+                None => equipment.push(item),
+            }
+        }
     }
     let beam_or_rigid = carbody_params(&carbody, &check)?;
     let length = beam_or_rigid.length_m();
@@ -66,13 +112,15 @@ pub fn resolve(spec: &VehicleSpec, variant: Option<&str>, source: &str) -> Resul
             )
             .into());
     }
-    let supports = supports(spec, length, &check)?;
+    let supports = supports(spec, bogies.as_ref(), &bogies_field, length, &check)?;
     let positions = positions(spec, &supports, length, &check)?;
+    let equipment = equipment_params(&equipment, length, &check)?;
     Ok(VehicleParams {
         carbody,
         bars,
         supports,
         positions,
+        equipment,
     })
 }
 

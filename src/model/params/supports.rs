@@ -3,10 +3,19 @@
 use super::check::Check;
 use super::{BogieParams, GroundSpring, Supports};
 use crate::error::Result;
+use crate::model::elements::AirSpring;
 use crate::model::spec::{BogiesSpec, VehicleSpec};
 
-pub(super) fn supports(spec: &VehicleSpec, length: f64, check: &Check<'_>) -> Result<Supports> {
-    match (&spec.bogies, spec.ground_spring.is_empty()) {
+/// The supports of `spec` with `bogies` (the file's `[bogies]` with a variant's overrides
+/// applied); `bogies_field` names the block in errors (`bogies` or `variant[i].bogies`).
+pub(super) fn supports(
+    spec: &VehicleSpec,
+    bogies_spec: Option<&BogiesSpec>,
+    bogies_field: &str,
+    length: f64,
+    check: &Check<'_>,
+) -> Result<Supports> {
+    match (bogies_spec, spec.ground_spring.is_empty()) {
         (Some(_), false) => Err(check
             .err(
                 "ground_spring",
@@ -21,7 +30,7 @@ pub(super) fn supports(spec: &VehicleSpec, length: f64, check: &Check<'_>) -> Re
                 "the carbody needs supports: [bogies] or [[ground_spring]]",
             )
             .into()),
-        (Some(b), true) => Ok(Supports::Bogies(bogies(b, length, check)?)),
+        (Some(b), true) => Ok(Supports::Bogies(bogies(b, bogies_field, length, check)?)),
         (None, false) => {
             let mut springs = Vec::new();
             for (i, g) in spec.ground_spring.iter().enumerate() {
@@ -40,12 +49,13 @@ pub(super) fn supports(spec: &VehicleSpec, length: f64, check: &Check<'_>) -> Re
     }
 }
 
-fn bogies(b: &BogiesSpec, length: f64, check: &Check<'_>) -> Result<BogieParams> {
-    let pivot = check.positive("bogies.pivot_distance_m", b.pivot_distance_m)?;
+fn bogies(b: &BogiesSpec, prefix: &str, length: f64, check: &Check<'_>) -> Result<BogieParams> {
+    let f = |n: &str| format!("{prefix}.{n}");
+    let pivot = check.positive(&f("pivot_distance_m"), b.pivot_distance_m)?;
     if pivot > length {
         return Err(check
             .err(
-                "bogies.pivot_distance_m",
+                &f("pivot_distance_m"),
                 pivot,
                 &format!("pivots must lie on the carbody: <= L = {length}"),
             )
@@ -54,13 +64,13 @@ fn bogies(b: &BogiesSpec, length: f64, check: &Check<'_>) -> Result<BogieParams>
     let elastic = match (b.wheelset_mass_kg, b.contact_stiffness_n_m) {
         (None, None) => None,
         (Some(m), Some(k)) => Some((
-            check.positive("bogies.wheelset_mass_kg", m)?,
-            check.positive("bogies.contact_stiffness_n_m", k)?,
+            check.positive(&f("wheelset_mass_kg"), m)?,
+            check.positive(&f("contact_stiffness_n_m"), k)?,
         )),
         (Some(_), None) => {
             return Err(check
                 .err(
-                    "bogies.contact_stiffness_n_m",
+                    &f("contact_stiffness_n_m"),
                     "missing",
                     "needed with wheelset_mass_kg (elastic contact)",
                 )
@@ -69,26 +79,88 @@ fn bogies(b: &BogiesSpec, length: f64, check: &Check<'_>) -> Result<BogieParams>
         (None, Some(_)) => {
             return Err(check
                 .err(
-                    "bogies.wheelset_mass_kg",
+                    &f("wheelset_mass_kg"),
                     "missing",
                     "needed with contact_stiffness_n_m (elastic contact)",
                 )
                 .into());
         }
     };
+    let air_spring = match &b.secondary_air_spring {
+        Some(a) => Some(AirSpring {
+            stiffness_n_m: check
+                .positive(&f("secondary_air_spring.stiffness_n_m"), a.stiffness_n_m)?,
+            reservoir_stiffness_n_m: check.positive(
+                &f("secondary_air_spring.reservoir_stiffness_n_m"),
+                a.reservoir_stiffness_n_m,
+            )?,
+            orifice_damping_n_s_m: check.positive(
+                &f("secondary_air_spring.orifice_damping_n_s_m"),
+                a.orifice_damping_n_s_m,
+            )?,
+        }),
+        None => None,
+    };
+    let k_secondary = match (b.secondary_stiffness_n_m, &air_spring) {
+        (Some(k), None) => check.positive(&f("secondary_stiffness_n_m"), k)?,
+        (None, Some(a)) => a.stiffness_n_m,
+        (Some(k), Some(_)) => {
+            return Err(check
+                .err(
+                    &f("secondary_stiffness_n_m"),
+                    k,
+                    "give secondary_stiffness_n_m or [bogies.secondary_air_spring], not both (the air spring replaces the coil spring)",
+                )
+                .into());
+        }
+        (None, None) => {
+            return Err(check
+                .err(
+                    &f("secondary_stiffness_n_m"),
+                    "missing",
+                    "missing field: give secondary_stiffness_n_m or [bogies.secondary_air_spring]",
+                )
+                .into());
+        }
+    };
+    let c_secondary =
+        check.non_negative(&f("secondary_damping_n_s_m"), b.secondary_damping_n_s_m)?;
+    let c_primary = check.non_negative(&f("primary_damping_n_s_m"), b.primary_damping_n_s_m)?;
+    let series = |name: &str, v: Option<f64>, c: f64| -> Result<Option<f64>> {
+        let Some(k) = v else { return Ok(None) };
+        let k = check.positive(&f(name), k)?;
+        if c == 0.0 {
+            return Err(check
+                .err(
+                    &f(name),
+                    k,
+                    "a series stiffness needs a damper: its damping is 0",
+                )
+                .into());
+        }
+        Ok(Some(k))
+    };
     Ok(BogieParams {
         half_pivot_m: pivot / 2.0,
-        half_wheelbase_m: check.positive("bogies.wheelbase_m", b.wheelbase_m)? / 2.0,
-        frame_mass_kg: check.positive("bogies.frame_mass_kg", b.frame_mass_kg)?,
-        frame_pitch_inertia_kg_m2: check.positive(
-            "bogies.frame_pitch_inertia_kg_m2",
-            b.frame_pitch_inertia_kg_m2,
+        half_wheelbase_m: check.positive(&f("wheelbase_m"), b.wheelbase_m)? / 2.0,
+        frame_mass_kg: check.positive(&f("frame_mass_kg"), b.frame_mass_kg)?,
+        frame_pitch_inertia_kg_m2: check
+            .positive(&f("frame_pitch_inertia_kg_m2"), b.frame_pitch_inertia_kg_m2)?,
+        k_secondary,
+        air_spring,
+        secondary_damper_series_stiffness_n_m: series(
+            "secondary_damper_series_stiffness_n_m",
+            b.secondary_damper_series_stiffness_n_m,
+            c_secondary,
         )?,
-        k_secondary: check.positive("bogies.secondary_stiffness_n_m", b.secondary_stiffness_n_m)?,
-        c_secondary: check
-            .non_negative("bogies.secondary_damping_n_s_m", b.secondary_damping_n_s_m)?,
-        k_primary: check.positive("bogies.primary_stiffness_n_m", b.primary_stiffness_n_m)?,
-        c_primary: check.non_negative("bogies.primary_damping_n_s_m", b.primary_damping_n_s_m)?,
+        c_secondary,
+        k_primary: check.positive(&f("primary_stiffness_n_m"), b.primary_stiffness_n_m)?,
+        primary_damper_series_stiffness_n_m: series(
+            "primary_damper_series_stiffness_n_m",
+            b.primary_damper_series_stiffness_n_m,
+            c_primary,
+        )?,
+        c_primary,
         elastic_wheelset: elastic,
     })
 }

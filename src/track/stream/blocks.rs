@@ -72,28 +72,31 @@ impl Blocks {
         }
     }
 
-    /// Makes block k available (synthesising it into the slot not holding the other block in
-    /// use, `k − 1`).
-    pub(super) fn ensure(&mut self, k: u64) {
-        if k == 0 && self.first_is_profile {
-            return;
-        }
-        if self.slots.iter().any(|s| s.index == Some(k)) {
-            return;
-        }
-        let keep = k.checked_sub(1);
-        let i = if self.slots[0].index.is_some() && self.slots[0].index == keep {
-            1
-        } else if self.slots[1].index.is_some() && self.slots[1].index == keep {
-            0
-        } else {
-            // Neither slot holds k − 1: take the one holding the lower index (or an empty one).
-            match (self.slots[0].index, self.slots[1].index) {
-                (None, _) => 0,
-                (_, None) => 1,
-                (Some(a), Some(b)) => usize::from(b < a),
+    /// Makes block k, and block k − 1 whose cross-fade it begins with, available: a missing
+    /// one is synthesised into a slot holding neither (two slots always suffice). Reading
+    /// behind the lookback therefore re-synthesises the block asked for; it can never read
+    /// another block's data.
+    pub(super) fn hold(&mut self, k: u64) {
+        let streamed = |j: u64| !(j == 0 && self.first_is_profile);
+        let need = [
+            k.checked_sub(1).filter(|&j| streamed(j)),
+            Some(k).filter(|&j| streamed(j)),
+        ];
+        for j in need.into_iter().flatten() {
+            if self.slots.iter().any(|s| s.index == Some(j)) {
+                continue;
             }
-        };
+            let i = if self.slots[0].index.is_some_and(|x| need.contains(&Some(x))) {
+                1
+            } else {
+                0
+            };
+            self.synthesise_into(i, j);
+        }
+    }
+
+    /// Synthesises block k into slot `i`.
+    fn synthesise_into(&mut self, i: usize, k: u64) {
         let slot = &mut self.slots[i];
         slot.data.resize(self.n, Complex64::new(0.0, 0.0));
         let mut rng = synth::phase_rng(self.seed);
@@ -120,20 +123,19 @@ impl Blocks {
         }
     }
 
-    /// Random part of block k at `s_m` (block k must be held): (elevation m, slope m/m).
+    /// Random part of block k at `s_m` (block k must be held, see [`Blocks::hold`]): (elevation
+    /// m, slope m/m).
     pub(super) fn base(&self, k: u64, s_m: f64) -> (f64, f64) {
         if k == 0
             && let Some(p) = &self.first
         {
             return p.base_elevation_and_slope(s_m);
         }
-        let slot = self
-            .slots
-            .iter()
-            .find(|s| s.index == Some(k))
-            .or_else(|| self.slots.iter().find(|s| s.index.is_some()))
-            .expect("a streamed block is held");
-        let k = slot.index.unwrap_or(k);
+        // `hold` makes every block read available; a block that cannot be (the one-shot block
+        // 0 after it was dropped) reads as NaN, which a run reports as an error.
+        let Some(slot) = self.slots.iter().find(|s| s.index == Some(k)) else {
+            return (f64::NAN, f64::NAN);
+        };
         let n = self.n;
         let u = ((s_m - self.block_start(k)) / self.spacing_m).rem_euclid(n as f64);
         let u = if u.is_finite() { u } else { 0.0 };

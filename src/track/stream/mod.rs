@@ -233,7 +233,7 @@ impl TrackModel {
                     fft: None,
                 };
                 if !blocks.first_is_profile {
-                    blocks.ensure(0);
+                    blocks.hold(0);
                     let d = &blocks.slots[0].data;
                     if d.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
                         return Err(Invalid::new(
@@ -272,7 +272,9 @@ pub fn block_points(lambda_max_m: f64, spacing_m: f64) -> usize {
 impl ProfileStream {
     /// Elevation η (m) and slope dη/ds (m/m) at `s_m`, valid for
     /// `s_m ≥ (furthest distance asked so far) − lookback`. Reading further than ever before
-    /// may synthesise the next block; nothing is allocated once both blocks exist.
+    /// may synthesise the next block; nothing is allocated once both blocks exist. Reading
+    /// behind the lookback re-synthesises the block asked for (slow, never wrong); only the
+    /// one-shot first block, once dropped, cannot be read again and gives NaN.
     pub fn elevation_and_slope(&mut self, s_m: f64) -> (f64, f64) {
         let Kind::Blocks(b) = &mut self.kind else {
             let Kind::Fixed(p) = &self.kind else {
@@ -282,18 +284,8 @@ impl ProfileStream {
         };
         if s_m > self.furthest_m {
             self.furthest_m = s_m;
-            let k = b.block_of(s_m);
-            if k >= 1 {
-                b.ensure(k - 1);
-            }
-            b.ensure(k);
         }
-        debug_assert!(
-            s_m.is_nan()
-                || s_m >= self.furthest_m - self.lookback_m - 1e-9 * self.lookback_m.max(1.0),
-            "stream read at {s_m} m, behind the lookback from {} m",
-            self.furthest_m
-        );
+        b.hold(b.block_of(s_m));
         if b.first_is_profile
             && b.block_of(s_m) == 0
             && let Some(p) = &b.first

@@ -46,6 +46,28 @@ fn bench(c: &mut Criterion) {
     });
     group.finish();
 
+    // One 300-s run (run only) of the base coach and of the variants with internal states or
+    // equipment, each labelled with its state size 2n + n_z.
+    let mut variants = c.benchmark_group("coach variants");
+    variants.sample_size(10);
+    for name in ["base", "air-springs", "damper-bushes", "equipment-absorber"] {
+        let v = VehicleModel::load(&data("vehicles/coach.toml"), Some(name)).unwrap();
+        let sim = Simulator::new(&v, 1000.0, IntegratorKind::Exact).unwrap();
+        let options = RunOptions {
+            speed_kmh: 300.0,
+            duration_s: 300.0,
+            ..RunOptions::default()
+        };
+        let label = format!(
+            "{name}: simulate 300 s at 1 kHz, 300 km/h (state {})",
+            v.system().state_size()
+        );
+        variants.bench_function(label, |b| {
+            b.iter(|| sim.run(&track, &options, &mut NullSink).unwrap())
+        });
+    }
+    variants.finish();
+
     // One exact step (state update + all outputs) against the state size: the coach with mode
     // cut-offs of 100, 300 (default) and 1000 Hz.
     let mut steps = c.benchmark_group("exact step");
@@ -60,7 +82,7 @@ fn bench(c: &mut Criterion) {
         let outputs = v.outputs();
         let mut integ = build(IntegratorKind::Exact, v.system(), &outputs, 1e-3).unwrap();
         let nw = v.system().wheelsets();
-        let state = 2 * v.system().dof();
+        let state = v.system().state_size();
         let mut y = vec![0.0; outputs.len()];
         let mut u = vec![0.0; 2 * nw];
         let mut k = 0u64;

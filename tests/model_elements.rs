@@ -63,9 +63,14 @@ fn check_one_mass(element: &dyn ForceElement, m: f64, z_exact: impl Fn(f64) -> C
         let w = 2.0 * PI * f;
         let z = z_exact(w);
         worst = worst.max(rel(element.dynamic_stiffness(w), z));
-        let h = force_response(&sys, &[acc.clone()], &DVector::from_element(1, 1.0), f)[0];
+        let h = force_response(
+            &sys,
+            std::slice::from_ref(&acc),
+            &DVector::from_element(1, 1.0),
+            f,
+        )[0];
         worst = worst.max(rel(h, Complex::new(-w * w, 0.0) / (z - w * w * m)));
-        let t = track_response(&sys, &[disp.clone()], f, 50.0)[0];
+        let t = track_response(&sys, std::slice::from_ref(&disp), f, 50.0)[0];
         worst = worst.max(rel(t, z / (z - w * w * m)));
     }
     eprintln!("worst relative error {worst:e}");
@@ -159,14 +164,14 @@ fn tuned_absorber_matches_closed_form_and_den_hartog_fixed_points() {
         for i in 0..300 {
             let f = 0.2 * wn / (2.0 * PI) * (10.0f64).powf(i as f64 / 299.0);
             let w = 2.0 * PI * f;
-            let h = force_response(model.system(), &[acc.clone()], &force, f)[0];
+            let h = force_response(model.system(), std::slice::from_ref(&acc), &force, f)[0];
             worst = worst.max(rel(h, closed(w) * (-w * w)));
         }
         assert!(worst < 1e-6, "ζ = {zeta}: worst {worst}");
         for g in g_fixed {
             let f = g * wn / (2.0 * PI);
             let w = 2.0 * PI * f;
-            let h = force_response(model.system(), &[acc.clone()], &force, f)[0];
+            let h = force_response(model.system(), std::slice::from_ref(&acc), &force, f)[0];
             let ratio = (h / (-w * w)).norm() * big_k;
             eprintln!(
                 "ζ = {zeta:.4}: fixed point g = {g:.5}: |X/X_st| = {ratio:.6} (Den Hartog {height:.6})"

@@ -79,8 +79,6 @@ pub const OVERLAP_IN_LAMBDA_MAX: f64 = 10.0;
 pub struct ProfileStream {
     kind: Kind,
     defects: Vec<Defect>,
-    furthest_m: f64,
-    lookback_m: f64,
 }
 
 enum Kind {
@@ -251,8 +249,6 @@ impl TrackModel {
         Ok(ProfileStream {
             kind,
             defects: self.defects().to_vec(),
-            furthest_m: f64::NEG_INFINITY,
-            lookback_m,
         })
     }
 }
@@ -282,9 +278,6 @@ impl ProfileStream {
             };
             return (p.elevation(s_m), p.slope(s_m));
         };
-        if s_m > self.furthest_m {
-            self.furthest_m = s_m;
-        }
         b.hold(b.block_of(s_m));
         if b.first_is_profile
             && b.block_of(s_m) == 0

@@ -223,3 +223,57 @@ fn independent_model_matches_cli_track_frf() {
     assert!(worst_mag < 1e-6, "{worst_mag}");
     assert!(worst_phase < 1e-4, "{worst_phase}");
 }
+
+/// The equipment's bounce, pitch, mount deflections and forces are recorded: CSV columns
+/// `equipment-converter_…`, and the MCAP topic `/equipment` with one message per sample whose
+/// values equal the CSV (checked by the independent Python reader).
+#[test]
+fn equipment_channels_reach_csv_and_mcap() {
+    let dir = tempfile::tempdir().unwrap();
+    let mcap = dir.path().join("run.mcap");
+    let csv = dir.path().join("run.csv");
+    common::run_ok(&[
+        "simulate",
+        "vehicles/coach.toml",
+        "tracks/ore-b176-low.toml",
+        "--variant",
+        "equipment-absorber",
+        "--speed",
+        "200",
+        "--duration",
+        "10",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--mcap",
+        mcap.to_str().unwrap(),
+    ]);
+    let header = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    for column in [
+        "equipment-converter_bounce_m",
+        "equipment-converter_pitch_rad",
+        "equipment-converter_mount1_deflection_m",
+        "equipment-converter_mount2_force_n",
+    ] {
+        assert!(header.split(',').any(|c| c == column), "{column}: {header}");
+    }
+    let Some(report) = common::python_read(&[
+        mcap.display().to_string(),
+        "--csv".into(),
+        csv.display().to_string(),
+        "--samples".into(),
+        "10000".into(),
+    ]) else {
+        return;
+    };
+    assert_eq!(report["errors"].as_array().unwrap().len(), 0, "{report}");
+    assert_eq!(
+        report["counts"]["/equipment"].as_u64(),
+        Some(10_000),
+        "{report}"
+    );
+}

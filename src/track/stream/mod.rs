@@ -278,14 +278,15 @@ impl ProfileStream {
             };
             return (p.elevation(s_m), p.slope(s_m));
         };
-        b.hold(b.block_of(s_m));
+        let k = b.block_of(s_m);
         if b.first_is_profile
-            && b.block_of(s_m) == 0
+            && k == 0
             && let Some(p) = &b.first
         {
             // The one-shot profile, read exactly as before streaming.
             return (p.elevation(s_m), p.slope(s_m));
         }
+        b.hold(k);
         let (z, m) = b.eval(s_m);
         let dz: f64 = self.defects.iter().map(|d| d.elevation(s_m)).sum();
         let dm: f64 = self.defects.iter().map(|d| d.slope(s_m)).sum();

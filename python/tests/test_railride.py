@@ -242,7 +242,7 @@ def test_gil_released_during_a_sweep(coach, track):
     while th.is_alive():
         count += 1
     th.join()
-    assert len(result["r"].runs) == 11 * 5
+    assert len(result["r"].runs) == 11 * (1 + len(coach.variants))
     assert count > 10_000, count
 
 

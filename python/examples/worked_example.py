@@ -74,11 +74,14 @@ def main() -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(9, 5.5))
+    top = 0.0
     for v in plan["variants"]:
         model = coach.with_variant(None if v == "base" else v)
         s = railride.spectrum(model, track, args.psd_speed).spectra["centre"]
         label = v if model.first_bending_hz is None else f"{v} ({model.first_bending_hz:.2f} Hz)"
         ax.loglog(s["frequency_hz"], s["psd_wb"], label=label, lw=1.6)
+        top = max(top, float(s["psd_wb"].max()))
+    ax.set_ylim(top * 1e-7, top * 3)  # seven decades: the comfort-relevant range
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("Wb-weighted acceleration PSD ((m/s²)²/Hz)")
     ax.set_title(f"{plan['vehicle']} centre, {plan['track']}, {args.psd_speed:g} km/h")

@@ -34,19 +34,7 @@ pub enum CarbodyModeKind {
 impl CarbodyModeKind {
     /// Label used by the system modes: `carbody bounce`, `carbody bending 1 (symmetric)`, `bar`.
     pub fn label(self) -> String {
-        match self {
-            CarbodyModeKind::Bounce => "carbody bounce".into(),
-            CarbodyModeKind::Pitch => "carbody pitch".into(),
-            CarbodyModeKind::Bending { number, symmetric } => format!(
-                "carbody bending {number} ({})",
-                if symmetric {
-                    "symmetric"
-                } else {
-                    "antisymmetric"
-                }
-            ),
-            CarbodyModeKind::Bar { .. } => "bar".into(),
-        }
+        crate::model::system::ModeClass::from(self).label()
     }
 }
 

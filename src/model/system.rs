@@ -188,21 +188,16 @@ pub enum Coordinate {
 }
 
 impl Coordinate {
-    /// The class of motion this coordinate carries (what a system mode dominated by it is).
+    /// The class of motion this coordinate carries (what a system mode dominated by it is);
+    /// `carbody_kind` is the free–free kind of a carbody mode coordinate.
     pub fn class(
         &self,
         carbody_kind: Option<crate::model::structure::CarbodyModeKind>,
     ) -> ModeClass {
-        use crate::model::structure::CarbodyModeKind as K;
         match self {
-            Coordinate::CarbodyMode { .. } => match carbody_kind {
-                Some(K::Bounce) | None => ModeClass::CarbodyBounce,
-                Some(K::Pitch) => ModeClass::CarbodyPitch,
-                Some(K::Bending { number, symmetric }) => {
-                    ModeClass::CarbodyBending { number, symmetric }
-                }
-                Some(K::Bar { .. }) => ModeClass::Bar,
-            },
+            Coordinate::CarbodyMode { .. } => {
+                carbody_kind.map_or(ModeClass::CarbodyBounce, ModeClass::from)
+            }
             Coordinate::CarbodyBounce => ModeClass::CarbodyBounce,
             Coordinate::CarbodyPitch => ModeClass::CarbodyPitch,
             Coordinate::BogieBounce { .. } => ModeClass::BogieBounce,
@@ -212,6 +207,18 @@ impl Coordinate {
                 ModeClass::EquipmentBounce { name: name.clone() }
             }
             Coordinate::EquipmentPitch { name } => ModeClass::EquipmentPitch { name: name.clone() },
+        }
+    }
+}
+
+impl From<crate::model::structure::CarbodyModeKind> for ModeClass {
+    fn from(kind: crate::model::structure::CarbodyModeKind) -> Self {
+        use crate::model::structure::CarbodyModeKind as K;
+        match kind {
+            K::Bounce => ModeClass::CarbodyBounce,
+            K::Pitch => ModeClass::CarbodyPitch,
+            K::Bending { number, symmetric } => ModeClass::CarbodyBending { number, symmetric },
+            K::Bar { .. } => ModeClass::Bar,
         }
     }
 }

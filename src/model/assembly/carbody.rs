@@ -83,11 +83,7 @@ pub fn add(reg: &mut Registry, carbody: &CarbodyRep) -> CarbodyBody {
                         index: i,
                         frequency_hz: modes.frequencies_hz[i],
                     },
-                    Coordinate::CarbodyMode {
-                        index: i,
-                        frequency_hz: 0.0,
-                    }
-                    .class(Some(kind)),
+                    ModeClass::from(kind),
                     None,
                 );
             }

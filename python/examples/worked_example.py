@@ -25,6 +25,8 @@ def main() -> None:
     ap.add_argument("--vehicle", default=os.path.join(root, "vehicles", "coach.toml"))
     ap.add_argument("--track", default=os.path.join(root, "tracks", "ore-b176-low.toml"))
     ap.add_argument("--speeds", default="20:300:10", help="A:B:STEP, km/h")
+    ap.add_argument("--variants", default="base,bars-10hz,bars-12hz,bars-14hz,rigid",
+                    help="comma list, or all (the README's example: the five bar variants)")
     ap.add_argument("--method", default="time", choices=["time", "spectral"])
     ap.add_argument("--duration", type=float, default=300.0, help="s per time-domain run")
     ap.add_argument("--psd-speed", type=float, default=270.0, help="km/h")
@@ -35,7 +37,7 @@ def main() -> None:
     track = railride.Track(args.track)
     t0 = time.perf_counter()
     result = railride.sweep(
-        coach, track, speeds=args.speeds, variants="all", method=args.method,
+        coach, track, speeds=args.speeds, variants=args.variants, method=args.method,
         duration_s=args.duration,
     )
     wall = time.perf_counter() - t0

@@ -32,6 +32,7 @@ fn uniform_beam(elements: usize, kga: Option<f64>) -> BeamParams {
             mass_per_length_kg_m: RHO_A,
             bending_stiffness_n_m2: EI,
             shear_stiffness_n: kga,
+            rotary_inertia_kg_m: 0.0,
         }],
         point_masses: vec![],
         elements,

@@ -30,6 +30,7 @@ fn coach_beam(elements: usize) -> BeamParams {
             mass_per_length_kg_m: RHO_A,
             bending_stiffness_n_m2: EI,
             shear_stiffness_n: None,
+            rotary_inertia_kg_m: 0.0,
         }],
         point_masses: vec![],
         elements,

@@ -5,6 +5,12 @@
 //! rotation `θ = ∂w/∂x` (rad). References: Przemieniecki, *Theory of Matrix Structural
 //! Analysis* (1968), §5 (Hermite beam); Friedman & Kosmatka, "An improved two-node Timoshenko
 //! beam finite element", Computers & Structures 47(3), 1993 (interdependent interpolation).
+//!
+//! Rotary inertia (`ρI` per length, kg·m): the kinetic energy `½∫ρI ψ̇² dx` of the section
+//! rotation `ψ`, with `ψ` interpolated by the same interdependent (exact static) shape functions
+//! as the stiffness, gives [`rotary_inertia_element`] (Friedman & Kosmatka 1993, eq. 24;
+//! Przemieniecki 1968 eq. 11.40 for `Φ = 0`). A beam with `ρI` but no shear flexibility is a
+//! Rayleigh beam: the same matrix with `Φ = 0`.
 
 use nalgebra::{DMatrix, Matrix4};
 
@@ -55,8 +61,8 @@ pub fn hermite_element(l: f64, ei: f64, m: f64) -> (Matrix4<f64>, Matrix4<f64>) 
 
 /// Stiffness and translational consistent mass of a Timoshenko element with interdependent
 /// interpolation (exact static shape), length `l` (m), `ei` (N·m²), shear stiffness `kga` (N),
-/// mass per length `m` (kg/m). Rotary inertia is neglected. Reduces to [`hermite_element`] as
-/// `kga → ∞`.
+/// mass per length `m` (kg/m). Rotary inertia is added by [`rotary_inertia_element`] (see
+/// [`section_element`]). Reduces to [`hermite_element`] as `kga → ∞`.
 pub fn timoshenko_element(l: f64, ei: f64, kga: f64, m: f64) -> (Matrix4<f64>, Matrix4<f64>) {
     let l2 = l * l;
     let p = 12.0 * ei / (kga * l2);
@@ -86,6 +92,46 @@ pub fn timoshenko_element(l: f64, ei: f64, kga: f64, m: f64) -> (Matrix4<f64>, M
     let g = (7.0 * p * p + 14.0 * p + 6.0) * l2 / 4.0;
     let mm = Matrix4::new(a, b, c, -d, b, e, d, -g, c, d, a, -b, -d, -g, -b, e)
         * (m * l / (210.0 * (1.0 + p) * (1.0 + p)));
+    (k, mm)
+}
+
+/// Consistent rotary-inertia mass `∫ρI ψ_i ψ_j dx` of a Timoshenko element of length `l` (m),
+/// shear parameter `Φ = 12 EI/(κGA l²)` (0 for a Rayleigh beam) and rotary inertia per length
+/// `rho_i` (`ρI`, kg·m); DOFs `(w1, ψ1, w2, ψ2)`. The section rotation of the interdependent
+/// interpolation is `ψ = [6(s² − s)/l · (w1 − w2) + (1 − 4s + 3s² + Φ(1 − s))·ψ1 +
+/// (3s² − 2s + Φ s)·ψ2] / (1 + Φ)`; integrating its products over the element gives this matrix.
+pub fn rotary_inertia_element(l: f64, p: f64, rho_i: f64) -> Matrix4<f64> {
+    let l2 = l * l;
+    let a = 36.0;
+    let b = (3.0 - 15.0 * p) * l;
+    let d = (4.0 + 5.0 * p + 10.0 * p * p) * l2;
+    let e = (-1.0 - 5.0 * p + 5.0 * p * p) * l2;
+    Matrix4::new(a, b, -a, b, b, d, -b, e, -a, -b, a, -b, b, e, -b, d)
+        * (rho_i / (30.0 * (1.0 + p) * (1.0 + p) * l))
+}
+
+/// Stiffness and consistent mass of one carbody element of length `l` (m): Euler–Bernoulli
+/// (`kga = None`) or Timoshenko, plus the rotary inertia `rho_i` (kg·m, 0 to leave it out).
+pub fn section_element(
+    l: f64,
+    ei: f64,
+    kga: Option<f64>,
+    m: f64,
+    rho_i: f64,
+) -> (Matrix4<f64>, Matrix4<f64>) {
+    let (k, mut mm, p) = match kga {
+        Some(kga) => {
+            let (k, mm) = timoshenko_element(l, ei, kga, m);
+            (k, mm, 12.0 * ei / (kga * l * l))
+        }
+        None => {
+            let (k, mm) = hermite_element(l, ei, m);
+            (k, mm, 0.0)
+        }
+    };
+    if rho_i > 0.0 {
+        mm += rotary_inertia_element(l, p, rho_i);
+    }
     (k, mm)
 }
 
@@ -215,15 +261,13 @@ pub fn assemble(beam: &BeamParams, bars: Option<&BarParams>, support_points: &[f
             .iter()
             .find(|s| mid >= s.from_m && mid <= s.to_m)
             .unwrap_or(&beam.segments[beam.segments.len() - 1]);
-        let (ke, me) = match seg.shear_stiffness_n {
-            Some(kga) => timoshenko_element(
-                b - a,
-                seg.bending_stiffness_n_m2,
-                kga,
-                seg.mass_per_length_kg_m,
-            ),
-            None => hermite_element(b - a, seg.bending_stiffness_n_m2, seg.mass_per_length_kg_m),
-        };
+        let (ke, me) = section_element(
+            b - a,
+            seg.bending_stiffness_n_m2,
+            seg.shear_stiffness_n,
+            seg.mass_per_length_kg_m,
+            seg.rotary_inertia_kg_m,
+        );
         add_element(&mut k, &ke, &[2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], 1.0);
         add_element(&mut m, &me, &[2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], 1.0);
     }

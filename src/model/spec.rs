@@ -52,9 +52,20 @@ pub struct CarbodySpec {
     /// Bending stiffness `EI`, N·m² (uniform beam).
     #[serde(default)]
     pub bending_stiffness_n_m2: Option<f64>,
-    /// Shear stiffness `κGA`, N: given → Timoshenko elements (rotary inertia neglected).
+    /// Shear stiffness `κGA`, N: given → Timoshenko elements.
     #[serde(default)]
     pub shear_stiffness_n: Option<f64>,
+    /// Rotary inertia per length `ρI`, kg·m (uniform beam). Default: `ρ·EI/E` from
+    /// `youngs_modulus_pa` and `density_kg_m3` when `shear_stiffness_n` is given with both, else 0.
+    /// `0` leaves it out; given without `shear_stiffness_n`: a Rayleigh beam.
+    #[serde(default)]
+    pub rotary_inertia_kg_m: Option<f64>,
+    /// Young's modulus of the load-carrying section's material, Pa (for the default `ρI`).
+    #[serde(default)]
+    pub youngs_modulus_pa: Option<f64>,
+    /// Density of the load-carrying section's material, kg/m³ (for the default `ρI`).
+    #[serde(default)]
+    pub density_kg_m3: Option<f64>,
     /// Beam segments with their own properties (cover `[0, L]` in order).
     #[serde(default)]
     pub segment: Vec<SegmentSpec>,
@@ -101,6 +112,10 @@ pub struct SegmentSpec {
     /// Shear stiffness `κGA`, N (default: the carbody's value, if any).
     #[serde(default)]
     pub shear_stiffness_n: Option<f64>,
+    /// Rotary inertia per length `ρI`, kg·m (default: the carbody's value, or `ρ·EI/E` of this
+    /// segment as for the carbody).
+    #[serde(default)]
+    pub rotary_inertia_kg_m: Option<f64>,
 }
 
 /// A point mass on the carbody.

@@ -61,6 +61,19 @@ pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<Carbo
     let uniform_ei =
         check.opt_positive("carbody.bending_stiffness_n_m2", c.bending_stiffness_n_m2)?;
     let uniform_kga = check.opt_positive("carbody.shear_stiffness_n", c.shear_stiffness_n)?;
+    let uniform_rho_i = c
+        .rotary_inertia_kg_m
+        .map(|v| check.non_negative("carbody.rotary_inertia_kg_m", v))
+        .transpose()?;
+    let youngs = check.opt_positive("carbody.youngs_modulus_pa", c.youngs_modulus_pa)?;
+    let density = check.opt_positive("carbody.density_kg_m3", c.density_kg_m3)?;
+    // Default rotary inertia of a Timoshenko section: ρI = ρ·I = (ρ/E)·EI, the inertia of the
+    // load-carrying material alone (non-structural mass in `m` adds no rotary inertia).
+    let default_rho_i = |ei: f64, kga: Option<f64>| match (uniform_rho_i, kga, youngs, density) {
+        (Some(v), _, _, _) => v,
+        (None, Some(_), Some(e), Some(rho)) => rho * ei / e,
+        _ => 0.0,
+    };
     let mut segments = Vec::new();
     if c.segment.is_empty() {
         let m = uniform_m.ok_or_else(|| {
@@ -77,6 +90,7 @@ pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<Carbo
             mass_per_length_kg_m: m,
             bending_stiffness_n_m2: ei,
             shear_stiffness_n: uniform_kga,
+            rotary_inertia_kg_m: default_rho_i(ei, uniform_kga),
         });
     } else {
         if c.mass_kg.is_some() {
@@ -135,12 +149,17 @@ pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<Carbo
                 Some(v) => Some(check.positive(&f("shear_stiffness_n"), v)?),
                 None => uniform_kga,
             };
+            let rho_i = match s.rotary_inertia_kg_m {
+                Some(v) => check.non_negative(&f("rotary_inertia_kg_m"), v)?,
+                None => default_rho_i(ei, kga),
+            };
             segments.push(Segment {
                 from_m: from,
                 to_m: to,
                 mass_per_length_kg_m: m,
                 bending_stiffness_n_m2: ei,
                 shear_stiffness_n: kga,
+                rotary_inertia_kg_m: rho_i,
             });
             at = to;
         }

@@ -77,6 +77,8 @@ pub struct Segment {
     pub bending_stiffness_n_m2: f64,
     /// Shear stiffness `κGA`, N (`None`: Euler–Bernoulli).
     pub shear_stiffness_n: Option<f64>,
+    /// Rotary inertia per length `ρI`, kg·m (0: left out).
+    pub rotary_inertia_kg_m: f64,
 }
 
 /// The flexible carbody.

@@ -53,6 +53,7 @@ fn massless_bars(k: f64) -> BarParams {
         effective_stiffness_n_m: k,
         target_bending_hz: None,
         anchor_stiffness_n_m: f64::INFINITY,
+        anchorage: None,
         youngs_modulus_pa: 210e9,
         bar_mass_kg: 0.0,
         anchor_mass_kg: 0.0,

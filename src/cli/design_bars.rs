@@ -48,6 +48,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 "zero_stiffness_frequency_hz": d.zero_stiffness_hz,
                 "rigid_bar_limit_hz": d.limit_hz,
                 "evaluations": d.evaluations,
+                "anchorage": d.anchorage,
             }),
         );
     }
@@ -75,5 +76,11 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         "  range at this geometry           {:.4} Hz (zero stiffness) to {:.4} Hz (rigid bars)\n",
         d.zero_stiffness_hz, d.limit_hz
     ));
+    if let Some(t) = d.anchorage {
+        text.push_str(&format!(
+            "  anchorage per bar end, m/N       leg bending {:.3e}, leg shear {:.3e}, sole bending {:.3e}, plate under the sole {:.3e}: k_anchor {:.4e} N/m\n",
+            t.leg_bending_m_n, t.leg_shear_m_n, t.sole_bending_m_n, t.plate_local_m_n, t.stiffness_n_m
+        ));
+    }
     emit(out, &text)
 }

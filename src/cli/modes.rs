@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use railride::Result;
 use railride::model::VehicleModel;
+use railride::model::assembly::CarbodyRep;
 use serde_json::json;
 
 use super::{Out, emit, emit_json};
@@ -16,6 +17,33 @@ pub struct Args {
     /// Variant name (default: the base vehicle).
     #[arg(long)]
     pub variant: Option<String>,
+}
+
+/// The bars' stiffness chain and anchorage terms (`null` without bars).
+pub fn bars_json(model: &VehicleModel) -> serde_json::Value {
+    match model.bars() {
+        None => serde_json::Value::Null,
+        Some(b) => json!({
+            "count": b.count,
+            "effective_stiffness_n_m": b.effective_stiffness_n_m,
+            "anchor_stiffness_n_m": if b.anchor_stiffness_n_m.is_finite() { Some(b.anchor_stiffness_n_m) } else { None },
+            "anchorage": b.anchorage,
+        }),
+    }
+}
+
+/// What the FE import kept (`null` unless the carbody is imported).
+fn fe_json(model: &VehicleModel) -> serde_json::Value {
+    match model.carbody() {
+        CarbodyRep::Imported(c) => json!({
+            "mass_from_rigid_modes_kg": c.file_mass_kg,
+            "elastic_modes_kept": c.elastic_kept,
+            "elastic_modes_residual": c.elastic_residual,
+            "modes_not_moving_the_line": c.uncoupled,
+            "residual_flexibility_rad_n_m": c.residual_flexibility_rad_n_m,
+        }),
+        _ => serde_json::Value::Null,
+    }
 }
 
 /// Runs the command.
@@ -35,6 +63,8 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 "variant": model.variant(),
                 "modes": modes,
                 "carbody_first_bending_hz": first,
+                "bars": bars_json(&model),
+                "fe_import": fe_json(&model),
             }),
         );
     }

@@ -14,8 +14,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::fe::ImportedModes;
 use super::params::{BogieParams, Supports};
-use super::structure::CarbodyModes;
+use super::structure::{CarbodyModeKind, CarbodyModes};
 use super::system::{ChannelGroup, Coordinate, LinearSystem, OutputDef};
 use super::{ModelError, Position};
 use crate::linear::eigen::generalized_symmetric;
@@ -25,6 +26,8 @@ use crate::linear::eigen::generalized_symmetric;
 pub enum CarbodyRep {
     /// Free–free modes of the flexible carbody.
     Modal(Box<CarbodyModes>),
+    /// Free–free modes imported from a 3-D FE model.
+    Imported(Box<ImportedModes>),
     /// A rigid carbody.
     Rigid {
         /// Length, m.
@@ -43,6 +46,7 @@ impl CarbodyRep {
     pub fn dof(&self) -> usize {
         match self {
             CarbodyRep::Modal(m) => m.shapes.ncols(),
+            CarbodyRep::Imported(m) => m.frequencies_hz.len(),
             CarbodyRep::Rigid { .. } => 2,
         }
     }
@@ -51,6 +55,7 @@ impl CarbodyRep {
     pub fn row(&self, x: f64) -> DVector<f64> {
         match self {
             CarbodyRep::Modal(m) => m.displacement_row(x),
+            CarbodyRep::Imported(m) => m.displacement_row(x),
             CarbodyRep::Rigid { cg_m, .. } => DVector::from_vec(vec![1.0, x - cg_m]),
         }
     }
@@ -59,10 +64,39 @@ impl CarbodyRep {
     pub fn length_m(&self) -> f64 {
         match self {
             CarbodyRep::Modal(m) => *m.structure.nodes_x.last().unwrap_or(&0.0),
+            CarbodyRep::Imported(m) => m.length_m,
             CarbodyRep::Rigid { length_m, .. } => *length_m,
         }
     }
+
+    /// The modal carbody's frequencies (Hz), damping ratios, mode kinds and modal hysteretic
+    /// stiffness (`None` for a rigid carbody).
+    pub fn modal(&self) -> Option<ModalView<'_>> {
+        match self {
+            CarbodyRep::Modal(m) => Some((
+                &m.frequencies_hz,
+                &m.damping_ratios,
+                &m.kinds,
+                &m.hysteretic,
+            )),
+            CarbodyRep::Imported(m) => Some((
+                &m.frequencies_hz,
+                &m.damping_ratios,
+                &m.kinds,
+                &m.hysteretic,
+            )),
+            CarbodyRep::Rigid { .. } => None,
+        }
+    }
 }
+
+/// A modal carbody's frequencies (Hz), damping ratios, mode kinds and modal hysteretic stiffness.
+pub type ModalView<'a> = (
+    &'a [f64],
+    &'a [f64],
+    &'a [CarbodyModeKind],
+    &'a DMatrix<f64>,
+);
 
 /// The assembled system with its labels and outputs.
 #[derive(Debug, Clone)]
@@ -137,21 +171,22 @@ pub fn assemble(
     let mut coordinates = Vec::with_capacity(n);
     let mut labels = Vec::with_capacity(n);
     match carbody {
-        CarbodyRep::Modal(modes) => {
+        CarbodyRep::Modal(_) | CarbodyRep::Imported(_) => {
+            let (freqs, zetas, kinds, hysteretic) = carbody
+                .modal()
+                .ok_or_else(|| ModelError::Numerical("modal carbody without modes".into()))?;
             for i in 0..nc {
                 bld.m[(i, i)] = 1.0;
-                let w = 2.0 * std::f64::consts::PI * modes.frequencies_hz[i];
+                let w = 2.0 * std::f64::consts::PI * freqs[i];
                 bld.k[(i, i)] = w * w;
-                bld.c[(i, i)] = 2.0 * modes.damping_ratios[i] * w;
+                bld.c[(i, i)] = 2.0 * zetas[i] * w;
                 coordinates.push(Coordinate::CarbodyMode {
                     index: i,
-                    frequency_hz: modes.frequencies_hz[i],
+                    frequency_hz: freqs[i],
                 });
-                labels.push(modes.kinds[i].label());
+                labels.push(kinds[i].label());
             }
-            bld.kh
-                .view_mut((0, 0), (nc, nc))
-                .copy_from(&modes.hysteretic);
+            bld.kh.view_mut((0, 0), (nc, nc)).copy_from(hysteretic);
         }
         CarbodyRep::Rigid {
             mass_kg,

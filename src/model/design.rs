@@ -34,6 +34,8 @@ pub struct BarDesign {
     pub limit_hz: f64,
     /// Model evaluations of the bisection.
     pub evaluations: usize,
+    /// The anchorage's compliance terms, when computed from the support's geometry.
+    pub anchorage: Option<crate::model::anchorage::AnchorageTerms>,
 }
 
 /// First symmetric bending frequency (Hz) with an effective stiffness `k` per bar (N/m).
@@ -67,21 +69,36 @@ pub fn size_bars(
             "the vehicle (variant) has no bars to size".into(),
         ));
     };
-    let CarbodyParams::Beam(beam) = &p.carbody else {
-        return Err(bad(
-            target_hz,
-            "bars can only be sized on a flexible carbody".into(),
-        ));
+    // Stiffness scale: the bar coupling equal to the carbody's rotational stiffness over the span
+    // (a beam's mean EI/span; for an imported carbody the inverse modal flexibility between the
+    // anchors, Σ g_i²/ω_i²). It only scales the bisection variable.
+    let rotational = match &p.carbody {
+        CarbodyParams::Beam(beam) => {
+            beam.segments
+                .iter()
+                .map(|s| s.bending_stiffness_n_m2 * (s.to_m - s.from_m))
+                .sum::<f64>()
+                / beam.length_m
+                / (bars.x2_m - bars.x1_m)
+        }
+        CarbodyParams::Imported(ip) => {
+            let m = super::fe::imported::build(&ip.line, &ip.options, None, "carbody.fe_modes")?;
+            let (g2, g1) = (m.rotation_row(bars.x2_m), m.rotation_row(bars.x1_m));
+            let d: f64 = (2..m.frequencies_hz.len())
+                .map(|i| {
+                    (g2[i] - g1[i]).powi(2) / (std::f64::consts::TAU * m.frequencies_hz[i]).powi(2)
+                })
+                .sum();
+            1.0 / d
+        }
+        _ => {
+            return Err(bad(
+                target_hz,
+                "bars can only be sized on a flexible carbody".into(),
+            ));
+        }
     };
-    // Stiffness scale: the bar coupling equal to the beam's rotational stiffness over the span.
-    let ei_mean = beam
-        .segments
-        .iter()
-        .map(|s| s.bending_stiffness_n_m2 * (s.to_m - s.from_m))
-        .sum::<f64>()
-        / beam.length_m;
-    let k_ref =
-        ei_mean / ((bars.x2_m - bars.x1_m) * bars.offset_m * bars.offset_m * f64::from(bars.count));
+    let k_ref = rotational / (bars.offset_m * bars.offset_m * f64::from(bars.count));
     let k_max = bars.max_effective_stiffness();
     let k_of = |u: f64| {
         if u >= 1.0 {
@@ -141,6 +158,7 @@ pub fn size_bars(
         zero_stiffness_hz: f_lo,
         limit_hz: f_hi,
         evaluations,
+        anchorage: bars.anchorage,
     })
 }
 

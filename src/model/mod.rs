@@ -11,10 +11,12 @@
 //! `θ = ∂w/∂x` (a pitch rotation raises points behind the reference). Bogie pivots at
 //! `L/2 ∓ a_c`, wheelsets at `∓ a_b` from their pivot; wheelset 1 leads.
 
+pub mod anchorage;
 pub mod assembly;
 pub mod beam;
 pub mod design;
 mod error;
+pub mod fe;
 pub mod params;
 pub mod spec;
 pub mod structure;

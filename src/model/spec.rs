@@ -69,6 +69,9 @@ pub struct CarbodySpec {
     /// Beam segments with their own properties (cover `[0, L]` in order).
     #[serde(default)]
     pub segment: Vec<SegmentSpec>,
+    /// Modes imported from a 3-D FE model instead of a beam.
+    #[serde(default)]
+    pub fe_modes: Option<FeModesSpec>,
     /// Point masses (equipment).
     #[serde(default)]
     pub point_mass: Vec<PointMassSpec>,
@@ -93,6 +96,45 @@ pub struct CarbodySpec {
     /// Damping ratios of the bars' local modes in order (take precedence).
     #[serde(default)]
     pub modal_damping_bar: Option<Vec<f64>>,
+}
+
+/// Carbody modes imported from a 3-D FE model (`docs/fe-import.md`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeModesSpec {
+    /// The modal file, relative to the vehicle file: CalculiX `.frd` (ASCII, `*FREQUENCY` with
+    /// `*NODE FILE` `U`) or the neutral `.json` format.
+    pub file: String,
+    /// Total mass of the FE model, kg (checks the unit-modal-mass normalisation).
+    pub mass_kg: f64,
+    /// Lateral position of the line of nodes carrying the vertical motion, m (default 0).
+    #[serde(default)]
+    pub y_m: Option<f64>,
+    /// Vertical position of that line, m (default 0).
+    #[serde(default)]
+    pub z_m: Option<f64>,
+    /// Distance within which a node belongs to the line, m (default 1e-6 m).
+    #[serde(default)]
+    pub tolerance_m: Option<f64>,
+    /// Metres per length unit of the file (default 1; 0.001 for mm).
+    #[serde(default)]
+    pub length_unit_m: Option<f64>,
+    /// Kilograms per mass unit of the file (default 1; 1000 for tonnes).
+    #[serde(default)]
+    pub mass_unit_kg: Option<f64>,
+    /// Number of elastic modes to keep (default: all below `mode_cutoff_hz`).
+    #[serde(default)]
+    pub modes: Option<usize>,
+    /// Highest elastic mode kept, Hz (default: `carbody.mode_cutoff_hz`, else 300).
+    #[serde(default)]
+    pub mode_cutoff_hz: Option<f64>,
+    /// Modes below this frequency are the rigid modes, Hz (default 0.5).
+    #[serde(default)]
+    pub rigid_below_hz: Option<f64>,
+    /// Correct the bars' coupling with the static flexibility of the file's modes not kept
+    /// (default true).
+    #[serde(default)]
+    pub residual_flexibility: Option<bool>,
 }
 
 /// A beam segment `[from_m, to_m]` with its own section properties.
@@ -171,6 +213,44 @@ pub struct BarsSpec {
     /// Model each bar as a beam with its own bending modes.
     #[serde(default)]
     pub beam: Option<BarBeamSpec>,
+    /// The anchorage stiffness from the support's geometry (instead of `anchor_stiffness_n_m`).
+    #[serde(default)]
+    pub anchorage: Option<AnchorageSpec>,
+}
+
+/// The geometry of a T-shaped bar support screwed to the carbody (`docs/anchorage.md`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnchorageSpec {
+    /// Leg height from the sole's lower face to the bar axis, m.
+    pub leg_height_m: f64,
+    /// Leg thickness along the bar, m.
+    pub leg_thickness_m: f64,
+    /// Leg width across the bar, m.
+    pub leg_width_m: f64,
+    /// Sole length along the bar, m.
+    pub sole_length_m: f64,
+    /// Sole width across the bar, m.
+    pub sole_width_m: f64,
+    /// Sole thickness, m.
+    pub sole_thickness_m: f64,
+    /// Distance between the fastener lines along the bar, m.
+    pub fastener_pitch_m: f64,
+    /// Support modulus, Pa (default steel, 210 GPa).
+    #[serde(default)]
+    pub support_modulus_pa: Option<f64>,
+    /// Support Poisson ratio (default 0.3).
+    #[serde(default)]
+    pub support_poisson: Option<f64>,
+    /// Carbody plate thickness under the sole, m.
+    pub plate_thickness_m: f64,
+    /// Carbody plate modulus, Pa.
+    pub plate_modulus_pa: f64,
+    /// Carbody plate Poisson ratio (default 0.3).
+    #[serde(default)]
+    pub plate_poisson: Option<f64>,
+    /// Width of the carbody plate (or of the floor panel the support sits on), m.
+    pub plate_width_m: f64,
 }
 
 /// The bar as a beam, clamped to the carbody at the anchor sections.

@@ -178,12 +178,8 @@ pub fn free_free_modes(
                 .sum()
         };
         let samples: Vec<f64> = (0..=200).map(|i| w(length * i as f64 / 200.0)).collect();
-        let lead = samples
-            .iter()
-            .copied()
-            .find(|v| v.abs() > 1e-9)
-            .unwrap_or(1.0);
-        if lead < 0.0 {
+        let (flip, symmetric) = classify_shape(&samples);
+        if flip {
             *col *= -1.0;
         }
         let bar_share = s
@@ -196,10 +192,9 @@ pub fn free_free_modes(
             kinds.push(CarbodyModeKind::Bar { number: n_bar });
         } else {
             n_bend += 1;
-            let mirror: f64 = (0..=200).map(|i| samples[i] * samples[200 - i]).sum();
             kinds.push(CarbodyModeKind::Bending {
                 number: n_bend,
-                symmetric: mirror > 0.0,
+                symmetric,
             });
         }
     }
@@ -218,6 +213,20 @@ pub fn free_free_modes(
         pitch_inertia_kg_m2: inertia,
         first_dropped_hz,
     })
+}
+
+/// Orientation and symmetry of a bending mode from `w` sampled uniformly over `[0, L]`:
+/// `(flip, symmetric)` — flip so that the front end moves up (a deterministic sign), and whether
+/// the shape is symmetric about `L/2` (positive correlation with its mirror image).
+pub fn classify_shape(samples: &[f64]) -> (bool, bool) {
+    let lead = samples
+        .iter()
+        .copied()
+        .find(|v| v.abs() > 1e-9)
+        .unwrap_or(1.0);
+    let n = samples.len();
+    let mirror: f64 = (0..n).map(|i| samples[i] * samples[n - 1 - i]).sum();
+    (lead < 0.0, mirror > 0.0)
 }
 
 /// Damping ratio of each mode: its class list (symmetric, antisymmetric, bar) by index in the

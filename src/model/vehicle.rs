@@ -125,6 +125,12 @@ pub fn build(p: &VehicleParams) -> Result<Parts> {
                 pitch_inertia_kg_m2: inertia,
             }
         }
+        CarbodyParams::Imported(ip) => CarbodyRep::Imported(Box::new(super::fe::imported::build(
+            &ip.line,
+            &ip.options,
+            p.bars.as_ref(),
+            "carbody.fe_modes.file",
+        )?)),
         CarbodyParams::Rigid {
             length_m,
             mass_kg,
@@ -186,7 +192,10 @@ impl VehicleModel {
         path: &Path,
         text: String,
     ) -> Result<VehicleModel> {
-        let flexible = matches!(p.carbody, CarbodyParams::Beam(_));
+        let flexible = matches!(
+            p.carbody,
+            CarbodyParams::Beam(_) | CarbodyParams::Imported(_)
+        );
         if let Some(target) = p
             .bars
             .as_ref()
@@ -348,6 +357,7 @@ impl VehicleModel {
     pub fn carbody_mode_kinds(&self) -> Vec<CarbodyModeKind> {
         match &self.parts.carbody {
             CarbodyRep::Modal(m) => m.kinds.clone(),
+            CarbodyRep::Imported(m) => m.kinds.clone(),
             CarbodyRep::Rigid { .. } => Vec::new(),
         }
     }

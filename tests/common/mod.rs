@@ -1,6 +1,8 @@
 //! Canonical small systems with known solutions, shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod calculix;
+
 use nalgebra::{DMatrix, DVector};
 use railride::model::system::{ChannelGroup, Coordinate, LinearSystem, OutputDef};
 

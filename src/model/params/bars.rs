@@ -3,6 +3,7 @@
 use super::check::Check;
 use super::{BarBeam, BarParams, DEFAULT_BAR_ELEMENTS, STEEL_YOUNGS_MODULUS_PA};
 use crate::error::Result;
+use crate::model::anchorage::{AnchorageGeometry, compliance};
 use crate::model::spec::BarsSpec;
 
 pub(super) fn bar_params(
@@ -28,8 +29,53 @@ pub(super) fn bar_params(
     let diameter = check.opt_positive(&f("diameter_m"), b.diameter_m)?;
     let axial = check.opt_positive(&f("axial_stiffness_n_m"), b.axial_stiffness_n_m)?;
     let target = check.opt_positive(&f("target_bending_hz"), b.target_bending_hz)?;
-    let anchor = check
-        .opt_positive(&f("anchor_stiffness_n_m"), b.anchor_stiffness_n_m)?
+    let given = check.opt_positive(&f("anchor_stiffness_n_m"), b.anchor_stiffness_n_m)?;
+    let anchorage = match &b.anchorage {
+        None => None,
+        Some(a) => {
+            if given.is_some() {
+                return Err(check
+                    .err(
+                        &f("anchorage"),
+                        "[anchorage]",
+                        "give anchor_stiffness_n_m or [anchorage], not both",
+                    )
+                    .into());
+            }
+            let g = |name: &str, v: f64| check.positive(&f(&format!("anchorage.{name}")), v);
+            let poisson = |name: &str, v: Option<f64>| -> Result<f64> {
+                let v = v.unwrap_or(0.3);
+                if !(v.is_finite() && (0.0..0.5).contains(&v)) {
+                    return Err(check
+                        .err(&f(&format!("anchorage.{name}")), v, "must be in [0, 0.5)")
+                        .into());
+                }
+                Ok(v)
+            };
+            let geometry = AnchorageGeometry {
+                leg_height_m: g("leg_height_m", a.leg_height_m)?,
+                leg_thickness_m: g("leg_thickness_m", a.leg_thickness_m)?,
+                leg_width_m: g("leg_width_m", a.leg_width_m)?,
+                sole_length_m: g("sole_length_m", a.sole_length_m)?,
+                sole_width_m: g("sole_width_m", a.sole_width_m)?,
+                sole_thickness_m: g("sole_thickness_m", a.sole_thickness_m)?,
+                fastener_pitch_m: g("fastener_pitch_m", a.fastener_pitch_m)?,
+                support_modulus_pa: g(
+                    "support_modulus_pa",
+                    a.support_modulus_pa.unwrap_or(STEEL_YOUNGS_MODULUS_PA),
+                )?,
+                support_poisson: poisson("support_poisson", a.support_poisson)?,
+                plate_thickness_m: g("plate_thickness_m", a.plate_thickness_m)?,
+                plate_modulus_pa: g("plate_modulus_pa", a.plate_modulus_pa)?,
+                plate_poisson: poisson("plate_poisson", a.plate_poisson)?,
+                plate_width_m: g("plate_width_m", a.plate_width_m)?,
+                offset_m: offset,
+            };
+            Some(compliance(&geometry))
+        }
+    };
+    let anchor = given
+        .or(anchorage.map(|t| t.stiffness_n_m))
         .unwrap_or(f64::INFINITY);
     let density = check.opt_positive(&f("density_kg_m3"), b.density_kg_m3)?;
     let system_mass = b
@@ -127,6 +173,7 @@ pub(super) fn bar_params(
             .unwrap_or(f64::NAN),
         target_bending_hz: target,
         anchor_stiffness_n_m: anchor,
+        anchorage,
         youngs_modulus_pa: youngs.unwrap_or(STEEL_YOUNGS_MODULUS_PA),
         bar_mass_kg: bar_mass,
         anchor_mass_kg: anchor_mass,

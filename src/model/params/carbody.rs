@@ -3,14 +3,36 @@
 use super::check::Check;
 use super::{
     BeamParams, CarbodyParams, DEFAULT_ELEMENTS, DEFAULT_MODAL_DAMPING, DEFAULT_MODE_CUTOFF_HZ,
-    ModalDamping, Segment,
+    ImportedParams, ModalDamping, Segment,
 };
 use crate::error::Result;
-use crate::model::spec::CarbodySpec;
+use crate::model::fe::{ImportOptions, LineSpec, read_line};
+use crate::model::spec::{CarbodySpec, FeModesSpec};
 
 pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<CarbodyParams> {
     let length = check.positive("carbody.length_m", c.length_m)?;
     let has_beam = c.bending_stiffness_n_m2.is_some() || !c.segment.is_empty();
+    if let Some(fe) = &c.fe_modes {
+        if has_beam || c.rigid || c.mass_kg.is_some() || c.mass_per_length_kg_m.is_some() {
+            return Err(check
+                .err(
+                    "carbody.fe_modes",
+                    "[carbody.fe_modes]",
+                    "an imported carbody takes its mass and stiffness from the FE model: leave out beam data, mass_kg, mass_per_length_kg_m and rigid",
+                )
+                .into());
+        }
+        if !c.point_mass.is_empty() {
+            return Err(check
+                .err(
+                    "carbody.point_mass",
+                    "[[carbody.point_mass]]",
+                    "put equipment masses in the FE model of an imported carbody",
+                )
+                .into());
+        }
+        return imported_params(c, fe, length, check);
+    }
     if c.rigid {
         if has_beam {
             return Err(check.err("carbody.rigid", true, "a rigid carbody takes mass_kg and pitch_inertia_kg_m2, not beam data (use a `rigid_carbody` variant)").into());
@@ -185,6 +207,11 @@ pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<Carbo
         }
     }
     let mut point_masses = Vec::new();
+    let mode_cutoff_hz = check.positive(
+        "carbody.mode_cutoff_hz",
+        c.mode_cutoff_hz.unwrap_or(DEFAULT_MODE_CUTOFF_HZ),
+    )?;
+    let damping = damping(c, check)?;
     for (i, p) in c.point_mass.iter().enumerate() {
         let x = check.on_body(&format!("carbody.point_mass[{i}].x_m"), p.x_m, length)?;
         let m = check.positive(&format!("carbody.point_mass[{i}].mass_kg"), p.mass_kg)?;
@@ -196,11 +223,18 @@ pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<Carbo
             .err("carbody.elements", elements, "must be between 2 and 2000")
             .into());
     }
-    let mode_cutoff_hz = check.positive(
-        "carbody.mode_cutoff_hz",
-        c.mode_cutoff_hz.unwrap_or(DEFAULT_MODE_CUTOFF_HZ),
-    )?;
-    let damping = ModalDamping {
+    Ok(CarbodyParams::Beam(BeamParams {
+        length_m: length,
+        segments,
+        point_masses,
+        elements,
+        mode_cutoff_hz,
+        damping,
+    }))
+}
+
+fn damping(c: &CarbodySpec, check: &Check<'_>) -> Result<ModalDamping> {
+    Ok(ModalDamping {
         default: check.ratio(
             "carbody.modal_damping_default",
             c.modal_damping_default.unwrap_or(DEFAULT_MODAL_DAMPING),
@@ -215,13 +249,48 @@ pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<Carbo
             &c.modal_damping_antisymmetric,
         )?,
         bar: check.ratios("carbody.modal_damping_bar", &c.modal_damping_bar)?,
+    })
+}
+
+/// `[carbody.fe_modes]`: reads the modal file (relative to the vehicle file) and its line.
+fn imported_params(
+    c: &CarbodySpec,
+    fe: &FeModesSpec,
+    length: f64,
+    check: &Check<'_>,
+) -> Result<CarbodyParams> {
+    let f = |name: &str| format!("carbody.fe_modes.{name}");
+    let mass = check.positive(&f("mass_kg"), fe.mass_kg)?;
+    let line = LineSpec {
+        y_m: check.finite(&f("y_m"), fe.y_m.unwrap_or(0.0))?,
+        z_m: check.finite(&f("z_m"), fe.z_m.unwrap_or(0.0))?,
+        tolerance_m: check.positive(&f("tolerance_m"), fe.tolerance_m.unwrap_or(1e-6))?,
+        length_unit_m: check.positive(&f("length_unit_m"), fe.length_unit_m.unwrap_or(1.0))?,
+        mass_unit_kg: check.positive(&f("mass_unit_kg"), fe.mass_unit_kg.unwrap_or(1.0))?,
     };
-    Ok(CarbodyParams::Beam(BeamParams {
+    if fe.modes == Some(0) {
+        return Err(check.err(&f("modes"), 0, "must be >= 1").into());
+    }
+    let cutoff = fe
+        .mode_cutoff_hz
+        .or(c.mode_cutoff_hz)
+        .unwrap_or(DEFAULT_MODE_CUTOFF_HZ);
+    let options = ImportOptions {
         length_m: length,
-        segments,
-        point_masses,
-        elements,
-        mode_cutoff_hz,
-        damping,
+        mass_kg: mass,
+        modes: fe.modes,
+        mode_cutoff_hz: check.positive(&f("mode_cutoff_hz"), cutoff)?,
+        rigid_below_hz: check.positive(&f("rigid_below_hz"), fe.rigid_below_hz.unwrap_or(0.5))?,
+        residual_flexibility: fe.residual_flexibility.unwrap_or(true),
+        damping: damping(c, check)?,
+    };
+    let dir = std::path::Path::new(check.source)
+        .parent()
+        .unwrap_or(std::path::Path::new(""));
+    let path = dir.join(&fe.file);
+    let modes = read_line(&path, &line, length, &f("file"))?;
+    Ok(CarbodyParams::Imported(ImportedParams {
+        line: std::sync::Arc::new(modes),
+        options,
     }))
 }

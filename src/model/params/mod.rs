@@ -52,6 +52,18 @@ pub enum CarbodyParams {
     },
     /// A rigid body with the mass distribution of a beam (the `rigid` variant of a flexible coach).
     RigidFromBeam(BeamParams),
+    /// Modes imported from a 3-D FE model.
+    Imported(ImportedParams),
+}
+
+/// A carbody whose modes come from a 3-D FE model: the line modes read from the file and the
+/// import options.
+#[derive(Debug, Clone)]
+pub struct ImportedParams {
+    /// The modes along the carbody line, SI.
+    pub line: std::sync::Arc<crate::model::fe::LineModes>,
+    /// Import options.
+    pub options: crate::model::fe::ImportOptions,
 }
 
 impl CarbodyParams {
@@ -60,6 +72,7 @@ impl CarbodyParams {
         match self {
             CarbodyParams::Beam(b) | CarbodyParams::RigidFromBeam(b) => b.length_m,
             CarbodyParams::Rigid { length_m, .. } => *length_m,
+            CarbodyParams::Imported(p) => p.options.length_m,
         }
     }
 }
@@ -131,6 +144,8 @@ pub struct BarParams {
     pub target_bending_hz: Option<f64>,
     /// Anchorage stiffness per bar end, N/m (`∞` when rigid).
     pub anchor_stiffness_n_m: f64,
+    /// The anchorage's compliance terms, when computed from `[bars.anchorage]`.
+    pub anchorage: Option<crate::model::anchorage::AnchorageTerms>,
     /// Young's modulus, Pa (given, or steel).
     pub youngs_modulus_pa: f64,
     /// Mass of the bars themselves (all of them), kg.

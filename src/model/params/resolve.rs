@@ -46,6 +46,15 @@ pub fn resolve(spec: &VehicleSpec, variant: Option<&str>, source: &str) -> Resul
     let length = beam_or_rigid.length_m();
     let carbody = match beam_or_rigid {
         CarbodyParams::Beam(b) if rigid => CarbodyParams::RigidFromBeam(b),
+        CarbodyParams::Imported(_) if rigid => {
+            return Err(check
+                .err(
+                    "variant.rigid_carbody",
+                    true,
+                    "not available for an imported carbody (its rigid modes are in the model already)",
+                )
+                .into());
+        }
         other => other,
     };
     let bars = match &bars {
@@ -55,7 +64,7 @@ pub fn resolve(spec: &VehicleSpec, variant: Option<&str>, source: &str) -> Resul
     if bars.is_some()
         && !matches!(
             carbody,
-            CarbodyParams::Beam(_) | CarbodyParams::RigidFromBeam(_)
+            CarbodyParams::Beam(_) | CarbodyParams::RigidFromBeam(_) | CarbodyParams::Imported(_)
         )
     {
         return Err(check

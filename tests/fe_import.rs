@@ -104,12 +104,10 @@ fn calculix_plate_frequencies_are_reproduced() {
             assert!((a - b).abs() / b < 1e-3, "{a} vs {b}");
         }
     }
-    let vehicle = format!(
-        "[carbody]\nlength_m = 2.6\nmode_cutoff_hz = 1000.0\n[carbody.fe_modes]\nfile = \"plate.frd\"\nmass_kg = 39.312\n\
-         [[ground_spring]]\nx_m = 0.35\nstiffness_n_m = 1.0\n[[ground_spring]]\nx_m = 2.25\nstiffness_n_m = 1.0\n"
-    );
+    let vehicle = "[carbody]\nlength_m = 2.6\nmode_cutoff_hz = 1000.0\n[carbody.fe_modes]\nfile = \"plate.frd\"\nmass_kg = 39.312\n\
+         [[ground_spring]]\nx_m = 0.35\nstiffness_n_m = 1.0\n[[ground_spring]]\nx_m = 2.25\nstiffness_n_m = 1.0\n";
     let path = dir.path().join("plate.toml");
-    std::fs::write(&path, &vehicle).unwrap();
+    std::fs::write(&path, vehicle).unwrap();
     let m = VehicleModel::load(&path, None).unwrap();
     let railride::model::assembly::CarbodyRep::Imported(c) = m.carbody() else {
         panic!()
@@ -383,5 +381,40 @@ fn calculix_solid_coach_matches_railride_beam() {
             eprintln!("spectrum {} {key}: beam {x:.5}, CalculiX {y:.5}", a["name"]);
             assert!((x - y).abs() / x < 1e-2, "{} {key}: {x} vs {y}", a["name"]);
         }
+    }
+}
+
+/// Bad input exits 2 naming the file and the rule: a missing `.frd`, a truncated one, no nodes on
+/// the given line, modes not normalised to unit modal mass, a line shorter than the carbody.
+#[test]
+fn bad_fe_input_exits_2_naming_file_and_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let shipped = std::fs::read_to_string(root().join("vehicles/fe/demonstrator-plate.frd")).unwrap();
+    std::fs::write(dir.path().join("plate.frd"), &shipped).unwrap();
+    std::fs::write(dir.path().join("cut.frd"), &shipped[..shipped.len() / 2]).unwrap();
+    let cases: [(&str, &str, &str, &str); 5] = [
+        ("missing.frd", "", "missing.frd", "cannot read the modal file"),
+        ("cut.frd", "", "cut.frd", "truncated"),
+        ("plate.frd", "y_m = 0.15\n", "plate.frd", "no node with displacements in every mode lies within"),
+        ("plate.frd", "mass_unit_kg = 1000.0\n", "plate.frd", "not normalised to unit modal mass"),
+        ("plate.frd", "", "plate.frd", "the line must cover the carbody"),
+    ];
+    for (i, (file, extra, names, rule)) in cases.iter().enumerate() {
+        let length = if i == 4 { "3.0" } else { "2.6" };
+        let text = format!(
+            "[carbody]\nlength_m = {length}\n[carbody.fe_modes]\nfile = \"{file}\"\nmass_kg = 39.312\n{extra}\
+             [[ground_spring]]\nx_m = 0.35\nstiffness_n_m = 1.0e6\n[[ground_spring]]\nx_m = 2.25\nstiffness_n_m = 1.0e6\n"
+        );
+        let path = dir.path().join(format!("bad{i}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = common::railride()
+            .args(["modes", path.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        eprintln!("case {i}: {}", err.trim());
+        assert_eq!(out.status.code(), Some(2), "case {i}: {err}");
+        assert!(err.contains(names) && err.contains(rule), "case {i}: {err}");
+        assert!(err.contains("carbody.fe_modes.file"), "case {i}: {err}");
     }
 }

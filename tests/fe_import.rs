@@ -389,15 +389,36 @@ fn calculix_solid_coach_matches_railride_beam() {
 #[test]
 fn bad_fe_input_exits_2_naming_file_and_rule() {
     let dir = tempfile::tempdir().unwrap();
-    let shipped = std::fs::read_to_string(root().join("vehicles/fe/demonstrator-plate.frd")).unwrap();
+    let shipped =
+        std::fs::read_to_string(root().join("vehicles/fe/demonstrator-plate.frd")).unwrap();
     std::fs::write(dir.path().join("plate.frd"), &shipped).unwrap();
     std::fs::write(dir.path().join("cut.frd"), &shipped[..shipped.len() / 2]).unwrap();
     let cases: [(&str, &str, &str, &str); 5] = [
-        ("missing.frd", "", "missing.frd", "cannot read the modal file"),
+        (
+            "missing.frd",
+            "",
+            "missing.frd",
+            "cannot read the modal file",
+        ),
         ("cut.frd", "", "cut.frd", "truncated"),
-        ("plate.frd", "y_m = 0.15\n", "plate.frd", "no node with displacements in every mode lies within"),
-        ("plate.frd", "mass_unit_kg = 1000.0\n", "plate.frd", "not normalised to unit modal mass"),
-        ("plate.frd", "", "plate.frd", "the line must cover the carbody"),
+        (
+            "plate.frd",
+            "y_m = 0.15\n",
+            "plate.frd",
+            "no node with displacements in every mode lies within",
+        ),
+        (
+            "plate.frd",
+            "mass_unit_kg = 1000.0\n",
+            "plate.frd",
+            "not normalised to unit modal mass",
+        ),
+        (
+            "plate.frd",
+            "",
+            "plate.frd",
+            "the line must cover the carbody",
+        ),
     ];
     for (i, (file, extra, names, rule)) in cases.iter().enumerate() {
         let length = if i == 4 { "3.0" } else { "2.6" };

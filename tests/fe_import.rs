@@ -18,7 +18,7 @@ fn root() -> PathBuf {
 
 /// The demonstrator plate (`reference/vehicles.md` §1): 2600 × 400 × 14 mm aluminium,
 /// E = 70 GPa, ν = 0.33, 2700 kg/m³; 52 × 4 × 1 C3D20R (50 mm along the length, 100 mm across,
-/// one quadratic element through the thickness); 30 modes.
+/// one quadratic element through the thickness); 60 modes.
 fn plate() -> Block {
     Block {
         lx: 2.6,
@@ -30,7 +30,7 @@ fn plate() -> Block {
         e: 70e9,
         nu: 0.33,
         rho: 2700.0,
-        modes: 30,
+        modes: 60,
         title: "Demonstrator plate 2600 x 400 x 14 mm, aluminium, free-free (railride vehicles/fe)"
             .into(),
     }
@@ -46,14 +46,14 @@ fn centre_line() -> LineSpec {
     }
 }
 
-/// The shipped `.frd` is read: 53 stations on the centre line from 0 to 2.6 m, 30 modes, six
+/// The shipped `.frd` is read: 53 stations on the centre line from 0 to 2.6 m, 60 modes, six
 /// rigid (below 0.5 Hz); the rigid modes give the plate's mass 2700·2.6·0.4·0.014 = 39.312 kg
 /// to 1e-4 (CalculiX's unit-modal-mass normalisation, checked).
 #[test]
 fn shipped_plate_results_are_read_and_mass_normalised() {
     let path = root().join("vehicles/fe/demonstrator-plate.frd");
     let raw = frd::parse(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    assert_eq!(raw.frequencies_hz.len(), 30);
+    assert_eq!(raw.frequencies_hz.len(), 60);
     assert_eq!(raw.frequencies_hz.iter().filter(|f| **f < 0.5).count(), 6);
     let line = read_line(&path, &centre_line(), 2.6, "file").unwrap();
     assert_eq!(line.x_m.len(), 53);

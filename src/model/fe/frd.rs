@@ -14,6 +14,18 @@ use super::RawModes;
 
 /// Reads `.frd` text; `Err(rule)` says what is wrong (the caller names the file).
 pub fn parse(text: &str) -> Result<RawModes, String> {
+    parse_lines(text).map_err(|e| {
+        // A file cut inside its last record reads as a malformed record there: say truncated.
+        let last = text.lines().count();
+        if e.starts_with(&format!("line {last}:")) && !text.ends_with('\n') {
+            format!("truncated: the file ends inside a record ({e})")
+        } else {
+            e
+        }
+    })
+}
+
+fn parse_lines(text: &str) -> Result<RawModes, String> {
     let mut lines = text.lines().enumerate();
     let mut nodes: Vec<(u64, [f64; 3])> = Vec::new();
     let mut frequencies = Vec::new();

@@ -359,6 +359,39 @@ fn calculix_solid_coach_matches_railride_beam() {
             assert!((a.1 - b.1).abs() / a.1 < 1e-2, "{a:?} vs {b:?}");
         }
     }
+    // Time domain, sweeps and MCAP run on the imported carbody unchanged; its simulated rms at
+    // the centre (same track, same seed: only the carbody model differs) within 1 %.
+    let mcap = dir.path().join("fe.mcap");
+    let sim = |p: &str, extra: &[&str]| -> f64 {
+        let mut args = vec![
+            "simulate",
+            p,
+            "tracks/ore-b176-low.toml",
+            "--speed",
+            "200",
+            "--duration",
+            "60",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json_out(&args)["positions"][0]["rms_m_s2"]
+            .as_f64()
+            .unwrap()
+    };
+    let (tb, tf) = (sim(pb, &[]), sim(pf, &["--mcap", mcap.to_str().unwrap()]));
+    eprintln!("simulate 60 s, centre rms: beam {tb:.5}, CalculiX {tf:.5} m/s²");
+    assert!((tb - tf).abs() / tb < 1e-2);
+    assert!(std::fs::metadata(&mcap).unwrap().len() > 0);
+    common::run_ok(&[
+        "sweep",
+        pf,
+        "tracks/ore-b176-low.toml",
+        "--speeds",
+        "100:200:100",
+        "--method",
+        "spectral",
+        "--json",
+    ]);
     let spectrum = |p: &str| {
         json_out(&[
             "spectrum",

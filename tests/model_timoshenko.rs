@@ -252,3 +252,29 @@ fn rotary_inertia_of_rigid_rotation_is_rho_i_l() {
         assert!((e - 2.5 * l).abs() < 1e-12, "Φ = {p}: {e}");
     }
 }
+
+/// The shipped rail coupon (`vehicles/rail-coupon.toml`): the default rotary inertia is derived
+/// from the section's material, `ρI = ρ·EI/E` = 7850·1816e-8 = 0.14256 kg·m (vehicles.md §4 gives
+/// 0.1426), and its first bending mode on the rubber supports lies within 0.1 % of the exact
+/// free–free Timoshenko frequency with rotary inertia (the supports sit near the mode's nodes
+/// and are 1000 times softer than the rail's bending) and 5 % below the value without it.
+#[test]
+fn rail_coupon_uses_rotary_inertia() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/rail-coupon.toml");
+    let m = railride::model::VehicleModel::load(&path, None).unwrap();
+    let railride::model::params::CarbodyParams::Beam(b) = &m.params().carbody else {
+        panic!("beam carbody expected")
+    };
+    let rho_i = b.segments[0].rotary_inertia_kg_m;
+    assert!((rho_i - 0.14256).abs() < 1e-4, "{rho_i}");
+    let f = m.carbody_first_bending_hz().unwrap();
+    let guess = free_free_fe(160, RHO_I)[0];
+    let exact = root_near(|x| free_free_det(x, RHO_I), guess) / std::f64::consts::TAU;
+    let without =
+        root_near(|x| free_free_det(x, 0.0), free_free_fe(160, 0.0)[0]) / std::f64::consts::TAU;
+    eprintln!(
+        "rail coupon on supports: {f:.2} Hz; exact free-free {exact:.2} Hz with ρI, {without:.2} Hz without"
+    );
+    assert!((f - exact).abs() / exact < 1e-3);
+    assert!(f < 0.95 * without);
+}

@@ -472,3 +472,70 @@ fn bad_fe_input_exits_2_naming_file_and_rule() {
         assert!(err.contains("carbody.fe_modes.file"), "case {i}: {err}");
     }
 }
+
+/// The exact static correction from CalculiX's static response of the plate to the bars' moment
+/// pair (the shipped `demonstrator-plate-static.inp`, an attachment mode): the demonstrator's
+/// first bending frequency with bars converges with the kept modes — 6 modes (3 symmetric)
+/// within 1 % of 15 (the criterion for "few modes"); with 3 modes the quasi-static
+/// correction of the 147 Hz mode left out is 1.6 % high. Against the beam model with the same
+/// bars as axial springs it is printed, not asserted: the plate's static flexibility between
+/// the anchors is 4 % below the beam's `Δx/EI` (open, see docs/fe-import.md).
+#[test]
+fn static_correction_from_calculix_attachment_mode() {
+    let deck = plate().static_deck(0.85, 1.75, 1.0);
+    let shipped = root().join("vehicles/fe/demonstrator-plate-static.inp");
+    if std::env::var_os("RAILRIDE_WRITE_FE").is_some() {
+        std::fs::write(&shipped, &deck).unwrap();
+    }
+    assert_eq!(std::fs::read_to_string(&shipped).unwrap(), deck);
+    if calculix::ccx().is_some() {
+        let dir = tempfile::tempdir().unwrap();
+        let frd_path = calculix::run(dir.path(), "static", &deck);
+        if std::env::var_os("RAILRIDE_WRITE_FE").is_some() {
+            std::fs::copy(
+                &frd_path,
+                root().join("vehicles/fe/demonstrator-plate-static.frd"),
+            )
+            .unwrap();
+        }
+    } else {
+        eprintln!("ccx not found: checking the shipped static result only");
+    }
+    let text = std::fs::read_to_string(root().join("vehicles/demonstrator-fe.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["demonstrator-plate.frd", "demonstrator-plate-static.frd"] {
+        std::fs::create_dir_all(dir.path().join("fe")).unwrap();
+        std::fs::copy(
+            root().join("vehicles/fe").join(f),
+            dir.path().join("fe").join(f),
+        )
+        .unwrap();
+    }
+    let first = |modes: usize| {
+        let t = text.replace(
+            "mode_cutoff_hz = 600.0\n",
+            &format!("mode_cutoff_hz = 600.0\nmodes = {modes}\n"),
+        );
+        let p = dir.path().join("d.toml");
+        std::fs::write(&p, t).unwrap();
+        VehicleModel::load(&p, Some("bars"))
+            .unwrap()
+            .carbody_first_bending_hz()
+            .unwrap()
+    };
+    let (f3, f6, f15) = (first(3), first(6), first(15));
+    let beam_text = std::fs::read_to_string(root().join("vehicles/demonstrator.toml"))
+        .unwrap()
+        .replace("[variant.bars.beam]\nelements = 8\n", "");
+    let p = dir.path().join("beam.toml");
+    std::fs::write(&p, beam_text).unwrap();
+    let beam = VehicleModel::load(&p, Some("bars"))
+        .unwrap()
+        .carbody_first_bending_hz()
+        .unwrap();
+    eprintln!(
+        "plate with bars, static correction: 3/6/15 modes {f3:.4} {f6:.4} {f15:.4} Hz; beam (bars as springs) {beam:.4} Hz"
+    );
+    assert!((f6 - f15).abs() / f15 < 1e-2);
+    assert!(f3 > f6 && f6 > f15, "converges from above");
+}

@@ -131,10 +131,18 @@ pub struct FeModesSpec {
     /// Modes below this frequency are the rigid modes, Hz (default 0.5).
     #[serde(default)]
     pub rigid_below_hz: Option<f64>,
-    /// Correct the bars' coupling with the static flexibility of the file's modes not kept
+    /// Correct the bars' coupling with the static flexibility of the modes not kept
     /// (default true).
     #[serde(default)]
     pub residual_flexibility: Option<bool>,
+    /// The FE model's static response to a self-equilibrated moment pair about `y` at the bar
+    /// anchor sections (`±static_moment_n_m`, either sense; statically determinate supports): `.frd` or `.json` like `file`. Gives the exact static correction; without it
+    /// the correction comes from the file's modes above those kept.
+    #[serde(default)]
+    pub static_file: Option<String>,
+    /// The moment of each section in `static_file`, N·m.
+    #[serde(default)]
+    pub static_moment_n_m: Option<f64>,
 }
 
 /// A beam segment `[from_m, to_m]` with its own section properties.

@@ -28,8 +28,66 @@ pub struct Block {
 }
 
 impl Block {
-    /// The CalculiX input deck (SI units).
+    /// The CalculiX input deck (SI units): the free–free `*FREQUENCY` step.
     pub fn deck(&self) -> String {
+        let mut s = self.mesh(&mut Vec::new());
+        s.push_str(&format!(
+            "*STEP\n*FREQUENCY\n{}\n*NODE FILE, NSET=LINE\nU\n*END STEP\n",
+            self.modes
+        ));
+        s
+    }
+
+    /// A static deck: the free body on statically determinate supports (3-2-1: node (0, 0, 0)
+    /// fixed, node (L, 0, 0) in y and z, node (0, ly/2, 0) in z), loaded by a self-equilibrated
+    /// pair of moments about y of `moment` N·m, `+moment` at the section `x2`, `−moment` at
+    /// `x1`, each as axial nodal forces on the section's top and bottom edge nodes (`±f` at
+    /// `z = ±lz/2`): the response to the bars' moment pair (an attachment mode).
+    pub fn static_deck(&self, x1: f64, x2: f64, moment: f64) -> String {
+        let mut nodes = Vec::new();
+        let mut s = self.mesh(&mut nodes);
+        let find = |x: f64, y: f64, z: f64| -> usize {
+            nodes
+                .iter()
+                .find(|(_, p)| {
+                    (p[0] - x).abs() < 1e-9 && (p[1] - y).abs() < 1e-9 && (p[2] - z).abs() < 1e-9
+                })
+                .map(|n| n.0)
+                .expect("support node on the mesh")
+        };
+        s.push_str("*STEP\n*STATIC\n*BOUNDARY\n");
+        s.push_str(&format!("{}, 1, 3\n", find(0.0, 0.0, 0.0)));
+        s.push_str(&format!("{}, 2, 3\n", find(self.lx, 0.0, 0.0)));
+        s.push_str(&format!("{}, 3, 3\n", find(0.0, self.ly / 2.0, 0.0)));
+        s.push_str("*CLOAD\n");
+        for (xs, sign) in [(x1, -1.0), (x2, 1.0)] {
+            let on = |z: f64| -> Vec<usize> {
+                nodes
+                    .iter()
+                    .filter(|(_, p)| (p[0] - xs).abs() < 1e-9 && (p[2] - z).abs() < 1e-9)
+                    .map(|n| n.0)
+                    .collect()
+            };
+            let (top, bottom) = (on(self.lz / 2.0), on(-self.lz / 2.0));
+            assert!(
+                !top.is_empty() && top.len() == bottom.len(),
+                "section {xs} is not on the mesh"
+            );
+            // Σ z·F_x = n·f·lz = moment.
+            let f = sign * moment / (top.len() as f64 * self.lz);
+            for n in top {
+                s.push_str(&format!("{n}, 1, {f:e}\n"));
+            }
+            for n in bottom {
+                s.push_str(&format!("{n}, 1, {:e}\n", -f));
+            }
+        }
+        s.push_str("*NODE FILE, NSET=LINE\nU\n*END STEP\n");
+        s
+    }
+
+    /// Nodes, elements, the `LINE` set and the material; `nodes` receives `(id, [x, y, z])`.
+    fn mesh(&self, nodes: &mut Vec<(usize, [f64; 3])>) -> String {
         assert!(self.ny.is_multiple_of(2) && !self.nz.is_multiple_of(2));
         let (gx, gy, gz) = (2 * self.nx + 1, 2 * self.ny + 1, 2 * self.nz + 1);
         let id = |i: usize, j: usize, k: usize| 1 + i + gx * (j + gy * k);
@@ -54,6 +112,7 @@ impl Block {
                         y,
                         z
                     ));
+                    nodes.push((id(i, j, k), [x, y, z]));
                     if j == self.ny && k == self.nz {
                         line.push(id(i, j, k));
                     }
@@ -110,10 +169,6 @@ impl Block {
         s.push_str(&format!(
             "*MATERIAL, NAME=M\n*ELASTIC\n{:e}, {}\n*DENSITY\n{}\n*SOLID SECTION, ELSET=EALL, MATERIAL=M\n",
             self.e, self.nu, self.rho
-        ));
-        s.push_str(&format!(
-            "*STEP\n*FREQUENCY\n{}\n*NODE FILE, NSET=LINE\nU\n*END STEP\n",
-            self.modes
         ));
         s
     }

@@ -46,6 +46,23 @@ pub struct ImportOptions {
     pub residual_flexibility: bool,
     /// Modal damping of the elastic modes.
     pub damping: ModalDamping,
+    /// The static response to the bars' moment pair, for the exact static correction.
+    pub static_response: Option<StaticResponse>,
+}
+
+/// The FE model's static deflection `w` (m) along the line under a self-equilibrated pair of
+/// moments `±moment_n_m` about `y` at the anchor sections (either sense): an attachment mode. `Δθ_s = θ_s(x2) − θ_s(x1)` per unit moment is the carbody's full static
+/// rotational flexibility between the anchors.
+#[derive(Debug, Clone)]
+pub struct StaticResponse {
+    /// The file, as named in errors.
+    pub source: String,
+    /// Stations, m.
+    pub x_m: Vec<f64>,
+    /// Static deflection at the stations, m.
+    pub w_m: Vec<f64>,
+    /// Moment at each section, N·m.
+    pub moment_n_m: f64,
 }
 
 /// Tolerance of the normalisation check on the rigid-body mass: FE rigid modes are exact to
@@ -257,15 +274,39 @@ pub fn build(
         }
         let g = DVector::from_vec(base.slope(b.x2_m)) - DVector::from_vec(base.slope(b.x1_m));
         if o.residual_flexibility {
-            let full = spline.slope(b.x2_m);
-            let front = spline.slope(b.x1_m);
-            d_r = residual
-                .iter()
-                .map(|&i| {
-                    let gi = full[i] - front[i];
-                    gi * gi / (std::f64::consts::TAU * line.frequencies_hz[i]).powi(2)
-                })
-                .sum();
+            d_r = match &o.static_response {
+                // Exact static correction: the full static flexibility less the kept modes' part.
+                Some(st) => {
+                    let sp = LineSpline::new(
+                        st.x_m.clone(),
+                        DMatrix::from_column_slice(st.x_m.len(), 1, &st.w_m),
+                    );
+                    // The pair's sense does not matter: the flexibility is |Δθ|/|M|.
+                    let full = ((sp.slope(b.x2_m)[0] - sp.slope(b.x1_m)[0]) / st.moment_n_m).abs();
+                    let kept_part: f64 = (2..nk).map(|j| g[j] * g[j] / k[(j, j)]).sum();
+                    if full < kept_part * (1.0 - 1e-3) {
+                        return Err(Invalid::new(
+                            st.source.as_str(),
+                            "carbody.fe_modes.static_file",
+                            format!("Δθ/M = {full:.4e} rad/(N·m), kept modes {kept_part:.4e}"),
+                            "the static response must be the deflection under a self-equilibrated pair of moments ±static_moment_n_m at the bar anchors x1, x2: its flexibility cannot be below the kept modes' own",
+                        )
+                        .into());
+                    }
+                    (full - kept_part).max(0.0)
+                }
+                None => {
+                    let full = spline.slope(b.x2_m);
+                    let front = spline.slope(b.x1_m);
+                    residual
+                        .iter()
+                        .map(|&i| {
+                            let gi = full[i] - front[i];
+                            gi * gi / (std::f64::consts::TAU * line.frequencies_hz[i]).powi(2)
+                        })
+                        .sum()
+                }
+            };
         }
         let k_theta = f64::from(b.count) * b.effective_stiffness_n_m * b.offset_m * b.offset_m;
         let k_eff = 1.0 / (1.0 / k_theta + d_r);

@@ -21,7 +21,7 @@ use nalgebra::DMatrix;
 
 use crate::error::{Error, Invalid};
 
-pub use imported::{ImportOptions, ImportedModes};
+pub use imported::{ImportOptions, ImportedModes, StaticResponse};
 pub use line::LineSpline;
 
 /// What a modal file holds, in its own units: nodes `(id, [x, y, z])`, and per mode its

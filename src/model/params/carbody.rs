@@ -6,7 +6,7 @@ use super::{
     ImportedParams, ModalDamping, Segment,
 };
 use crate::error::Result;
-use crate::model::fe::{ImportOptions, LineSpec, read_line};
+use crate::model::fe::{ImportOptions, LineSpec, StaticResponse, read_line};
 use crate::model::spec::{CarbodySpec, FeModesSpec};
 
 pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<CarbodyParams> {
@@ -283,12 +283,43 @@ fn imported_params(
         rigid_below_hz: check.positive(&f("rigid_below_hz"), fe.rigid_below_hz.unwrap_or(0.5))?,
         residual_flexibility: fe.residual_flexibility.unwrap_or(true),
         damping: damping(c, check)?,
+        static_response: None,
     };
+    let mut options = options;
     let dir = std::path::Path::new(check.source)
         .parent()
         .unwrap_or(std::path::Path::new(""));
     let path = dir.join(&fe.file);
     let modes = read_line(&path, &line, length, &f("file"))?;
+    match (&fe.static_file, fe.static_moment_n_m) {
+        (None, None) => {}
+        (Some(file), Some(moment)) => {
+            let moment = check.finite(&f("static_moment_n_m"), moment)?;
+            if moment == 0.0 {
+                return Err(check
+                    .err(&f("static_moment_n_m"), 0, "must be non-zero")
+                    .into());
+            }
+            let st = read_line(&dir.join(file), &line, length, &f("static_file"))?;
+            // read_line scales by 1/√mass_unit (mode shapes); a deflection scales by the length unit.
+            let scale = line.mass_unit_kg.sqrt() * line.length_unit_m;
+            options.static_response = Some(StaticResponse {
+                source: st.source.clone(),
+                x_m: st.x_m.clone(),
+                w_m: st.w.column(0).iter().map(|w| w * scale).collect(),
+                moment_n_m: moment,
+            });
+        }
+        _ => {
+            return Err(check
+                .err(
+                    &f("static_file"),
+                    "static_file/static_moment_n_m",
+                    "give both static_file and static_moment_n_m, or neither",
+                )
+                .into());
+        }
+    }
     Ok(CarbodyParams::Imported(ImportedParams {
         line: std::sync::Arc::new(modes),
         options,

@@ -15,6 +15,7 @@ pub mod anchorage;
 pub mod assembly;
 pub mod beam;
 pub mod design;
+pub mod elements;
 mod error;
 pub mod fe;
 pub mod params;

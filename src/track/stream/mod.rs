@@ -79,8 +79,6 @@ pub const OVERLAP_IN_LAMBDA_MAX: f64 = 10.0;
 pub struct ProfileStream {
     kind: Kind,
     defects: Vec<Defect>,
-    furthest_m: f64,
-    lookback_m: f64,
 }
 
 enum Kind {
@@ -233,7 +231,7 @@ impl TrackModel {
                     fft: None,
                 };
                 if !blocks.first_is_profile {
-                    blocks.ensure(0);
+                    blocks.hold(0);
                     let d = &blocks.slots[0].data;
                     if d.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
                         return Err(Invalid::new(
@@ -251,8 +249,6 @@ impl TrackModel {
         Ok(ProfileStream {
             kind,
             defects: self.defects().to_vec(),
-            furthest_m: f64::NEG_INFINITY,
-            lookback_m,
         })
     }
 }
@@ -272,7 +268,9 @@ pub fn block_points(lambda_max_m: f64, spacing_m: f64) -> usize {
 impl ProfileStream {
     /// Elevation η (m) and slope dη/ds (m/m) at `s_m`, valid for
     /// `s_m ≥ (furthest distance asked so far) − lookback`. Reading further than ever before
-    /// may synthesise the next block; nothing is allocated once both blocks exist.
+    /// may synthesise the next block; nothing is allocated once both blocks exist. Reading
+    /// behind the lookback re-synthesises the block asked for (slow, never wrong); only the
+    /// one-shot first block, once dropped, cannot be read again and gives NaN.
     pub fn elevation_and_slope(&mut self, s_m: f64) -> (f64, f64) {
         let Kind::Blocks(b) = &mut self.kind else {
             let Kind::Fixed(p) = &self.kind else {
@@ -280,27 +278,15 @@ impl ProfileStream {
             };
             return (p.elevation(s_m), p.slope(s_m));
         };
-        if s_m > self.furthest_m {
-            self.furthest_m = s_m;
-            let k = b.block_of(s_m);
-            if k >= 1 {
-                b.ensure(k - 1);
-            }
-            b.ensure(k);
-        }
-        debug_assert!(
-            s_m.is_nan()
-                || s_m >= self.furthest_m - self.lookback_m - 1e-9 * self.lookback_m.max(1.0),
-            "stream read at {s_m} m, behind the lookback from {} m",
-            self.furthest_m
-        );
+        let k = b.block_of(s_m);
         if b.first_is_profile
-            && b.block_of(s_m) == 0
+            && k == 0
             && let Some(p) = &b.first
         {
             // The one-shot profile, read exactly as before streaming.
             return (p.elevation(s_m), p.slope(s_m));
         }
+        b.hold(k);
         let (z, m) = b.eval(s_m);
         let dz: f64 = self.defects.iter().map(|d| d.elevation(s_m)).sum();
         let dm: f64 = self.defects.iter().map(|d| d.slope(s_m)).sum();

@@ -70,7 +70,10 @@ fn cases() -> Vec<(String, Vec<String>)> {
         if v != "base" {
             variant = s(&["--variant", v]);
         }
-        let demo = "vehicles/demonstrator.toml";
+        // The demonstrator as it was before issue #12 changed its modulus (E, not plane strain)
+        // and its anchorage (from the support's geometry): a frozen copy, so that this test keeps
+        // checking the refactoring, not the new data.
+        let demo = "tests/data/regression/demonstrator.toml";
         let with = |args: &[&str]| [s(args), variant.clone()].concat();
         out.push((format!("demonstrator-{v}-modes"), with(&["modes", demo])));
         out.push((

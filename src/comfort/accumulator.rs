@@ -171,6 +171,18 @@ impl ComfortAccumulator {
         wb
     }
 
+    /// Adds a block of samples (m/s²), as [`push`](Self::push) on each in turn (the same
+    /// bits): writes each sample's Wb-weighted value (m/s²) into `wb` and, when given, its
+    /// continuous comfort `Cc(t)` (m/s², NaN before 5 s) into `cc`.
+    pub fn push_block(&mut self, a_m_s2: &[f64], wb: &mut [f64], mut cc: Option<&mut [f64]>) {
+        for (i, (&a, w)) in a_m_s2.iter().zip(wb.iter_mut()).enumerate() {
+            *w = self.push(a);
+            if let Some(c) = cc.as_deref_mut() {
+                c[i] = self.continuous_comfort().unwrap_or(f64::NAN);
+            }
+        }
+    }
+
     /// Current continuous comfort `Cc(t)`: rms of the Wb-weighted signal over the last 5 s,
     /// m/s²; `None` before 5 s of samples.
     pub fn continuous_comfort(&self) -> Option<f64> {

@@ -13,7 +13,9 @@
 //!
 //! [`LinearSystem`]: crate::model::system::LinearSystem
 
+pub mod block;
 pub mod exact;
+pub mod modal;
 pub mod newmark;
 pub mod state_space;
 

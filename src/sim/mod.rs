@@ -3,6 +3,7 @@
 mod error;
 pub mod run;
 pub mod spectral;
+mod stepping;
 pub mod sweep;
 pub mod trace;
 

@@ -12,13 +12,15 @@ use serde::Serialize;
 
 use crate::comfort::{ComfortAccumulator, PositionComfort};
 use crate::error::{Invalid, Result};
-use crate::integrate::exact::{Discretisation, ExactIntegrator};
+use crate::integrate::IntegratorKind;
+use crate::integrate::block::BlockForm;
+use crate::integrate::exact::Discretisation;
+use crate::integrate::modal::{FormChoice, StepperInfo, block_form};
 use crate::integrate::newmark::NewmarkIntegrator;
 use crate::integrate::state_space::StateSpace;
-use crate::integrate::{Integrator, IntegratorKind};
 use crate::model::VehicleModel;
 use crate::model::system::{ChannelGroup, OutputDef};
-use crate::sim::SimError;
+use crate::sim::stepping::{Loop, Stepper};
 use crate::sim::trace::{Channel, PositionSpectrum, RunInfo, RunSummary, TraceLayout, TraceSink};
 use crate::track::TrackModel;
 
@@ -143,6 +145,9 @@ pub struct RunResult {
     pub settle_s: f64,
     /// First symmetric bending frequency of the carbody in the coupled vehicle, Hz.
     pub carbody_first_bending_hz: Option<f64>,
+    /// The exact integrator's stepping form (modal or dense, and why); absent for HHT-α.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stepper: Option<StepperInfo>,
     /// Results per comfort position.
     pub positions: Vec<PositionResult>,
 }
@@ -153,18 +158,30 @@ pub struct Simulator<'a> {
     vehicle: &'a VehicleModel,
     outputs: Vec<OutputDef>,
     ss: StateSpace,
-    disc: Option<Discretisation>,
+    form: Option<BlockForm>,
     integrator: IntegratorKind,
     sample_rate_hz: f64,
     slowest_decay_s: f64,
 }
 
 impl<'a> Simulator<'a> {
-    /// Prepares `vehicle` for runs at `sample_rate_hz` with `integrator`.
+    /// Prepares `vehicle` for runs at `sample_rate_hz` with `integrator` (the exact one in
+    /// modal form where it is well conditioned).
     pub fn new(
         vehicle: &'a VehicleModel,
         sample_rate_hz: f64,
         integrator: IntegratorKind,
+    ) -> Result<Self> {
+        Self::with_form(vehicle, sample_rate_hz, integrator, FormChoice::Auto)
+    }
+
+    /// As [`new`](Self::new), choosing the exact integrator's stepping form (`Dense` is the
+    /// reference the modal form is checked against).
+    pub fn with_form(
+        vehicle: &'a VehicleModel,
+        sample_rate_hz: f64,
+        integrator: IntegratorKind,
+        choice: FormChoice,
     ) -> Result<Self> {
         if !vehicle.has_track_input() {
             return Err(Invalid::new(
@@ -190,8 +207,12 @@ impl<'a> Simulator<'a> {
         let outputs = vehicle.outputs();
         let ss = StateSpace::new(vehicle.system(), &outputs)?;
         let dt = 1.0 / sample_rate_hz;
-        let disc = match integrator {
-            IntegratorKind::Exact => Some(Discretisation::first_order_hold(&ss.a, &ss.b, dt)),
+        let form = match integrator {
+            IntegratorKind::Exact => Some(block_form(
+                &ss,
+                &Discretisation::first_order_hold(&ss.a, &ss.b, dt),
+                choice,
+            )),
             IntegratorKind::Newmark { .. } => None,
         };
         let slowest_decay_s = slowest_time_constant(&ss);
@@ -199,11 +220,16 @@ impl<'a> Simulator<'a> {
             vehicle,
             outputs,
             ss,
-            disc,
+            form,
             integrator,
             sample_rate_hz,
             slowest_decay_s,
         })
+    }
+
+    /// The exact integrator's stepping form (`None` for HHT-α).
+    pub fn stepper(&self) -> Option<&StepperInfo> {
+        self.form.as_ref().map(|f| f.info())
     }
 
     /// The vehicle.
@@ -299,31 +325,50 @@ impl<'a> Simulator<'a> {
         let length = travel + max_offset + 2.0;
         check_run_memory(options.duration_s, self.vehicle.positions().len())?;
         let mut profile = track.stream(start, length, options.seed, None, max_offset)?;
-
-        let mut u = vec![0.0; 2 * nw];
-        let mut input_at = |k: usize, u: &mut [f64]| {
-            let s = v * k as f64 * dt;
-            for (j, d) in offsets.iter().enumerate() {
-                let (eta, slope) = profile.elevation_and_slope(s - d);
-                u[j] = eta;
-                u[nw + j] = v * slope;
-            }
+        let lp = Loop {
+            dt,
+            v,
+            offsets,
+            n_settle,
+            n_record,
         };
-        let mut integ: Box<dyn Integrator> = match (&self.disc, self.integrator) {
-            (Some(disc), _) => Box::new(ExactIntegrator::from_parts(self.ss.clone(), disc.clone())),
-            (None, IntegratorKind::Newmark { alpha }) => Box::new(NewmarkIntegrator::new(
-                self.vehicle.system(),
-                &self.outputs,
-                dt,
-                alpha,
-            )?),
+        let mut eta0 = vec![0.0; nw];
+        let mut etad0 = vec![0.0; nw];
+        lp.input_at(&mut profile, 0, &mut eta0, &mut etad0);
+        let q0 = self.static_equilibrium(&eta0);
+        let n = q0.len();
+        let n_out = self.outputs.len();
+        let mut stepper = match (&self.form, self.integrator) {
+            (Some(form), _) => {
+                // x = [q; q̇ − M⁻¹E_v η] at rest on the initial elevations.
+                let mut u0 = eta0.clone();
+                u0.extend_from_slice(&etad0);
+                let x0 = self.ss.state_from(q0.as_slice(), &vec![0.0; n], &u0);
+                let mut ws = Box::new(form.workspace());
+                form.set_state(&mut ws, x0.as_slice(), &eta0, &etad0);
+                Stepper::Block { form, ws }
+            }
+            (None, IntegratorKind::Newmark { alpha }) => {
+                let mut integ = Box::new(NewmarkIntegrator::new(
+                    self.vehicle.system(),
+                    &self.outputs,
+                    dt,
+                    alpha,
+                )?);
+                let mut u0 = eta0.clone();
+                u0.extend_from_slice(&etad0);
+                crate::integrate::Integrator::set_state(
+                    integ.as_mut(),
+                    q0.as_slice(),
+                    &vec![0.0; n],
+                    &u0,
+                );
+                Stepper::sample(integ, n_out, nw)
+            }
             (None, IntegratorKind::Exact) => {
-                unreachable!("exact integrator always has a discretisation")
+                unreachable!("the exact integrator always has a stepping form")
             }
         };
-        input_at(0, &mut u);
-        let q0 = self.static_equilibrium(&u[..nw]);
-        integ.set_state(q0.as_slice(), &vec![0.0; q0.len()], &u);
 
         let layout = self.layout();
         let info = RunInfo {
@@ -348,44 +393,17 @@ impl<'a> Simulator<'a> {
 
         let positions = self.vehicle.positions();
         let np = positions.len();
-        let n_out = self.outputs.len();
         let mut comfort: Vec<ComfortAccumulator> = (0..np)
             .map(|_| ComfortAccumulator::new(fs))
             .collect::<Result<_>>()?;
-        let mut values = vec![0.0; layout.channels.len()];
-        for k in 1..=(n_settle + n_record) {
-            input_at(k, &mut u);
-            integ.step(&u);
-            if k <= n_settle {
-                if k % 1024 == 0 && !integ.is_finite() {
-                    return Err(SimError::NonFinite {
-                        time_s: (k as f64 - n_settle as f64) * dt,
-                        quantity: "state".into(),
-                    }
-                    .into());
-                }
-                continue;
-            }
-            let t = (k - n_settle - 1) as f64 * dt;
-            integ.outputs(&mut values[..n_out]);
-            for j in 0..nw {
-                values[n_out + j] = u[j];
-                values[n_out + nw + j] = u[nw + j] / v;
-            }
-            let base = n_out + 2 * nw;
-            for (i, acc) in comfort.iter_mut().enumerate() {
-                values[base + i] = acc.push(values[i]);
-                values[base + np + i] = acc.continuous_comfort().unwrap_or(f64::NAN);
-            }
-            if let Some(i) = values[..base + np].iter().position(|x| !x.is_finite()) {
-                return Err(SimError::NonFinite {
-                    time_s: t,
-                    quantity: layout.channels[i].name.clone(),
-                }
-                .into());
-            }
-            sink.sample(t, &values)?;
-        }
+        lp.run(
+            &mut profile,
+            &mut stepper,
+            &mut comfort,
+            n_out,
+            &layout,
+            sink,
+        )?;
 
         let mut results = Vec::with_capacity(np);
         let mut spectra = Vec::with_capacity(np);
@@ -417,6 +435,7 @@ impl<'a> Simulator<'a> {
             integrator: info.integrator,
             settle_s: n_settle as f64 * dt,
             carbody_first_bending_hz: self.vehicle.carbody_first_bending_hz(),
+            stepper: self.stepper().cloned(),
             positions: results,
         })
     }

@@ -542,6 +542,9 @@ impl TraceSink for NullSink {
     fn finish(&mut self, _: &crate::sim::trace::RunSummary) -> Result<()> {
         Ok(())
     }
+    fn records(&self) -> bool {
+        false
+    }
 }
 
 /// Seed means, spreads and changes against the base, per variant, speed and position, in plan

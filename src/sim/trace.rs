@@ -67,6 +67,11 @@ pub trait TraceSink {
     fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()>;
     /// Called once after the last sample, with the run's summary (spectra per position).
     fn finish(&mut self, summary: &RunSummary) -> Result<()>;
+    /// Whether the sink keeps samples: a run computes every channel of the layout only for a
+    /// sink that does, and otherwise only what comfort needs (and calls `sample` not at all).
+    fn records(&self) -> bool {
+        true
+    }
 }
 
 /// One-sided acceleration PSDs at a comfort position (Welch of the recorded trace, or the
@@ -156,5 +161,8 @@ impl TraceSink for Tee<'_> {
     }
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
         self.sinks.iter_mut().try_for_each(|s| s.finish(summary))
+    }
+    fn records(&self) -> bool {
+        self.sinks.iter().any(|s| s.records())
     }
 }

@@ -151,7 +151,12 @@ impl Profile {
 
     /// Elevation (m) and slope (m/m) at `s_m` together: `(elevation(s), slope(s))`.
     pub fn elevation_and_slope(&self, s_m: f64) -> (f64, f64) {
-        (self.elevation(s_m), self.slope(s_m))
+        // One interval search for both; the same arithmetic as `elevation` and `slope`.
+        let (z, m) = self.base_elevation_and_slope(s_m);
+        (
+            z + self.defects.iter().map(|d| d.elevation(s_m)).sum::<f64>(),
+            m + self.defects.iter().map(|d| d.slope(s_m)).sum::<f64>(),
+        )
     }
 
     /// Elevation (m) and slope (m/m) of the random (or measured) part alone at `s_m`, without

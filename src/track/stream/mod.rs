@@ -278,7 +278,7 @@ impl ProfileStream {
             let Kind::Fixed(p) = &self.kind else {
                 unreachable!()
             };
-            return (p.elevation(s_m), p.slope(s_m));
+            return p.elevation_and_slope(s_m);
         };
         if s_m > self.furthest_m {
             self.furthest_m = s_m;
@@ -299,7 +299,7 @@ impl ProfileStream {
             && let Some(p) = &b.first
         {
             // The one-shot profile, read exactly as before streaming.
-            return (p.elevation(s_m), p.slope(s_m));
+            return p.elevation_and_slope(s_m);
         }
         let (z, m) = b.eval(s_m);
         let dz: f64 = self.defects.iter().map(|d| d.elevation(s_m)).sum();

@@ -1,0 +1,338 @@
+//! Block stepping of the exactly discretised system: a block of steps at a time, the input term
+//! and the outputs as products over the whole block, the state recurrence in between.
+//!
+//! **The recurrence.** In coordinates `w` with `x = T w` (`T` = I for the dense form, the modal
+//! transform of [`crate::integrate::modal`] otherwise) the first-order-hold step
+//! `x_{k+1} = Φ x_k + Γ0 η_k + Γ1 η_{k+1}` reads `w_{k+1} = Λ w_k + G0 η_k + G1 η_{k+1}`, with
+//! `Λ = T⁻¹ΦT`, `G0 = T⁻¹Γ0`, `G1 = T⁻¹Γ1`. The shifted state `w̃_k = w_k − G1 η_k` removes
+//! the half of the input work that `η_{k+1}` costs:
+//!
+//! ```text
+//! w̃_{k+1} = w_{k+1} − G1 η_{k+1} = Λ w_k + G0 η_k = Λ w̃_k + H η_k,   H = Λ G1 + G0,
+//! y_k = C x_k + D_η η_k + D_η̇ η̇_k = C̃ w̃_k + D̃ η_k + D_η̇ η̇_k,   C̃ = C T,  D̃ = C̃ G1 + D_η.
+//! ```
+//!
+//! An exact rewriting: the results equal the plain recurrence's to rounding.
+//!
+//! **A block** of `L` steps ([`BLOCK_STEPS`]): the caller samples the track under every
+//! wheelset for the block (`η`, `η̇`: `n_w × L`, one row per wheelset); `P = H·[η_{k−1} …]` is one
+//! (`n_s × n_w`)·(`n_w × L`) product; the recurrence `w̃ ← Λ w̃ + P_k` runs over the block,
+//! writing each state over its `P` column; the outputs the run needs are one
+//! (`n_y × n_s`)·(`n_s × L`) product. All buffers are state-major (row `i` holds state `i` for
+//! the block's steps), so the two products are `axpy`s along the block that the compiler
+//! vectorises; each has a fixed order of operations, so a run gives the same bits on any machine
+//! and thread count (no library kernel chosen at run time). Nothing allocates while stepping.
+//!
+//! **Force hook** ([`ForceHook`], the extension point for non-linear force elements): an element
+//! senses `s_k = S_x x_k + S_u [η_k; η̇_k]` (deflections, velocities) and returns generalised
+//! forces `f_k = F(s_k)`, held over the step (zero-order hold, `Γ_f = ∫₀^Δt e^{As} ds B_f`). The
+//! linear part stays exact and fast; with a hook the recurrence calls it once per step (the
+//! products over the block are unchanged).
+
+mod kernels;
+
+use nalgebra::DMatrix;
+
+use crate::integrate::exact::Discretisation;
+use crate::integrate::modal::{ModalBlocks, StepperInfo};
+
+/// Steps per block: the state-major buffers (`n_s × L` values) of a 44-state model stay within a
+/// 32-KiB L1 data cache per buffer up to L = 64… a few hundred; 128 measured fastest.
+pub const BLOCK_STEPS: usize = 128;
+
+/// The state transition in the stepping coordinates.
+#[derive(Debug, Clone)]
+pub enum Transition {
+    /// Real block-diagonal (2×2 pairs, 1×1, small dense clusters): O(n) per step.
+    Modal(ModalBlocks),
+    /// The dense `Φ` (row-major), O(n²) per step: the reference, and the fallback.
+    Dense(Vec<f64>),
+}
+
+/// Force input of non-linear elements (see [`ForceHook`]), in the physical state coordinates.
+#[derive(Debug, Clone)]
+pub struct ForceInput {
+    /// Continuous input matrix of the forces on the state `ẋ` (n_s × n_f).
+    pub b: DMatrix<f64>,
+    /// Sensed quantities from the state (n_sense × n_s).
+    pub sense_x: DMatrix<f64>,
+    /// Sensed quantities from the input `[η; η̇]` (n_sense × 2 n_w).
+    pub sense_u: DMatrix<f64>,
+}
+
+/// A non-linear force law, called once per step with what its elements sense.
+pub trait ForceHook {
+    /// Writes the forces `force` (length n_f) for the sensed values `sensed` (length n_sense).
+    fn force(&mut self, sensed: &[f64], force: &mut [f64]);
+}
+
+/// The discretised system ready for block stepping (immutable, shared by runs).
+#[derive(Debug, Clone)]
+pub struct BlockForm {
+    pub(crate) ns: usize,
+    pub(crate) nw: usize,
+    pub(crate) transition: Transition,
+    /// `x = T w`; `None` when T = I (dense form).
+    pub(crate) t: Option<DMatrix<f64>>,
+    pub(crate) t_inv: Option<DMatrix<f64>>,
+    /// `G1` (n_s × n_w) in stepping coordinates, for `w = w̃ + G1 η`.
+    pub(crate) g1: DMatrix<f64>,
+    /// `H = Λ G1 + G0`, column-major (n_s × n_w).
+    pub(crate) h: Vec<f64>,
+    /// Output rows: `C̃` row-major (n_y × n_s), `D̃` and `D_η̇` row-major (n_y × n_w).
+    pub(crate) c: Vec<f64>,
+    pub(crate) d_eta: Vec<f64>,
+    pub(crate) d_etad: Vec<f64>,
+    pub(crate) n_out: usize,
+    pub(crate) force: Option<ForceForm>,
+    pub(crate) info: StepperInfo,
+}
+
+/// The force input in stepping coordinates.
+#[derive(Debug, Clone)]
+pub(crate) struct ForceForm {
+    pub(crate) nf: usize,
+    pub(crate) n_sense: usize,
+    /// `T⁻¹Γ_f`, column-major (n_s × n_f).
+    pub(crate) gf: Vec<f64>,
+    /// `S_x T`, row-major (n_sense × n_s).
+    pub(crate) sx: Vec<f64>,
+    /// `S_x T G1 + S_u[:, η]` and `S_u[:, η̇]`, row-major (n_sense × n_w).
+    pub(crate) s_eta: Vec<f64>,
+    pub(crate) s_etad: Vec<f64>,
+}
+
+/// A run's stepping state and scratch, sized once.
+#[derive(Debug, Clone)]
+pub struct BlockWorkspace {
+    /// Shifted state `w̃` at the last step taken.
+    w: Vec<f64>,
+    /// `η`, `η̇` at the last step taken.
+    eta_prev: Vec<f64>,
+    etad_prev: Vec<f64>,
+    /// Input term, then the states of the block (n_s × L, state-major).
+    states: Vec<f64>,
+    /// Scratch state (dense recurrence, hook).
+    tmp: Vec<f64>,
+    sensed: Vec<f64>,
+    forces: Vec<f64>,
+    /// Outputs of the block (n_y × L, output-major).
+    y: Vec<f64>,
+    /// Steps in the current block.
+    count: usize,
+}
+
+impl BlockWorkspace {
+    /// The outputs of the last block: row `o` (output `o`), its first `count` values.
+    pub fn output(&self, o: usize) -> &[f64] {
+        &self.y[o * BLOCK_STEPS..o * BLOCK_STEPS + self.count]
+    }
+
+    /// Steps in the last block.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// True when every component of the current state is finite.
+    pub fn is_finite(&self) -> bool {
+        self.w.iter().all(|v| v.is_finite())
+    }
+}
+
+impl BlockForm {
+    /// Builds the form in coordinates `x = T w` (`t = None`: T = I) from the discretisation,
+    /// the transition `Λ = T⁻¹ΦT` (already reduced to its blocks) and the output maps on the
+    /// physical state and input (`out_x`: n_y × n_s, `out_u`: n_y × 2 n_w).
+    pub(crate) fn new(
+        transition: Transition,
+        t: Option<(DMatrix<f64>, DMatrix<f64>)>,
+        disc: &Discretisation,
+        out_x: &DMatrix<f64>,
+        out_u: &DMatrix<f64>,
+        info: StepperInfo,
+    ) -> BlockForm {
+        let ns = disc.phi.nrows();
+        let nw = disc.gamma0.ncols();
+        let (t, t_inv) = match t {
+            Some((t, ti)) => (Some(t), Some(ti)),
+            None => (None, None),
+        };
+        let to_w = |m: &DMatrix<f64>| match &t_inv {
+            Some(ti) => ti * m,
+            None => m.clone(),
+        };
+        let g0 = to_w(&disc.gamma0);
+        let g1 = to_w(&disc.gamma1);
+        let mut lam_g1 = DMatrix::zeros(ns, nw);
+        for j in 0..nw {
+            let col: Vec<f64> = g1.column(j).iter().copied().collect();
+            let mut out = vec![0.0; ns];
+            kernels::apply_transition(&transition, &col, &mut out);
+            lam_g1.column_mut(j).copy_from_slice(&out);
+        }
+        let h = &lam_g1 + &g0;
+        let c_w = match &t {
+            Some(t) => out_x * t,
+            None => out_x.clone(),
+        };
+        let d_eta = &c_w * &g1 + out_u.columns(0, nw);
+        let d_etad = out_u.columns(nw, nw).into_owned();
+        BlockForm {
+            ns,
+            nw,
+            transition,
+            g1,
+            h: h.as_slice().to_vec(),
+            c: row_major(&c_w),
+            d_eta: row_major(&d_eta),
+            d_etad: row_major(&d_etad),
+            n_out: out_x.nrows(),
+            t,
+            t_inv,
+            force: None,
+            info,
+        }
+    }
+
+    /// Adds the force input of non-linear elements (see [`ForceHook`]); `dt_s` is the step, `a`
+    /// the continuous state matrix the form was built from.
+    pub fn with_force_input(mut self, a: &DMatrix<f64>, input: &ForceInput, dt_s: f64) -> Self {
+        let ns = self.ns;
+        let nf = input.b.ncols();
+        // Zero-order hold: the block [Φ, Γ_f] of exp([[AΔt, B_fΔt], [0, 0]]).
+        let mut aug = DMatrix::zeros(ns + nf, ns + nf);
+        aug.view_mut((0, 0), (ns, ns)).copy_from(&(a * dt_s));
+        aug.view_mut((0, ns), (ns, nf))
+            .copy_from(&(&input.b * dt_s));
+        let gamma_f = aug.exp().view((0, ns), (ns, nf)).into_owned();
+        let gf = match &self.t_inv {
+            Some(ti) => ti * gamma_f,
+            None => gamma_f,
+        };
+        let sx = match &self.t {
+            Some(t) => &input.sense_x * t,
+            None => input.sense_x.clone(),
+        };
+        let nw = self.nw;
+        let s_eta = &sx * &self.g1 + input.sense_u.columns(0, nw);
+        let s_etad = input.sense_u.columns(nw, nw).into_owned();
+        self.force = Some(ForceForm {
+            nf,
+            n_sense: input.sense_x.nrows(),
+            gf: gf.as_slice().to_vec(),
+            sx: row_major(&sx),
+            s_eta: row_major(&s_eta),
+            s_etad: row_major(&s_etad),
+        });
+        self
+    }
+
+    /// Which stepper this is and why.
+    pub fn info(&self) -> &StepperInfo {
+        &self.info
+    }
+
+    /// The modal form's (2×2 blocks, 1×1 blocks, dense cluster blocks); `None` when dense.
+    pub fn modal_shape(&self) -> Option<(usize, usize, usize)> {
+        match &self.transition {
+            Transition::Modal(m) => Some(m.shape()),
+            Transition::Dense(_) => None,
+        }
+    }
+
+    /// State size n_s.
+    pub fn states(&self) -> usize {
+        self.ns
+    }
+
+    /// Number of outputs the form can compute (the leading ones are computed on request).
+    pub fn outputs_len(&self) -> usize {
+        self.n_out
+    }
+
+    /// A workspace for one run, at rest with zero input.
+    pub fn workspace(&self) -> BlockWorkspace {
+        let (ns, nw) = (self.ns, self.nw);
+        let (n_sense, nf) = self.force.as_ref().map_or((0, 0), |f| (f.n_sense, f.nf));
+        BlockWorkspace {
+            w: vec![0.0; ns],
+            eta_prev: vec![0.0; nw],
+            etad_prev: vec![0.0; nw],
+            states: vec![0.0; ns * BLOCK_STEPS],
+            tmp: vec![0.0; ns],
+            sensed: vec![0.0; n_sense],
+            forces: vec![0.0; nf],
+            y: vec![0.0; self.n_out * BLOCK_STEPS],
+            count: 0,
+        }
+    }
+
+    /// Sets the physical state `x` and the input `η`, `η̇` (one value per wheelset) at the
+    /// current time.
+    pub fn set_state(&self, ws: &mut BlockWorkspace, x: &[f64], eta: &[f64], etad: &[f64]) {
+        let xv = nalgebra::DVector::from_column_slice(x);
+        let w = match &self.t_inv {
+            Some(ti) => ti * xv,
+            None => xv,
+        };
+        for i in 0..self.ns {
+            let shift: f64 = (0..self.nw).map(|j| self.g1[(i, j)] * eta[j]).sum();
+            ws.w[i] = w[i] - shift;
+        }
+        ws.eta_prev.copy_from_slice(eta);
+        ws.etad_prev.copy_from_slice(etad);
+        ws.count = 0;
+    }
+
+    /// The physical state `x` at the last step taken (allocates: for tests and set-up).
+    pub fn state(&self, ws: &BlockWorkspace) -> Vec<f64> {
+        let mut w = nalgebra::DVector::from_column_slice(&ws.w);
+        w += &self.g1 * nalgebra::DVector::from_column_slice(&ws.eta_prev);
+        match &self.t {
+            Some(t) => (t * w).iter().copied().collect(),
+            None => w.iter().copied().collect(),
+        }
+    }
+
+    /// Advances `count` ≤ [`BLOCK_STEPS`] steps to the inputs `eta`, `etad` (state-major:
+    /// `eta[j·L + k]` is wheelset j at the block's step k, L = [`BLOCK_STEPS`]); then computes
+    /// the first `outputs` outputs at each of those steps (read them with
+    /// [`BlockWorkspace::output`]). `hook` must be given exactly when the form has a force input.
+    pub fn advance(
+        &self,
+        ws: &mut BlockWorkspace,
+        eta: &[f64],
+        etad: &[f64],
+        count: usize,
+        outputs: usize,
+        hook: Option<&mut dyn ForceHook>,
+    ) {
+        assert!(count <= BLOCK_STEPS && outputs <= self.n_out);
+        assert!(eta.len() >= self.nw * BLOCK_STEPS && etad.len() >= self.nw * BLOCK_STEPS);
+        assert_eq!(
+            hook.is_some(),
+            self.force.is_some(),
+            "force hook and force input"
+        );
+        kernels::input_term(self, ws, eta, count);
+        match (hook, &self.force) {
+            (Some(hook), Some(force)) => {
+                kernels::recurrence_hooked(self, force, ws, eta, etad, count, hook)
+            }
+            _ => kernels::recurrence(self, ws, count),
+        }
+        let last = count.saturating_sub(1);
+        if count > 0 {
+            for j in 0..self.nw {
+                ws.eta_prev[j] = eta[j * BLOCK_STEPS + last];
+                ws.etad_prev[j] = etad[j * BLOCK_STEPS + last];
+            }
+        }
+        ws.count = count;
+        kernels::outputs(self, ws, eta, etad, count, outputs);
+    }
+}
+
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    m.transpose().as_slice().to_vec()
+}

@@ -1,0 +1,309 @@
+//! The modal (block-diagonal) stepper against the dense exact stepper: the same discretisation
+//! in other coordinates, so the outputs must agree to rounding — on every shipped vehicle and
+//! variant over a 300-s run, and on exactly repeated, nearly repeated and defective spectra.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{DMatrix, DVector};
+use railride::integrate::block::{BLOCK_STEPS as L, BlockForm, ForceHook, ForceInput};
+use railride::integrate::exact::Discretisation;
+use railride::integrate::modal::{FormChoice, block_form};
+use railride::integrate::state_space::StateSpace;
+use railride::model::VehicleModel;
+use railride::model::system::{LinearSystem, OutputDef};
+use railride::track::TrackModel;
+
+fn data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// The two forms of one system at step `dt`.
+fn forms(sys: &LinearSystem, outputs: &[OutputDef], dt: f64) -> (BlockForm, BlockForm) {
+    let ss = StateSpace::new(sys, outputs).unwrap();
+    let disc = Discretisation::first_order_hold(&ss.a, &ss.b, dt);
+    (
+        block_form(&ss, &disc, FormChoice::Auto),
+        block_form(&ss, &disc, FormChoice::Dense),
+    )
+}
+
+/// Steps both forms `steps` steps from rest on the inputs `input(k, eta, etad)` and returns,
+/// per output, max|y_a − y_b| / max|y_b| (the worst relative disagreement over the record).
+fn disagreement(
+    a: &BlockForm,
+    b: &BlockForm,
+    nw: usize,
+    steps: usize,
+    mut input: impl FnMut(usize, &mut [f64], &mut [f64]),
+) -> Vec<f64> {
+    let n_out = a.outputs_len();
+    let (mut wa, mut wb) = (a.workspace(), b.workspace());
+    let x0 = vec![0.0; a.states()];
+    let (mut e0, mut d0) = (vec![0.0; nw], vec![0.0; nw]);
+    input(0, &mut e0, &mut d0);
+    a.set_state(&mut wa, &x0, &e0, &d0);
+    b.set_state(&mut wb, &x0, &e0, &d0);
+    let mut eta = vec![0.0; nw * L];
+    let mut etad = vec![0.0; nw * L];
+    let mut diff = vec![0.0f64; n_out];
+    let mut peak = vec![0.0f64; n_out];
+    let (mut e, mut d) = (vec![0.0; nw], vec![0.0; nw]);
+    let mut k = 0;
+    while k < steps {
+        let count = (steps - k).min(L);
+        for s in 0..count {
+            input(k + 1 + s, &mut e, &mut d);
+            for j in 0..nw {
+                eta[j * L + s] = e[j];
+                etad[j * L + s] = d[j];
+            }
+        }
+        a.advance(&mut wa, &eta, &etad, count, n_out, None);
+        b.advance(&mut wb, &eta, &etad, count, n_out, None);
+        for o in 0..n_out {
+            for (ya, yb) in wa.output(o).iter().zip(wb.output(o)) {
+                diff[o] = diff[o].max((ya - yb).abs());
+                peak[o] = peak[o].max(yb.abs());
+            }
+        }
+        k += count;
+    }
+    diff.iter()
+        .zip(&peak)
+        .map(|(d, p)| if *p > 0.0 { d / p } else { *d })
+        .collect()
+}
+
+/// Every shipped vehicle on wheelsets and every variant: modal form chosen, outputs (all 20+
+/// channels: accelerations, displacements, bogie motions, suspension deflections and forces)
+/// within 1e-10 of the dense stepper's over 300 s at 1 kHz and 200 km/h on the ORE B176 low
+/// track. 1e-10 is the bound; rounding of the two forms differs by ≈ cond(T)·ε per step.
+#[test]
+fn modal_equals_dense_on_every_shipped_vehicle_and_variant() {
+    let track = TrackModel::load(&data("tracks/ore-b176-low.toml")).unwrap();
+    let fs = 1000.0;
+    let v = 200.0 / 3.6;
+    let steps = 300_000;
+    for file in ["vehicles/coach.toml", "vehicles/manchester.toml"] {
+        let path = data(file);
+        let mut names = vec![None];
+        names.extend(
+            VehicleModel::variant_names(&path)
+                .unwrap()
+                .into_iter()
+                .map(Some),
+        );
+        for name in names {
+            let model = VehicleModel::load(&path, name.as_deref()).unwrap();
+            let sys = model.system();
+            let (modal, dense) = forms(sys, &model.outputs(), 1.0 / fs);
+            let info = modal.info();
+            assert_eq!(info.form, "modal", "{file} {name:?}: {:?}", info.reason);
+            let offsets = sys.wheelset_offsets_m.clone();
+            let nw = offsets.len();
+            let lead = offsets.iter().copied().fold(0.0, f64::max);
+            let mut profile = track
+                .stream(
+                    -lead - 1.0,
+                    v * steps as f64 / fs + lead + 2.0,
+                    7,
+                    None,
+                    lead,
+                )
+                .unwrap();
+            let worst = disagreement(&modal, &dense, nw, steps, |k, eta, etad| {
+                let s = v * k as f64 / fs;
+                for (j, d) in offsets.iter().enumerate() {
+                    let (z, m) = profile.elevation_and_slope(s - d);
+                    eta[j] = z;
+                    etad[j] = v * m;
+                }
+            });
+            let max = worst.iter().copied().fold(0.0, f64::max);
+            eprintln!(
+                "{file} {name:?}: n_s = {}, cond(T) = {:.3e}, worst relative output difference {max:.2e}",
+                info.states,
+                info.condition.unwrap()
+            );
+            assert!(max <= 1e-10, "{file} {name:?}: {worst:?}");
+        }
+    }
+}
+
+/// Two identical, uncoupled base-excited oscillators: every eigenvalue exactly repeated (but
+/// not defective). The modal form splits the repeated pairs into independent 2×2 blocks and
+/// agrees with the dense form to 1e-12 under a swept-sine input.
+#[test]
+fn exactly_repeated_eigenvalues_are_stepped_in_2x2_blocks() {
+    let (m, c, k) = (1000.0, 2000.0, 4.0e5);
+    let sys = common::system(
+        DMatrix::from_diagonal(&DVector::from_vec(vec![m, m])),
+        DMatrix::from_diagonal(&DVector::from_vec(vec![c, c])),
+        DMatrix::from_diagonal(&DVector::from_vec(vec![k, k])),
+        DMatrix::from_row_slice(2, 2, &[k, 0.0, 0.0, k]),
+        DMatrix::from_row_slice(2, 2, &[c, 0.0, 0.0, c]),
+        vec![0.0, 3.0],
+    );
+    let outputs = vec![common::accel_output(&sys, 0), common::accel_output(&sys, 1)];
+    let (modal, dense) = forms(&sys, &outputs, 1e-3);
+    assert_eq!(modal.info().form, "modal");
+    assert_eq!(
+        modal.modal_shape(),
+        Some((2, 0, 0)),
+        "two 2×2 blocks, no cluster"
+    );
+    let worst = disagreement(&modal, &dense, 2, 20_000, chirp);
+    assert!(worst.iter().all(|w| *w <= 1e-12), "{worst:?}");
+}
+
+/// Two oscillators whose frequencies differ by 1e-7 (relative), weakly coupled: nearly
+/// repeated eigenvalues share one invariant subspace (a dense 4×4 cluster block); the form is
+/// still modal and agrees with the dense one to 1e-12.
+#[test]
+fn nearly_repeated_eigenvalues_share_a_cluster_block() {
+    let (m, c, k) = (1000.0, 2000.0, 4.0e5);
+    let k2 = k * (1.0 + 2e-7);
+    let kc = 1e-3 * k;
+    let sys = common::system(
+        DMatrix::from_diagonal(&DVector::from_vec(vec![m, m])),
+        DMatrix::from_diagonal(&DVector::from_vec(vec![c, c])),
+        DMatrix::from_row_slice(2, 2, &[k + kc, -kc, -kc, k2 + kc]),
+        DMatrix::from_row_slice(2, 2, &[k, 0.0, 0.0, k2]),
+        DMatrix::from_row_slice(2, 2, &[c, 0.0, 0.0, c]),
+        vec![0.0, 3.0],
+    );
+    let outputs = vec![common::accel_output(&sys, 0), common::accel_output(&sys, 1)];
+    let (modal, dense) = forms(&sys, &outputs, 1e-3);
+    assert_eq!(modal.info().form, "modal", "{:?}", modal.info().reason);
+    let worst = disagreement(&modal, &dense, 2, 20_000, chirp);
+    assert!(worst.iter().all(|w| *w <= 1e-12), "{worst:?}");
+
+    // Frequencies 1e-3 apart (relative) are separate 2×2 blocks.
+    let k3 = k * 1.002;
+    let sys = common::system(
+        DMatrix::from_diagonal(&DVector::from_vec(vec![m, m])),
+        DMatrix::from_diagonal(&DVector::from_vec(vec![c, c])),
+        DMatrix::from_row_slice(2, 2, &[k + kc, -kc, -kc, k3 + kc]),
+        DMatrix::from_row_slice(2, 2, &[k, 0.0, 0.0, k3]),
+        DMatrix::from_row_slice(2, 2, &[c, 0.0, 0.0, c]),
+        vec![0.0, 3.0],
+    );
+    let (modal, dense) = forms(&sys, &outputs, 1e-3);
+    assert_eq!(modal.modal_shape(), Some((2, 0, 0)));
+    let worst = disagreement(&modal, &dense, 2, 20_000, chirp);
+    assert!(worst.iter().all(|w| *w <= 1e-12), "{worst:?}");
+}
+
+/// A critically damped oscillator has a defective double eigenvalue (a Jordan block, no
+/// eigenvector basis). Its two eigenvalues form one cluster whose invariant subspace (here the
+/// whole space) is stepped as one dense 2×2 block: still the modal form, equal to the dense
+/// one to 1e-12.
+#[test]
+fn a_defective_double_eigenvalue_is_one_cluster_block() {
+    let (m, k) = (1000.0f64, 4.0e5f64);
+    let c = 2.0 * (k * m).sqrt();
+    let sys = common::base_oscillator(m, c, k);
+    let outputs = vec![common::accel_output(&sys, 0)];
+    let (modal, dense) = forms(&sys, &outputs, 1e-3);
+    assert_eq!(modal.info().form, "modal", "{:?}", modal.info().reason);
+    assert_eq!(modal.modal_shape(), Some((0, 0, 1)));
+    let worst = disagreement(&modal, &dense, 1, 5_000, chirp);
+    assert!(worst.iter().all(|w| *w <= 1e-12), "{worst:?}");
+}
+
+/// Just below critical damping the pair λ, λ̄ is 1.1e-4 apart (relative), so it is not
+/// clustered, but its eigenvectors are nearly parallel: cond(T) ≈ 1/(Im λ/|λ|) ≈ 2e4 exceeds
+/// the bound, and the form falls back to the dense stepper, saying why.
+#[test]
+fn an_ill_conditioned_transform_falls_back_to_the_dense_form() {
+    let (m, k) = (1000.0f64, 4.0e5f64);
+    let im_rel = 5.5e-5f64; // Im λ / |λ| = sqrt(1 − ζ²)
+    let zeta = (1.0 - im_rel * im_rel).sqrt();
+    let c = 2.0 * zeta * (k * m).sqrt();
+    let sys = common::base_oscillator(m, c, k);
+    let outputs = vec![common::accel_output(&sys, 0)];
+    let (auto, dense) = forms(&sys, &outputs, 1e-3);
+    let info = auto.info();
+    assert_eq!(info.form, "dense", "cond {:?}", info.condition);
+    let reason = info.reason.clone().unwrap();
+    assert!(reason.contains("ill-conditioned"), "{reason}");
+    let worst = disagreement(&auto, &dense, 1, 5_000, chirp);
+    assert!(
+        worst.iter().all(|w| *w == 0.0),
+        "the same dense stepper: {worst:?}"
+    );
+}
+
+/// A swept sine 0.5–40 Hz on every wheelset, delayed by 0.05 s per wheelset.
+fn chirp(k: usize, eta: &mut [f64], etad: &mut [f64]) {
+    let w = |t: f64| 2.0 * std::f64::consts::PI * (0.5 + 2.0 * t);
+    for j in 0..eta.len() {
+        let t = k as f64 * 1e-3 - 0.05 * j as f64;
+        let phase = 2.0 * std::f64::consts::PI * (0.5 * t + t * t);
+        eta[j] = 1e-3 * phase.sin();
+        etad[j] = 1e-3 * w(t) * phase.cos();
+    }
+}
+
+/// A linear spring added through the force hook (the extension point for non-linear elements)
+/// against the same spring assembled into `K`: the hook holds the force over each step (zero-
+/// order hold on the state), so the two converge at first order in Δt (error ratio ≈ 2 per
+/// halving, checked in [1.7, 2.3]).
+#[test]
+fn force_hook_converges_to_the_assembled_element() {
+    let (m, c, k, k_extra) = (1000.0, 3000.0, 4.0e5, 1.5e5);
+    let with_k = common::base_oscillator(m, c, k + k_extra);
+    let without = common::base_oscillator(m, c, k);
+    struct Spring(f64);
+    impl ForceHook for Spring {
+        fn force(&mut self, sensed: &[f64], force: &mut [f64]) {
+            force[0] = -self.0 * (sensed[0] - sensed[1]);
+        }
+    }
+    let error = |dt: f64| {
+        let outputs = vec![common::disp_output(&without, 0)];
+        let ss = StateSpace::new(&without, &outputs).unwrap();
+        let disc = Discretisation::first_order_hold(&ss.a, &ss.b, dt);
+        // The force acts on q̈ (state rows n..2n) through M⁻¹; it senses q − η.
+        let input = ForceInput {
+            b: DMatrix::from_row_slice(2, 1, &[0.0, 1.0 / m]),
+            sense_x: DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]),
+            sense_u: DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1.0, 0.0]),
+        };
+        let hooked = block_form(&ss, &disc, FormChoice::Auto).with_force_input(&ss.a, &input, dt);
+        let (reference, _) = forms(&with_k, &outputs, dt);
+        let steps = (2.0 / dt).round() as usize;
+        let (mut wh, mut wr) = (hooked.workspace(), reference.workspace());
+        hooked.set_state(&mut wh, &[0.0, 0.0], &[0.0], &[0.0]);
+        reference.set_state(&mut wr, &[0.0, 0.0], &[0.0], &[0.0]);
+        let (mut eta, mut etad) = (vec![0.0; L], vec![0.0; L]);
+        let (mut worst, mut peak) = (0.0f64, 0.0f64);
+        let mut done = 0;
+        let mut spring = Spring(k_extra);
+        while done < steps {
+            let count = (steps - done).min(L);
+            for s in 0..count {
+                let t = (done + 1 + s) as f64 * dt;
+                eta[s] = 1e-2 * (1.0 - (-t / 0.05).exp());
+                etad[s] = 1e-2 / 0.05 * (-t / 0.05).exp();
+            }
+            hooked.advance(&mut wh, &eta, &etad, count, 1, Some(&mut spring));
+            reference.advance(&mut wr, &eta, &etad, count, 1, None);
+            for (a, b) in wh.output(0).iter().zip(wr.output(0)) {
+                worst = worst.max((a - b).abs());
+                peak = peak.max(b.abs());
+            }
+            done += count;
+        }
+        worst / peak
+    };
+    let e = [error(2e-3), error(1e-3), error(5e-4)];
+    eprintln!("hook vs assembled spring: {e:?}");
+    assert!(e[0] < 0.05, "{e:?}");
+    for w in e.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((1.7..=2.3).contains(&ratio), "{e:?}");
+    }
+}

@@ -10,6 +10,7 @@
 
 mod error;
 mod matched;
+pub mod plan;
 mod sos;
 mod weighting;
 mod welch;

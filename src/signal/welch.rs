@@ -14,8 +14,8 @@
 use std::fmt;
 use std::sync::Arc;
 
+use rustfft::Fft;
 use rustfft::num_complex::Complex64;
-use rustfft::{Fft, FftPlannerScalar};
 
 use crate::error::Invalid;
 use crate::signal::SignalError;
@@ -115,7 +115,7 @@ impl WelchAccumulator {
             .map(|m| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * m as f64 / nperseg as f64).cos())
             .collect();
         let sum_w2: f64 = window.iter().map(|w| w * w).sum();
-        let fft = FftPlannerScalar::<f64>::new().plan_fft_forward(nperseg);
+        let fft = crate::signal::plan::scalar_plan(nperseg, rustfft::FftDirection::Forward);
         let input = vec![0.0; nperseg];
         let output = vec![Complex64::new(0.0, 0.0); nperseg];
         let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];

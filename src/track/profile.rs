@@ -182,7 +182,12 @@ impl Profile {
         match self.extension {
             Extension::Periodic => {
                 let nf = n as f64;
-                let mut w = u.rem_euclid(nf);
+                // `rem_euclid` returns u itself for 0 ≤ u < n (fmod is exact): skip it there.
+                let mut w = if (0.0..nf).contains(&u) {
+                    u
+                } else {
+                    u.rem_euclid(nf)
+                };
                 if !w.is_finite() {
                     w = 0.0;
                 }

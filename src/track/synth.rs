@@ -21,7 +21,6 @@ use std::f64::consts::PI;
 
 use rand_chacha::ChaCha20Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
-use rustfft::FftPlannerScalar;
 use rustfft::num_complex::Complex64;
 
 /// Most grid points a synthesis may use (2²⁵ ≈ 33.5 million, ≈ 1 GB of working memory).
@@ -80,7 +79,7 @@ pub fn random_phase_series(
     debug_assert!(n >= 4 && n.is_multiple_of(2));
     let mut y = vec![Complex64::new(0.0, 0.0); n];
     random_phase_spectrum(psd, band, spacing_m, &mut phase_rng(seed), &mut y);
-    let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(n);
+    let fft = crate::signal::plan::scalar_plan(n, rustfft::FftDirection::Inverse);
     fft.process(&mut y);
     y.into_iter().map(|c| (c.re, c.im)).unzip()
 }

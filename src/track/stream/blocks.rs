@@ -4,8 +4,8 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
+use rustfft::Fft;
 use rustfft::num_complex::Complex64;
-use rustfft::{Fft, FftPlannerScalar};
 
 use crate::track::profile::{Profile, hermite};
 use crate::track::psd::Psd;
@@ -107,9 +107,9 @@ impl Blocks {
             &mut slot.data,
         );
         let n = self.n;
-        let fft = self
-            .fft
-            .get_or_insert_with(|| FftPlannerScalar::<f64>::new().plan_fft_inverse(n));
+        let fft = self.fft.get_or_insert_with(|| {
+            crate::signal::plan::scalar_plan(n, rustfft::FftDirection::Inverse)
+        });
         self.scratch
             .resize(fft.get_inplace_scratch_len(), Complex64::new(0.0, 0.0));
         fft.process_with_scratch(&mut slot.data, &mut self.scratch);
@@ -135,7 +135,13 @@ impl Blocks {
             .expect("a streamed block is held");
         let k = slot.index.unwrap_or(k);
         let n = self.n;
-        let u = ((s_m - self.block_start(k)) / self.spacing_m).rem_euclid(n as f64);
+        let u = (s_m - self.block_start(k)) / self.spacing_m;
+        // `rem_euclid` is the identity on [0, n) (fmod is exact).
+        let u = if (0.0..n as f64).contains(&u) {
+            u
+        } else {
+            u.rem_euclid(n as f64)
+        };
         let u = if u.is_finite() { u } else { 0.0 };
         let i = (u.floor() as usize).min(n - 1);
         let t = (u - i as f64).clamp(0.0, 1.0);

@@ -10,6 +10,12 @@
 //! `nperseg` is odd). [`WelchAccumulator`] does this while samples arrive, holding only one
 //! segment of samples and the running sum; [`welch`] runs the accumulator over a slice, so the
 //! two give bit-identical numbers.
+//!
+//! **Real FFT.** For an even `nperseg = 2h` the segment's transform is a half-length complex FFT
+//! of `z_m = x_{2m} + i·x_{2m+1}` (rustfft's scalar plan, no run-time SIMD selection) and the
+//! split `X_k = E_k + e^{−2πik/n}·O_k`, `E_k = (Z_k + Z̄_{h−k})/2`, `O_k = (Z_k − Z̄_{h−k})/(2i)`
+//! (`Z_h = Z_0`) for `k = 0 … h`: half the transform's work and memory. An odd `nperseg` uses
+//! the full-length complex transform.
 
 use std::fmt;
 use std::sync::Arc;
@@ -67,6 +73,8 @@ pub struct WelchAccumulator {
     input: Vec<f64>,
     output: Vec<Complex64>,
     scratch: Vec<Complex64>,
+    /// `e^{−2πik/n}`, k = 0 … n/2, for the real-FFT split (empty when `nperseg` is odd).
+    twiddles: Vec<Complex64>,
     first_nonfinite: Option<(u64, f64)>,
 }
 
@@ -115,9 +123,22 @@ impl WelchAccumulator {
             .map(|m| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * m as f64 / nperseg as f64).cos())
             .collect();
         let sum_w2: f64 = window.iter().map(|w| w * w).sum();
-        let fft = crate::signal::plan::scalar_plan(nperseg, rustfft::FftDirection::Forward);
+        let even = nperseg.is_multiple_of(2);
+        let len = if even { nperseg / 2 } else { nperseg };
+        let fft = crate::signal::plan::scalar_plan(len, rustfft::FftDirection::Forward);
+        let twiddles = if even {
+            (0..=nperseg / 2)
+                .map(|k| {
+                    let (s, c) =
+                        (-2.0 * std::f64::consts::PI * k as f64 / nperseg as f64).sin_cos();
+                    Complex64::new(c, s)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let input = vec![0.0; nperseg];
-        let output = vec![Complex64::new(0.0, 0.0); nperseg];
+        let output = vec![Complex64::new(0.0, 0.0); len];
         let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
         let nbins = nperseg / 2 + 1;
         Ok(WelchAccumulator {
@@ -136,6 +157,7 @@ impl WelchAccumulator {
             input,
             output,
             scratch,
+            twiddles,
             first_nonfinite: None,
         })
     }
@@ -185,13 +207,31 @@ impl WelchAccumulator {
         for (v, w) in self.input.iter_mut().zip(&self.window) {
             *v = (*v - mean) * w;
         }
-        for (o, &v) in self.output.iter_mut().zip(&self.input) {
-            *o = Complex64::new(v, 0.0);
-        }
-        self.fft
-            .process_with_scratch(&mut self.output, &mut self.scratch);
-        for (s, c) in self.sum.iter_mut().zip(&self.output) {
-            *s += c.norm_sqr();
+        if self.twiddles.is_empty() {
+            for (o, &v) in self.output.iter_mut().zip(&self.input) {
+                *o = Complex64::new(v, 0.0);
+            }
+            self.fft
+                .process_with_scratch(&mut self.output, &mut self.scratch);
+            for (s, c) in self.sum.iter_mut().zip(&self.output) {
+                *s += c.norm_sqr();
+            }
+        } else {
+            for (o, p) in self.output.iter_mut().zip(self.input.chunks_exact(2)) {
+                *o = Complex64::new(p[0], p[1]);
+            }
+            self.fft
+                .process_with_scratch(&mut self.output, &mut self.scratch);
+            let h = self.output.len();
+            for (k, (s, w)) in self.sum.iter_mut().zip(&self.twiddles).enumerate() {
+                let zk = self.output[k % h];
+                let zc = self.output[(h - k) % h].conj();
+                let e = (zk + zc) * 0.5;
+                let d = (zk - zc) * 0.5;
+                // O_k = d / i = −i·d.
+                let o = Complex64::new(d.im, -d.re);
+                *s += (e + w * o).norm_sqr();
+            }
         }
         self.n_segments += 1;
     }

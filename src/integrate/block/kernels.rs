@@ -48,10 +48,14 @@ pub(super) fn recurrence(form: &BlockForm, ws: &mut BlockWorkspace, count: usize
     let ns = form.ns;
     match &form.transition {
         Transition::Modal(m) => {
+            let (w, p) = (&mut ws.w[..ns], &mut ws.tmp[..ns]);
             for b in 0..count {
-                let states = &ws.states;
-                modal_step(m, &mut ws.w, |i| states[i * L + b]);
-                for (i, w) in ws.w.iter().enumerate() {
+                // Gather the step's input term, step on contiguous slices, scatter the state.
+                for (i, p) in p.iter_mut().enumerate() {
+                    *p = ws.states[i * L + b];
+                }
+                modal_step_slices(m, w, p);
+                for (i, w) in w.iter().enumerate() {
                     ws.states[i * L + b] = *w;
                 }
             }
@@ -116,6 +120,39 @@ pub(super) fn recurrence_hooked(
         for (i, w) in ws.w.iter().enumerate() {
             ws.states[i * L + b] = *w;
         }
+    }
+}
+
+/// One modal step in place on contiguous slices, `w ← Λ w + p` (the pairs' loop vectorises).
+#[inline(always)]
+fn modal_step_slices(m: &ModalBlocks, w: &mut [f64], p: &[f64]) {
+    let np = m.pairs;
+    let (first, rest) = w.split_at_mut(np);
+    let (second, rest) = rest.split_at_mut(np);
+    let (p1, prest) = p.split_at(np);
+    let (p2, prest) = prest.split_at(np);
+    let (pa, pb, pc, pd) = (&m.pa[..np], &m.pb[..np], &m.pc[..np], &m.pd[..np]);
+    for i in 0..np {
+        let (x0, x1) = (first[i], second[i]);
+        first[i] = pa[i] * x0 + pb[i] * x1 + p1[i];
+        second[i] = pc[i] * x0 + pd[i] * x1 + p2[i];
+    }
+    let ns1 = m.singles.len();
+    let (singles, rest) = rest.split_at_mut(ns1);
+    let (ps, prest) = prest.split_at(ns1);
+    for ((s, l), p) in singles.iter_mut().zip(&m.singles).zip(ps) {
+        *s = l * *s + p;
+    }
+    let mut off = 0;
+    for c in &m.clusters {
+        let n = c.size;
+        let x = &mut rest[off..off + n];
+        let mut tmp = [0.0f64; ModalBlocks::MAX_CLUSTER];
+        for (i, t) in tmp.iter_mut().enumerate().take(n) {
+            *t = dot(&c.matrix[i * n..(i + 1) * n], x) + prest[off + i];
+        }
+        x.copy_from_slice(&tmp[..n]);
+        off += n;
     }
 }
 

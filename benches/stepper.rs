@@ -1,0 +1,147 @@
+//! Today's dense exact stepper against the block stepper (modal and dense forms), side by side
+//! in one group, per step and per 300-s run at 1 kHz, for state sizes 20 / 28 / 44 (the coach
+//! with mode cut-offs of 100, 300 and 1000 Hz).
+//!
+//! - `sample dense, all outputs`: `ExactIntegrator::step` + `outputs` (every channel), what a
+//!   run did before the block stepper;
+//! - `block modal, comfort outputs`: what a run without a trace does now (the comfort
+//!   positions' accelerations only);
+//! - `block modal, all outputs` and `block dense, comfort outputs`: the two halves of the gain.
+//!
+//! Per 300-s run: 300 000 steps on a swept-sine input (the track sampling is not included).
+//! Short settings suffice: `cargo bench --bench stepper -- --warm-up-time 1 --measurement-time 3`.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use railride::integrate::Integrator;
+use railride::integrate::block::{BLOCK_STEPS as L, BlockForm};
+use railride::integrate::exact::{Discretisation, ExactIntegrator};
+use railride::integrate::modal::{FormChoice, block_form};
+use railride::integrate::state_space::StateSpace;
+use railride::model::VehicleModel;
+
+fn data(path: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+const STEPS: usize = 300_000;
+
+/// One period (1024 steps) of a multi-tone input per wheelset, tabulated so that the input
+/// costs a table read in every variant.
+struct Table(Vec<(f64, f64)>);
+
+impl Table {
+    fn new() -> Self {
+        Table(
+            (0..4 * 1024)
+                .map(|i| {
+                    let (j, k) = (i / 1024, i % 1024);
+                    let t = k as f64 * 1e-3 - 0.05 * j as f64;
+                    let w = 2.0 * std::f64::consts::PI * 5.0;
+                    (1e-3 * (w * t).sin(), 1e-3 * w * (w * t).cos())
+                })
+                .collect(),
+        )
+    }
+}
+
+fn input(table: &Table, k: usize, j: usize) -> (f64, f64) {
+    table.0[(j % 4) * 1024 + k % 1024]
+}
+
+fn run_sample(
+    table: &Table,
+    integ: &mut ExactIntegrator,
+    nw: usize,
+    n_out: usize,
+    steps: usize,
+) -> f64 {
+    let mut u = vec![0.0; 2 * nw];
+    let mut y = vec![0.0; n_out];
+    let mut acc = 0.0;
+    for k in 1..=steps {
+        for j in 0..nw {
+            let (e, d) = input(table, k, j);
+            u[j] = e;
+            u[nw + j] = d;
+        }
+        integ.step(&u);
+        integ.outputs(&mut y);
+        acc += y[0];
+    }
+    acc
+}
+
+fn run_block(table: &Table, form: &BlockForm, nw: usize, outputs: usize, steps: usize) -> f64 {
+    let mut ws = form.workspace();
+    let mut eta = vec![0.0; nw * L];
+    let mut etad = vec![0.0; nw * L];
+    let mut acc = 0.0;
+    let mut k = 0;
+    while k < steps {
+        let count = (steps - k).min(L);
+        for j in 0..nw {
+            for b in 0..count {
+                let (e, d) = input(table, k + 1 + b, j);
+                eta[j * L + b] = e;
+                etad[j * L + b] = d;
+            }
+        }
+        form.advance(&mut ws, &eta, &etad, count, outputs, None);
+        acc += ws.output(0)[0];
+        k += count;
+    }
+    acc
+}
+
+fn bench(c: &mut Criterion) {
+    let path = data("vehicles/coach.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let table = Table::new();
+    for (label, steps) in [("per step", L), ("per 300-s run", STEPS)] {
+        let mut group = c.benchmark_group(format!("stepper {label}"));
+        group.sample_size(10);
+        group.throughput(Throughput::Elements(steps as u64));
+        for cutoff in [100.0, 300.0, 1000.0] {
+            let t = text.replace(
+                "mode_cutoff_hz = 300.0",
+                &format!("mode_cutoff_hz = {cutoff:.1}"),
+            );
+            let v = VehicleModel::from_text(t, &path, Some("bars-12hz")).unwrap();
+            let outputs = v.outputs();
+            let n_out = outputs.len();
+            let np = v.positions().len();
+            let nw = v.system().wheelsets();
+            let ss = StateSpace::new(v.system(), &outputs).unwrap();
+            let ns = ss.a.nrows();
+            let disc = Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
+            let modal = block_form(&ss, &disc, FormChoice::Auto);
+            assert_eq!(modal.info().form, "modal");
+            let dense = block_form(&ss, &disc, FormChoice::Dense);
+            let mut integ = ExactIntegrator::from_parts(ss.clone(), disc.clone());
+            group.bench_with_input(
+                BenchmarkId::new("sample dense, all outputs", ns),
+                &ns,
+                |b, _| b.iter(|| run_sample(&table, &mut integ, nw, n_out, steps)),
+            );
+            group.bench_with_input(
+                BenchmarkId::new("block dense, comfort outputs", ns),
+                &ns,
+                |b, _| b.iter(|| run_block(&table, &dense, nw, np, steps)),
+            );
+            group.bench_with_input(
+                BenchmarkId::new("block modal, all outputs", ns),
+                &ns,
+                |b, _| b.iter(|| run_block(&table, &modal, nw, n_out, steps)),
+            );
+            group.bench_with_input(
+                BenchmarkId::new("block modal, comfort outputs", ns),
+                &ns,
+                |b, _| b.iter(|| run_block(&table, &modal, nw, np, steps)),
+            );
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

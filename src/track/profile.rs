@@ -192,7 +192,8 @@ impl Profile {
                     w = 0.0;
                 }
                 // `rem_euclid` may round up to exactly n.
-                let i = (w.floor() as usize).min(n - 1);
+                // w ∈ [0, n]: truncation is the floor (no libm call).
+                let i = (w as usize).min(n - 1);
                 let t = (w - i as f64).clamp(0.0, 1.0);
                 Located::Inside {
                     i,
@@ -207,7 +208,7 @@ impl Profile {
                 if u > (n - 1) as f64 {
                     return Located::Held(n - 1);
                 }
-                let i = (u.floor() as usize).min(n - 2);
+                let i = (u as usize).min(n - 2); // u ∈ [0, n − 1]: truncation is the floor
                 Located::Inside {
                     i,
                     j: i + 1,

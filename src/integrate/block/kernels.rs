@@ -10,8 +10,9 @@ pub(super) fn apply_transition(t: &Transition, x: &[f64], out: &mut [f64]) {
     match t {
         Transition::Dense(phi) => {
             let n = x.len();
-            for (i, o) in out.iter_mut().enumerate() {
-                *o = dot(&phi[i * n..(i + 1) * n], x);
+            out.fill(0.0);
+            for (j, &xj) in x.iter().enumerate() {
+                axpy(xj, &phi[j * n..(j + 1) * n], out);
             }
         }
         Transition::Modal(m) => {
@@ -62,12 +63,9 @@ pub(super) fn recurrence(form: &BlockForm, ws: &mut BlockWorkspace, count: usize
         }
         Transition::Dense(phi) => {
             for b in 0..count {
-                for i in 0..ns {
-                    ws.tmp[i] = dot(&phi[i * ns..(i + 1) * ns], &ws.w) + ws.states[i * L + b];
-                }
-                for i in 0..ns {
-                    ws.w[i] = ws.tmp[i];
-                    ws.states[i * L + b] = ws.tmp[i];
+                dense_step(phi, &mut ws.w, &mut ws.tmp, |i| ws.states[i * L + b]);
+                for (i, w) in ws.w.iter().enumerate() {
+                    ws.states[i * L + b] = *w;
                 }
             }
         }
@@ -111,16 +109,26 @@ pub(super) fn recurrence_hooked(
                 modal_step(m, &mut ws.w, |i| states[i * L + b]);
             }
             Transition::Dense(phi) => {
-                for i in 0..ns {
-                    ws.tmp[i] = dot(&phi[i * ns..(i + 1) * ns], &ws.w) + ws.states[i * L + b];
-                }
-                ws.w.copy_from_slice(&ws.tmp);
+                dense_step(phi, &mut ws.w, &mut ws.tmp, |i| ws.states[i * L + b]);
             }
         }
         for (i, w) in ws.w.iter().enumerate() {
             ws.states[i * L + b] = *w;
         }
     }
+}
+
+/// One dense step, `w ← Φ w + p(i)` with `Φ` column-major: `axpy`s down its columns.
+#[inline(always)]
+fn dense_step(phi: &[f64], w: &mut [f64], tmp: &mut [f64], p: impl Fn(usize) -> f64) {
+    let n = w.len();
+    for (i, t) in tmp.iter_mut().enumerate() {
+        *t = p(i);
+    }
+    for (j, &wj) in w.iter().enumerate() {
+        axpy(wj, &phi[j * n..(j + 1) * n], tmp);
+    }
+    w.copy_from_slice(tmp);
 }
 
 /// One modal step in place on contiguous slices, `w ← Λ w + p` (the pairs' loop vectorises).

@@ -45,7 +45,7 @@ pub const BLOCK_STEPS: usize = 128;
 pub enum Transition {
     /// Real block-diagonal (2×2 pairs, 1×1, small dense clusters): O(n) per step.
     Modal(ModalBlocks),
-    /// The dense `Φ` (row-major), O(n²) per step: the reference, and the fallback.
+    /// The dense `Φ` (column-major), O(n²) per step: the reference, and the fallback.
     Dense(Vec<f64>),
 }
 

@@ -103,7 +103,7 @@ pub enum FormChoice {
 pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) -> BlockForm {
     let ns = ss.a.nrows();
     let dense = |reason: Option<String>, condition: Option<f64>| {
-        let phi = disc.phi.transpose().as_slice().to_vec();
+        let phi = disc.phi.as_slice().to_vec(); // column-major
         BlockForm::new(
             Transition::Dense(phi),
             None,

@@ -143,7 +143,7 @@ impl Blocks {
             u.rem_euclid(n as f64)
         };
         let u = if u.is_finite() { u } else { 0.0 };
-        let i = (u.floor() as usize).min(n - 1);
+        let i = (u as usize).min(n - 1); // u ∈ [0, n]: truncation is the floor
         let t = (u - i as f64).clamp(0.0, 1.0);
         let (a, b) = (slot.data[i], slot.data[(i + 1) % n]);
         hermite(self.spacing_m, t, a.re, a.im, b.re, b.im)

@@ -14,9 +14,11 @@ use rustfft::{Fft, FftDirection, FftPlannerScalar};
 /// Plans kept per thread.
 pub const CAPACITY: usize = 2;
 
+/// A cached plan: length, direction, plan.
+type Entry = (usize, FftDirection, Arc<dyn Fft<f64>>);
+
 thread_local! {
-    static PLANS: RefCell<Vec<(usize, FftDirection, Arc<dyn Fft<f64>>)>> =
-        const { RefCell::new(Vec::new()) };
+    static PLANS: RefCell<Vec<Entry>> = const { RefCell::new(Vec::new()) };
 }
 
 /// The scalar plan of length `n` in `direction`, from this thread's cache or newly made.

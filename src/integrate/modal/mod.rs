@@ -172,7 +172,8 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
             }
         }
     }
-    if !(dropped <= tol) {
+    // NaN (a non-finite transform) fails as well.
+    if dropped.is_nan() || dropped > tol {
         return dense(
             Some(format!(
                 "T⁻¹ΦT outside the blocks reaches {:.2e} of its largest entry (> {DROP_REL:.0e})",
@@ -235,7 +236,10 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
 /// True when the 2-column block at `start` is one complex vector's `[Re v, Im v]`.
 fn is_pair(dec: &decompose::Decomposition, start: usize) -> bool {
     dec.clusters.iter().any(|c| {
-        c.complex && start >= c.start && start < c.start + c.size && (start - c.start) % 2 == 0
+        c.complex
+            && start >= c.start
+            && start < c.start + c.size
+            && (start - c.start).is_multiple_of(2)
     })
 }
 

@@ -18,6 +18,7 @@ use railride::integrate::exact::{Discretisation, ExactIntegrator};
 use railride::integrate::modal::{FormChoice, block_form};
 use railride::integrate::state_space::StateSpace;
 use railride::model::VehicleModel;
+use railride::model::system::ChannelGroup;
 
 fn data(path: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
@@ -71,7 +72,7 @@ fn run_sample(
     acc
 }
 
-fn run_block(table: &Table, form: &BlockForm, nw: usize, outputs: usize, steps: usize) -> f64 {
+fn run_block(table: &Table, form: &BlockForm, nw: usize, rows: &[usize], steps: usize) -> f64 {
     let mut ws = form.workspace();
     let mut eta = vec![0.0; nw * L];
     let mut etad = vec![0.0; nw * L];
@@ -86,7 +87,7 @@ fn run_block(table: &Table, form: &BlockForm, nw: usize, outputs: usize, steps: 
                 etad[j * L + b] = d;
             }
         }
-        form.advance(&mut ws, &eta, &etad, count, outputs, None);
+        form.advance(&mut ws, &eta, &etad, count, rows, None);
         acc += ws.output(0)[0];
         k += count;
     }
@@ -109,7 +110,15 @@ fn bench(c: &mut Criterion) {
             let v = VehicleModel::from_text(t, &path, Some("bars-12hz")).unwrap();
             let outputs = v.outputs();
             let n_out = outputs.len();
-            let np = v.positions().len();
+            let all: Vec<usize> = (0..outputs.len()).collect();
+            // The comfort positions' accelerations.
+            let comfort: Vec<usize> = outputs
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| o.group == ChannelGroup::CarbodyAcceleration)
+                .map(|(i, _)| i)
+                .take(v.positions().len())
+                .collect();
             let nw = v.system().wheelsets();
             let ss = StateSpace::new(v.system(), &outputs).unwrap();
             let ns = ss.a.nrows();
@@ -126,17 +135,17 @@ fn bench(c: &mut Criterion) {
             group.bench_with_input(
                 BenchmarkId::new("block dense, comfort outputs", ns),
                 &ns,
-                |b, _| b.iter(|| run_block(&table, &dense, nw, np, steps)),
+                |b, _| b.iter(|| run_block(&table, &dense, nw, &comfort, steps)),
             );
             group.bench_with_input(
                 BenchmarkId::new("block modal, all outputs", ns),
                 &ns,
-                |b, _| b.iter(|| run_block(&table, &modal, nw, n_out, steps)),
+                |b, _| b.iter(|| run_block(&table, &modal, nw, &all, steps)),
             );
             group.bench_with_input(
                 BenchmarkId::new("block modal, comfort outputs", ns),
                 &ns,
-                |b, _| b.iter(|| run_block(&table, &modal, nw, np, steps)),
+                |b, _| b.iter(|| run_block(&table, &modal, nw, &comfort, steps)),
             );
         }
         group.finish();

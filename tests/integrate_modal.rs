@@ -50,6 +50,7 @@ fn disagreement(
     let mut diff = vec![0.0f64; n_out];
     let mut peak = vec![0.0f64; n_out];
     let (mut e, mut d) = (vec![0.0; nw], vec![0.0; nw]);
+    let rows: Vec<usize> = (0..n_out).collect();
     let mut k = 0;
     while k < steps {
         let count = (steps - k).min(L);
@@ -60,8 +61,8 @@ fn disagreement(
                 etad[j * L + s] = d[j];
             }
         }
-        a.advance(&mut wa, &eta, &etad, count, n_out, None);
-        b.advance(&mut wb, &eta, &etad, count, n_out, None);
+        a.advance(&mut wa, &eta, &etad, count, &rows, None);
+        b.advance(&mut wb, &eta, &etad, count, &rows, None);
         for o in 0..n_out {
             for (ya, yb) in wa.output(o).iter().zip(wb.output(o)) {
                 diff[o] = diff[o].max((ya - yb).abs());
@@ -289,8 +290,8 @@ fn force_hook_converges_to_the_assembled_element() {
                 eta[s] = 1e-2 * (1.0 - (-t / 0.05).exp());
                 etad[s] = 1e-2 / 0.05 * (-t / 0.05).exp();
             }
-            hooked.advance(&mut wh, &eta, &etad, count, 1, Some(&mut spring));
-            reference.advance(&mut wr, &eta, &etad, count, 1, None);
+            hooked.advance(&mut wh, &eta, &etad, count, &[0], Some(&mut spring));
+            reference.advance(&mut wr, &eta, &etad, count, &[0], None);
             for (a, b) in wh.output(0).iter().zip(wr.output(0)) {
                 worst = worst.max((a - b).abs());
                 peak = peak.max(b.abs());

@@ -396,11 +396,26 @@ impl<'a> Simulator<'a> {
         let mut comfort: Vec<ComfortAccumulator> = (0..np)
             .map(|_| ComfortAccumulator::new(fs))
             .collect::<Result<_>>()?;
+        let accelerations: Vec<usize> = (0..np)
+            .map(|i| {
+                layout
+                    .acceleration_channel(i)
+                    .filter(|&c| c < n_out)
+                    .ok_or_else(|| {
+                        crate::Error::from(Invalid::new(
+                            "model",
+                            "outputs",
+                            &positions[i].name,
+                            "every comfort position needs an acceleration output",
+                        ))
+                    })
+            })
+            .collect::<Result<_>>()?;
         lp.run(
             &mut profile,
             &mut stepper,
             &mut comfort,
-            n_out,
+            (n_out, &accelerations),
             &layout,
             sink,
         )?;
@@ -440,15 +455,13 @@ impl<'a> Simulator<'a> {
         })
     }
 
-    /// Static equilibrium `K q = E_d η` on the initial elevations (zero if `K` is singular).
+    /// Static equilibrium on the initial elevations, internal states relaxed (zero if the
+    /// static stiffness is singular).
     fn static_equilibrium(&self, eta: &[f64]) -> DVector<f64> {
         let sys = self.vehicle.system();
-        let n = sys.dof();
-        let rhs = &sys.track_displacement * DVector::from_column_slice(eta);
-        match sys.stiffness.clone().cholesky() {
-            Some(ch) => ch.solve(&rhs),
-            None => DVector::zeros(n),
-        }
+        sys.static_equilibrium(eta)
+            .map(|(q, _)| q)
+            .unwrap_or_else(|| DVector::zeros(sys.dof()))
     }
 }
 

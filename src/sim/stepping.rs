@@ -44,9 +44,9 @@ impl Stepper<'_> {
         }
     }
 
-    fn advance(&mut self, eta: &[f64], etad: &[f64], count: usize, outputs: usize) {
+    fn advance(&mut self, eta: &[f64], etad: &[f64], count: usize, rows: &[usize]) {
         match self {
-            Stepper::Block { form, ws } => form.advance(ws, eta, etad, count, outputs, None),
+            Stepper::Block { form, ws } => form.advance(ws, eta, etad, count, rows, None),
             Stepper::Sample {
                 integ,
                 y,
@@ -61,14 +61,34 @@ impl Stepper<'_> {
                         u[nw + j] = etad[j * L + b];
                     }
                     integ.step(u);
-                    if outputs > 0 {
+                    if !rows.is_empty() {
                         integ.outputs(out);
-                        for o in 0..outputs {
-                            y[o * L + b] = out[o];
+                        for (slot, &o) in rows.iter().enumerate() {
+                            y[slot * L + b] = out[o];
                         }
                     }
                 }
                 *c = count;
+            }
+        }
+    }
+
+    /// The outputs `rows` at the current state (no step), into column 0.
+    fn observe(&mut self, eta: &[f64], etad: &[f64], rows: &[usize]) {
+        match self {
+            Stepper::Block { form, ws } => form.observe(ws, eta, etad, rows),
+            Stepper::Sample {
+                integ,
+                y,
+                out,
+                count,
+                ..
+            } => {
+                integ.outputs(out);
+                for (slot, &o) in rows.iter().enumerate() {
+                    y[slot * L] = out[o];
+                }
+                *count = 1;
             }
         }
     }
@@ -108,9 +128,11 @@ impl Loop<'_> {
         self.v * k as f64 * self.dt
     }
 
-    /// Time of recorded step k (from the start of the record), s.
+    /// Time of step k from the start of the record, s: step k is at `t = k·Δt − T_settle`,
+    /// where the leading wheelset is at `s = v·k·Δt`, so row `t` reads the profile at
+    /// `s = v·(t + T_settle)`.
     pub fn record_time(&self, k: usize) -> f64 {
-        (k - self.n_settle - 1) as f64 * self.dt
+        (k as f64 - self.n_settle as f64) * self.dt
     }
 
     /// Track elevation (m) and its time derivative (m/s) under every wheelset at step k.
@@ -129,106 +151,181 @@ impl Loop<'_> {
         }
     }
 
-    /// Runs the loop: steps `1 ..= n_settle + n_record`, the recorded ones to `comfort` (one
-    /// accumulator per comfort position, whose accelerations are the stepper's first outputs)
-    /// and, when it records, to `sink` in `layout`'s channel order.
+    /// Runs the loop: steps `1 … n_settle + n_record − 1`; the record keeps steps
+    /// `n_settle … n_settle + n_record − 1` (the initial state too when there is no settling),
+    /// sent to `comfort` (one accumulator per comfort position; `outputs.1[i]` is position i's
+    /// acceleration among the `outputs.0` outputs) and, when it records, to `sink` in
+    /// `layout`'s channel order. Without a recording sink only the accelerations are computed.
     pub fn run(
         &self,
         profile: &mut ProfileStream,
         stepper: &mut Stepper<'_>,
         comfort: &mut [ComfortAccumulator],
-        n_out: usize,
+        (n_out, accelerations): (usize, &[usize]),
         layout: &TraceLayout,
         sink: &mut dyn TraceSink,
     ) -> Result<()> {
         let nw = self.offsets.len();
         let np = comfort.len();
         let records = sink.records();
-        let outputs = if records { n_out } else { np };
-        let mut eta = vec![0.0; nw * L];
-        let mut etad = vec![0.0; nw * L];
-        let mut wb = vec![0.0; np * L];
-        let mut cc = vec![0.0; if records { np * L } else { 0 }];
-        let mut values = vec![0.0; layout.channels.len()];
-        let mut one_eta = vec![0.0; nw];
-        let mut one_etad = vec![0.0; nw];
-        let total = self.n_settle + self.n_record;
-        let mut k0 = 0; // steps taken
-        while k0 < total {
-            // A block never straddles the start of the record, so it is all settling or all
-            // recorded.
-            let end = if k0 < self.n_settle {
-                self.n_settle
-            } else {
-                total
-            };
+        let all: Vec<usize> = (0..n_out).collect();
+        let rows: &[usize] = if records { &all } else { accelerations };
+        // Slot of position i's acceleration among the rows computed.
+        let acc_slot: Vec<usize> = if records {
+            accelerations.to_vec()
+        } else {
+            (0..np).collect()
+        };
+        let mut buf = Buffers {
+            eta: vec![0.0; nw * L],
+            etad: vec![0.0; nw * L],
+            wb: vec![0.0; np * L],
+            cc: vec![0.0; if records { np * L } else { 0 }],
+            values: vec![0.0; layout.channels.len()],
+            one_eta: vec![0.0; nw],
+            one_etad: vec![0.0; nw],
+        };
+        if self.n_record == 0 {
+            return Ok(());
+        }
+        let last = self.n_settle + self.n_record - 1;
+        if self.n_settle == 0 {
+            // The initial state is the record's first sample.
+            self.input_at(profile, 0, &mut buf.one_eta, &mut buf.one_etad);
+            for j in 0..nw {
+                buf.eta[j * L] = buf.one_eta[j];
+                buf.etad[j * L] = buf.one_etad[j];
+            }
+            stepper.observe(&buf.eta, &buf.etad, rows);
+            self.record(
+                stepper, comfort, &acc_slot, n_out, 0, 1, &mut buf, layout, sink,
+            )?;
+        }
+        let mut k0 = 0; // the current state is step k0
+        while k0 < last {
+            // A block is all settling (steps 1 … n_settle − 1) or all recorded.
+            let recorded = k0 + 1 >= self.n_settle;
+            let end = if recorded { last } else { self.n_settle - 1 };
             let count = (end - k0).min(L);
             for b in 0..count {
-                self.input_at(profile, k0 + 1 + b, &mut one_eta, &mut one_etad);
+                self.input_at(profile, k0 + 1 + b, &mut buf.one_eta, &mut buf.one_etad);
                 for j in 0..nw {
-                    eta[j * L + b] = one_eta[j];
-                    etad[j * L + b] = one_etad[j];
+                    buf.eta[j * L + b] = buf.one_eta[j];
+                    buf.etad[j * L + b] = buf.one_etad[j];
                 }
             }
-            let recorded = k0 >= self.n_settle;
-            stepper.advance(&eta, &etad, count, if recorded { outputs } else { 0 });
+            stepper.advance(
+                &buf.eta,
+                &buf.etad,
+                count,
+                if recorded { rows } else { &[] },
+            );
             k0 += count;
             if !recorded {
                 if !stepper.is_finite() {
                     return Err(SimError::NonFinite {
-                        time_s: (k0 as f64 - self.n_settle as f64) * self.dt,
+                        time_s: self.record_time(k0),
                         quantity: "state".into(),
                     }
                     .into());
                 }
                 continue;
             }
-            for (i, acc) in comfort.iter_mut().enumerate() {
-                let cc_i = if records {
-                    Some(&mut cc[i * L..i * L + count])
-                } else {
-                    None
-                };
-                acc.push_block(stepper.output(i), &mut wb[i * L..i * L + count], cc_i);
-            }
-            let first = k0 - count + 1;
-            for b in 0..count {
-                let k = first + b;
-                // Only the comfort positions are computed without a recording sink.
-                let bad = (0..np)
-                    .find(|&i| !(stepper.output(i)[b].is_finite() && wb[i * L + b].is_finite()));
-                if let Some(i) = bad {
-                    return Err(SimError::NonFinite {
-                        time_s: self.record_time(k),
-                        quantity: layout.channels[i].name.clone(),
-                    }
-                    .into());
-                }
-                if !records {
-                    continue;
-                }
-                for (o, v) in values[..n_out].iter_mut().enumerate() {
-                    *v = stepper.output(o)[b];
-                }
-                for j in 0..nw {
-                    values[n_out + j] = eta[j * L + b];
-                    values[n_out + nw + j] = etad[j * L + b] / self.v;
-                }
-                let base = n_out + 2 * nw;
-                for i in 0..np {
-                    values[base + i] = wb[i * L + b];
-                    values[base + np + i] = cc[i * L + b];
-                }
-                if let Some(i) = values[..base + np].iter().position(|x| !x.is_finite()) {
-                    return Err(SimError::NonFinite {
-                        time_s: self.record_time(k),
-                        quantity: layout.channels[i].name.clone(),
-                    }
-                    .into());
-                }
-                sink.sample(self.record_time(k), &values)?;
-            }
+            self.record(
+                stepper,
+                comfort,
+                &acc_slot,
+                n_out,
+                k0 + 1 - count,
+                count,
+                &mut buf,
+                layout,
+                sink,
+            )?;
         }
         Ok(())
     }
+
+    /// Comfort and sink for the `count` recorded steps from step `first` held in the stepper's
+    /// output slots and `buf`'s input columns.
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &self,
+        stepper: &Stepper<'_>,
+        comfort: &mut [ComfortAccumulator],
+        acc_slot: &[usize],
+        n_out: usize,
+        first: usize,
+        count: usize,
+        buf: &mut Buffers,
+        layout: &TraceLayout,
+        sink: &mut dyn TraceSink,
+    ) -> Result<()> {
+        let nw = self.offsets.len();
+        let np = comfort.len();
+        let records = !buf.cc.is_empty() || (np == 0 && sink.records());
+        for (i, acc) in comfort.iter_mut().enumerate() {
+            let cc_i = if records {
+                Some(&mut buf.cc[i * L..i * L + count])
+            } else {
+                None
+            };
+            acc.push_block(
+                stepper.output(acc_slot[i]),
+                &mut buf.wb[i * L..i * L + count],
+                cc_i,
+            );
+        }
+        for b in 0..count {
+            let k = first + b;
+            let bad = (0..np).find(|&i| {
+                !(stepper.output(acc_slot[i])[b].is_finite() && buf.wb[i * L + b].is_finite())
+            });
+            if let Some(i) = bad {
+                let channel = layout.acceleration_channel(i).unwrap_or(0);
+                return Err(SimError::NonFinite {
+                    time_s: self.record_time(k),
+                    quantity: layout.channels[channel].name.clone(),
+                }
+                .into());
+            }
+            if !records {
+                continue;
+            }
+            let values = &mut buf.values;
+            for (o, v) in values[..n_out].iter_mut().enumerate() {
+                *v = stepper.output(o)[b];
+            }
+            for j in 0..nw {
+                values[n_out + j] = buf.eta[j * L + b];
+                values[n_out + nw + j] = buf.etad[j * L + b] / self.v;
+            }
+            let base = n_out + 2 * nw;
+            for i in 0..np {
+                values[base + i] = buf.wb[i * L + b];
+                values[base + np + i] = buf.cc[i * L + b];
+            }
+            if let Some(i) = values[..base + np].iter().position(|x| !x.is_finite()) {
+                return Err(SimError::NonFinite {
+                    time_s: self.record_time(k),
+                    quantity: layout.channels[i].name.clone(),
+                }
+                .into());
+            }
+            sink.sample(self.record_time(k), values)?;
+        }
+        Ok(())
+    }
+}
+
+/// The loop's buffers, sized once: the block's inputs (wheelset-major), Wb-weighted samples and
+/// `Cc(t)` per position (position-major), one sample's trace values, one step's inputs.
+struct Buffers {
+    eta: Vec<f64>,
+    etad: Vec<f64>,
+    wb: Vec<f64>,
+    cc: Vec<f64>,
+    values: Vec<f64>,
+    one_eta: Vec<f64>,
+    one_etad: Vec<f64>,
 }

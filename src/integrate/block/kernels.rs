@@ -193,7 +193,7 @@ fn modal_step(m: &ModalBlocks, w: &mut [f64], p: impl Fn(usize) -> f64) {
     }
 }
 
-/// The first `outputs` outputs at the block's steps:
+/// The outputs `rows` at the block's steps, slot by slot:
 /// `y_o = Σ_i C̃[o,i] w̃_i + Σ_j (D̃[o,j] η_j + D_η̇[o,j] η̇_j)`, each row an `axpy` over the block.
 pub(super) fn outputs(
     form: &BlockForm,
@@ -201,11 +201,11 @@ pub(super) fn outputs(
     eta: &[f64],
     etad: &[f64],
     count: usize,
-    outputs: usize,
+    rows: &[usize],
 ) {
     let (ns, nw) = (form.ns, form.nw);
-    for o in 0..outputs {
-        let y = &mut ws.y[o * L..o * L + count];
+    for (slot, &o) in rows.iter().enumerate() {
+        let y = &mut ws.y[slot * L..slot * L + count];
         y.fill(0.0);
         for i in 0..ns {
             axpy(form.c[o * ns + i], &ws.states[i * L..i * L + count], y);

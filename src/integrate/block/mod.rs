@@ -123,7 +123,8 @@ pub struct BlockWorkspace {
 }
 
 impl BlockWorkspace {
-    /// The outputs of the last block: row `o` (output `o`), its first `count` values.
+    /// The outputs of the last block: slot `o` (the `o`-th output asked for), its first
+    /// `count` values.
     pub fn output(&self, o: usize) -> &[f64] {
         &self.y[o * BLOCK_STEPS..o * BLOCK_STEPS + self.count]
     }
@@ -296,18 +297,20 @@ impl BlockForm {
 
     /// Advances `count` ≤ [`BLOCK_STEPS`] steps to the inputs `eta`, `etad` (state-major:
     /// `eta[j·L + k]` is wheelset j at the block's step k, L = [`BLOCK_STEPS`]); then computes
-    /// the first `outputs` outputs at each of those steps (read them with
-    /// [`BlockWorkspace::output`]). `hook` must be given exactly when the form has a force input.
+    /// the outputs `rows` (indices into the form's outputs) at each of those steps, slot `o`
+    /// for `rows[o]` (read them with [`BlockWorkspace::output`]). `hook` must be given exactly
+    /// when the form has a force input.
     pub fn advance(
         &self,
         ws: &mut BlockWorkspace,
         eta: &[f64],
         etad: &[f64],
         count: usize,
-        outputs: usize,
+        rows: &[usize],
         hook: Option<&mut dyn ForceHook>,
     ) {
-        assert!(count <= BLOCK_STEPS && outputs <= self.n_out);
+        assert!(count <= BLOCK_STEPS && rows.len() <= self.n_out);
+        assert!(rows.iter().all(|&r| r < self.n_out));
         assert!(eta.len() >= self.nw * BLOCK_STEPS && etad.len() >= self.nw * BLOCK_STEPS);
         assert_eq!(
             hook.is_some(),
@@ -329,7 +332,18 @@ impl BlockForm {
             }
         }
         ws.count = count;
-        kernels::outputs(self, ws, eta, etad, count, outputs);
+        kernels::outputs(self, ws, eta, etad, count, rows);
+    }
+
+    /// The outputs `rows` at the current state, without stepping, into slot column 0 (`eta`,
+    /// `etad` hold the current input in their column 0, as [`advance`](Self::advance) reads them).
+    pub fn observe(&self, ws: &mut BlockWorkspace, eta: &[f64], etad: &[f64], rows: &[usize]) {
+        assert!(rows.len() <= self.n_out && rows.iter().all(|&r| r < self.n_out));
+        for i in 0..self.ns {
+            ws.states[i * BLOCK_STEPS] = ws.w[i];
+        }
+        ws.count = 1;
+        kernels::outputs(self, ws, eta, etad, 1, rows);
     }
 }
 

@@ -8,12 +8,16 @@
 use std::fmt;
 use std::path::PathBuf;
 
+/// The source of an invalid option (the CLI turns it into `command line` and the field into
+/// its flag).
+pub const OPTIONS: &str = "options";
+
 /// A value that breaks a rule: where it came from, which field, the value, and the rule.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Invalid {
-    /// Where the value came from: a file path, or `command line` for options.
+    /// Where the value came from: a file path, or [`OPTIONS`] for run and sweep options.
     pub source: String,
-    /// The field or option, e.g. `carbody.length_m` or `--speed`.
+    /// The field, e.g. `carbody.length_m` or `speed_kmh` (never a command-line flag).
     pub field: String,
     /// The offending value as written (or a short description of it).
     pub value: String,
@@ -31,20 +35,68 @@ impl Invalid {
     ) -> Self {
         Invalid {
             source: source.into(),
-            field: field.into(),
-            value: value.to_string(),
-            rule: rule.into(),
+            field: shorten(&field.into(), MAX_FIELD_CHARS),
+            value: short_value(&value.to_string()),
+            rule: shorten_quoted(&rule.into()),
         }
     }
 
-    /// An invalid command-line option.
+    /// An invalid run or sweep option. `field` is the option's field name (`speed_kmh`,
+    /// `sample_rate_hz`); the CLI maps it to its flag.
     pub fn option(
         field: impl Into<String>,
         value: impl fmt::Display,
         rule: impl Into<String>,
     ) -> Self {
-        Invalid::new("command line", field, value, rule)
+        Invalid::new(OPTIONS, field, value, rule)
     }
+}
+
+/// Longest field name echoed in a message, characters.
+const MAX_FIELD_CHARS: usize = 80;
+/// Longest value echoed in a message, characters.
+const MAX_VALUE_CHARS: usize = 80;
+
+/// `text` cut to at most `max` characters, keeping its head and tail around an ellipsis that
+/// says how much was left out (a 1 MB key must not be echoed in full).
+pub fn shorten(text: &str, max: usize) -> String {
+    let n = text.chars().count();
+    if n <= max {
+        return text.to_string();
+    }
+    let keep = max.saturating_sub(24) / 2;
+    let head: String = text.chars().take(keep).collect();
+    let tail: String = text.chars().skip(n - keep).collect();
+    format!("{head}…({} characters)…{tail}", n - 2 * keep)
+}
+
+/// A value as echoed: a number written with hundreds of digits (`1e308` printed by `{}`) is
+/// given in scientific notation, anything else long is shortened.
+fn short_value(text: &str) -> String {
+    if text.len() > 24
+        && let Ok(v) = text.parse::<f64>()
+    {
+        return format!("{v:e}");
+    }
+    shorten(text, MAX_VALUE_CHARS)
+}
+
+/// A rule with every `quoted` name in it shortened (parser messages quote the offending key).
+fn shorten_quoted(rule: &str) -> String {
+    if rule.len() <= 2 * MAX_FIELD_CHARS {
+        return rule.to_string();
+    }
+    rule.split('`')
+        .enumerate()
+        .map(|(i, part)| {
+            if i % 2 == 1 {
+                shorten(part, MAX_FIELD_CHARS)
+            } else {
+                shorten(part, 20 * MAX_FIELD_CHARS)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("`")
 }
 
 impl fmt::Display for Invalid {
@@ -108,6 +160,21 @@ impl Error {
         }
     }
 
+    /// The invalid-input record, wherever the error carries one (the CLI rewrites option
+    /// fields into flags through it).
+    pub fn invalid_mut(&mut self) -> Option<&mut Invalid> {
+        match self {
+            Error::Invalid(i)
+            | Error::Model(crate::model::ModelError::Invalid(i))
+            | Error::Track(crate::track::TrackError::Invalid(i))
+            | Error::Signal(crate::signal::SignalError::Invalid(i))
+            | Error::Comfort(crate::comfort::ComfortError::Invalid(i))
+            | Error::Sim(crate::sim::SimError::Invalid(i))
+            | Error::Output(crate::io::IoError::Invalid(i)) => Some(i),
+            _ => None,
+        }
+    }
+
     /// Process exit status for this error: 2 for invalid input, 1 otherwise.
     pub fn exit_code(&self) -> i32 {
         if self.is_invalid_input() { 2 } else { 1 }
@@ -116,3 +183,63 @@ impl Error {
 
 /// Result with the crate error.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Parses a TOML data file into its spec type. A broken rule names the field by its path in
+/// the file (`carbody.elements`, `variant[2].name`, `psd.a_v_m_rad`), the value as written with
+/// its line, and the parser's rule; `what` says which kind of file it must be.
+pub fn parse_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    source: &str,
+    what: &str,
+) -> Result<T> {
+    let de = match toml::Deserializer::parse(text) {
+        Ok(de) => de,
+        Err(e) => return Err(toml_invalid(text, source, what, &e, None).into()),
+    };
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let path = (path != "." && !path.is_empty()).then_some(path);
+        toml_invalid(text, source, what, e.inner(), path).into()
+    })
+}
+
+fn toml_invalid(
+    text: &str,
+    source: &str,
+    what: &str,
+    e: &toml::de::Error,
+    path: Option<String>,
+) -> Invalid {
+    let msg = e.message().trim().to_string();
+    let quoted = msg.split('`').nth(1).map(str::to_string);
+    let span = e.span().filter(|r| r.start <= r.end && r.end <= text.len());
+    let line_no = span
+        .as_ref()
+        .map(|r| text[..r.start].matches('\n').count() + 1);
+    // The key on the error's line, when it is a `key = value` line.
+    let line_key = span.as_ref().and_then(|r| {
+        let start = text[..r.start].rfind('\n').map_or(0, |i| i + 1);
+        let end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+        text[start..end]
+            .split_once('=')
+            .map(|(k, _)| k.trim().to_string())
+            .filter(|k| !k.is_empty() && !k.starts_with('['))
+    });
+    let missing = msg.starts_with("missing field");
+    let field = match (path, missing.then_some(quoted.clone()).flatten()) {
+        (Some(p), Some(name)) => format!("{p}.{name}"),
+        (None, Some(name)) => name,
+        (Some(p), None) => p,
+        (None, None) => line_key.unwrap_or_else(|| "(document)".to_string()),
+    };
+    let value = match (&span, line_no) {
+        _ if text.trim().is_empty() => "(empty file)".to_string(),
+        (Some(r), Some(line)) if r.end > r.start && !missing => {
+            let snippet = text[r.clone()].trim();
+            format!("{} (line {line})", shorten(snippet, 60))
+        }
+        (_, Some(line)) => format!("(line {line})"),
+        _ => "(document)".to_string(),
+    };
+    Invalid::new(source, field, value, format!("not a valid {what}: {msg}"))
+}

@@ -34,7 +34,7 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true, default_value_t = 80.0)]
     pub fmax: f64,
     /// Number of frequency points (log-spaced).
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, allow_negative_numbers = true, value_parser = super::whole_number::<usize>)]
     pub points: usize,
     /// Write `frequency_hz,magnitude,phase_deg` to this CSV file.
     #[arg(long)]
@@ -81,6 +81,7 @@ fn check_options(a: &Args) -> Result<()> {
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     check_options(args)?;
+    super::check_paths(&[("--csv", args.csv.as_deref())], &[&args.vehicle])?;
     let model = VehicleModel::load(&args.vehicle, args.variant.as_deref())?;
     let sys = model.system();
     let response = [model.acceleration_output(args.response_at, "--response-at")?];

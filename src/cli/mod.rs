@@ -61,6 +61,7 @@ pub fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
+    remove_temporaries_on_signal();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let result = match &cli.command {
@@ -76,11 +77,145 @@ pub fn main() -> ExitCode {
     let _ = out.flush();
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
+        Err(mut e) => {
+            if let Some(i) = e.invalid_mut() {
+                name_flag(i);
+            }
             eprintln!("railride: error: {e}");
             ExitCode::from(e.exit_code() as u8)
         }
     }
+}
+
+/// On SIGINT, SIGTERM or SIGHUP: remove every temporary output file (the older outputs under
+/// the requested names stay as they were) and exit with 128 + the signal number (130, 143,
+/// 129). `signal-hook` runs the handler on an ordinary thread (a self-pipe behind the async-
+/// signal-safe part), so it may take locks and remove files; hand-written `libc` code would
+/// have to reimplement exactly that.
+fn remove_temporaries_on_signal() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            let removed = railride::io::atomic::remove_temporaries();
+            eprintln!(
+                "railride: interrupted (signal {signal}): {removed} unfinished output file(s) removed"
+            );
+            std::process::exit(128 + signal);
+        }
+    });
+}
+
+/// The command-line flag of each option field the library reports (`speed_kmh` → `--speed`).
+/// The library names fields only; this table is the one place that knows the flags.
+pub const FLAGS: &[(&str, &str)] = &[
+    ("speed_kmh", "--speed"),
+    ("speeds_kmh", "--speeds"),
+    ("duration_s", "--duration"),
+    ("length_m", "--length"),
+    ("sample_rate_hz", "--sample-rate"),
+    ("settle_s", "--settle"),
+    ("hht_alpha", "--hht-alpha"),
+    ("integrator", "--integrator"),
+    ("seed", "--seed"),
+    ("seeds", "--seeds"),
+    ("variant", "--variant"),
+    ("variants", "--variants"),
+    ("method", "--method"),
+    ("shard", "--shard"),
+    ("jobs", "--jobs"),
+    ("target_bending_hz", "--target-frequency"),
+    ("mcap_rate_hz", "--mcap-rate"),
+    ("check", "--check"),
+    ("spacing_m", "--spacing"),
+];
+
+/// Rewrites an invalid option as the user typed it: source `command line`, field its flag.
+pub fn name_flag(i: &mut railride::Invalid) {
+    if i.source != railride::error::OPTIONS {
+        return;
+    }
+    i.source = "command line".to_string();
+    if let Some((_, flag)) = FLAGS.iter().find(|(field, _)| *field == i.field) {
+        i.field = (*flag).to_string();
+    }
+}
+
+/// Parses a whole number option (seeds, counts): a clear rule instead of clap's
+/// "unexpected argument '-1'" for a negative value.
+pub fn whole_number<T: std::str::FromStr + Bounded>(text: &str) -> Result<T, String> {
+    text.trim().parse::<T>().map_err(|_| {
+        format!(
+            "`{}` must be a whole number from {} to {}",
+            railride::error::shorten(text, 40),
+            T::MIN_TEXT,
+            T::MAX_TEXT
+        )
+    })
+}
+
+/// The range of a whole-number option type, for [`whole_number`]'s message.
+pub trait Bounded {
+    /// Smallest value, as text.
+    const MIN_TEXT: &'static str;
+    /// Largest value, as text.
+    const MAX_TEXT: &'static str;
+}
+impl Bounded for u64 {
+    const MIN_TEXT: &'static str = "0";
+    const MAX_TEXT: &'static str = "18446744073709551615";
+}
+impl Bounded for usize {
+    const MIN_TEXT: &'static str = "0";
+    const MAX_TEXT: &'static str = "18446744073709551615";
+}
+
+/// Checks a command's output paths before any work: each can name a file (not a directory,
+/// no trailing slash, its folder exists), no two are the same file, and none is one of the
+/// input files (vehicle, track, measured profile). `outputs` pairs each flag with its path.
+pub fn check_paths(outputs: &[(&str, Option<&Path>)], inputs: &[&Path]) -> Result<()> {
+    use railride::io::atomic::{check_output_path, path_identity};
+    let given: Vec<(&str, &Path)> = outputs
+        .iter()
+        .filter_map(|(flag, p)| p.map(|p| (*flag, p)))
+        .collect();
+    let mut seen: Vec<(&str, PathBuf)> = Vec::new();
+    for (flag, path) in given {
+        check_output_path(path, flag)?;
+        let id = path_identity(path);
+        if let Some((other, _)) = seen.iter().find(|(_, p)| *p == id) {
+            return Err(railride::Invalid::option(
+                flag,
+                path.display(),
+                format!("is also the {other} file: give each output its own path"),
+            )
+            .into());
+        }
+        if let Some(input) = inputs.iter().find(|i| path_identity(i) == id) {
+            return Err(railride::Invalid::option(
+                flag,
+                path.display(),
+                format!(
+                    "is the input file {}: an output must not overwrite an input",
+                    input.display()
+                ),
+            )
+            .into());
+        }
+        seen.push((flag, id));
+    }
+    Ok(())
+}
+
+/// The input files of a run: the vehicle, the track and its measured profile, if any.
+pub fn input_files<'a>(vehicle: &'a Path, track: &'a railride::track::TrackModel) -> Vec<&'a Path> {
+    let mut v = vec![vehicle, track.source_path()];
+    if let railride::track::Excitation::Measured { file, .. } = track.excitation() {
+        v.push(file.as_path());
+    }
+    v
 }
 
 /// Output stream of a command.

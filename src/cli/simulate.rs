@@ -33,7 +33,7 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true)]
     pub length: Option<f64>,
     /// Seed of the track synthesis.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::whole_number::<u64>)]
     pub seed: u64,
     /// Sample rate, Hz.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
@@ -95,6 +95,14 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     options.validate()?;
     let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
     let track = TrackModel::load(&track_path)?;
+    super::check_paths(
+        &[
+            ("--csv", args.csv.as_deref()),
+            ("--mcap", args.mcap.as_deref()),
+            ("--psd-csv", args.psd_csv.as_deref()),
+        ],
+        &super::input_files(&vehicle_path, &track),
+    )?;
     let sim = Simulator::new(&vehicle, options.sample_rate_hz, integrator)?;
 
     // Outputs are opened (and so checked writable) before the run starts.

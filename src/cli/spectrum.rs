@@ -33,6 +33,11 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     railride::sim::run::check_speed(args.speed)?;
     let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
     let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
+    let track = TrackModel::load(&track_path)?;
+    super::check_paths(
+        &[("--psd-csv", args.psd_csv.as_deref())],
+        &super::input_files(&vehicle_path, &track),
+    )?;
     let psd_csv = output_option(
         args.psd_csv
             .as_deref()
@@ -41,7 +46,6 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         "--psd-csv",
     )?;
     let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
-    let track = TrackModel::load(&track_path)?;
     let result = spectral_run(&vehicle, &track, args.speed, &SpectralGrid::default())?;
     if let Some(file) = psd_csv {
         railride::io::psd_csv::write_psd_csv(file, &result.spectra)?;

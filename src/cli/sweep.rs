@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use railride::io::IoError;
 use railride::io::atomic::AtomicFile;
-use railride::sim::sweep::{BASE, Method, Shard, Sweep, SweepOutput, merge, parse_speeds};
+use railride::sim::merge::merge;
+use railride::sim::sweep::{BASE, Method, Shard, Sweep, SweepOutput, parse_speeds};
 use railride::track::TrackModel;
 use railride::{Invalid, Result};
 
@@ -29,10 +30,10 @@ pub struct Args {
     #[arg(long, default_value = "all")]
     pub variants: String,
     /// Seeds per speed and variant (seeds SEED, SEED+1, …).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::whole_number::<u64>)]
     pub seeds: u64,
     /// First seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::whole_number::<u64>)]
     pub seed: u64,
     /// Method: time or spectral.
     #[arg(long, default_value = "time")]
@@ -44,7 +45,7 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true, default_value_t = 1000.0)]
     pub sample_rate: f64,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::whole_number::<usize>)]
     pub jobs: Option<usize>,
     /// Run only the K-th of N slices of the run list (join the outputs with `railride merge`).
     #[arg(long)]
@@ -100,6 +101,15 @@ struct OpenFiles<'a> {
 }
 
 impl OutputFiles {
+    /// Each output's flag and path, for [`super::check_paths`].
+    fn flags(&self) -> Vec<(&'static str, Option<&Path>)> {
+        vec![
+            ("--output", self.output.as_deref()),
+            ("--csv", self.csv.as_deref()),
+            ("--plot", self.plot.as_deref()),
+        ]
+    }
+
     fn open(&self) -> Result<OpenFiles<'_>> {
         let create = |path: &Option<PathBuf>, option: &str| {
             output_option(path.as_deref().map(AtomicFile::create).transpose(), option)
@@ -121,14 +131,8 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let speeds = parse_speeds(&args.speeds)?;
     let method = Method::parse(&args.method)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    if args.seeds == 0 {
-        return Err(Invalid::option("--seeds", 0, "must be ≥ 1").into());
-    }
-    if let Some(j) = args.jobs
-        && j == 0
-    {
-        return Err(Invalid::option("--jobs", 0, "must be ≥ 1").into());
-    }
+    let seeds = railride::sim::limits::seed_list(args.seed, args.seeds)?;
+    let jobs = check_jobs(args.jobs)?;
     if let Some(s) = args.psd_speed {
         railride::sim::run::check_speed(s)
             .map_err(|_| Invalid::option("--psd-speed", s, "must be in (0, 500] km/h"))?;
@@ -136,22 +140,23 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             return Err(Invalid::option("--psd-speed", s, "needs --plot FILE.svg").into());
         }
     }
-    let seeds: Vec<u64> = (0..args.seeds).map(|i| args.seed + i).collect();
     let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
     let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
+    let track = TrackModel::load(&track_path)?;
+    let psd_plot = args
+        .psd_speed
+        .and(args.files.plot.as_deref())
+        .map(psd_plot_path);
+    let mut outputs = args.files.flags();
+    outputs.push(("--mcap", args.mcap.as_deref()));
+    outputs.push(("--plot (PSD plot)", psd_plot.as_deref()));
+    super::check_paths(&outputs, &super::input_files(&vehicle_path, &track))?;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
+        .num_threads(jobs)
         .build()
-        .map_err(|e| {
-            Invalid::option(
-                "--jobs",
-                args.jobs.unwrap_or(0),
-                format!("cannot start the threads: {e}"),
-            )
-        })?;
+        .map_err(|e| Invalid::option("--jobs", jobs, format!("cannot start the threads: {e}")))?;
     // Outputs are checked writable before any run starts.
     let files = args.files.open()?;
-    let track = TrackModel::load(&track_path)?;
     let sweep = pool.install(|| {
         Sweep::new(
             &vehicle_path,
@@ -198,6 +203,8 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
 
 /// Runs `railride merge`.
 pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
+    let inputs: Vec<&Path> = args.files.iter().map(PathBuf::as_path).collect();
+    super::check_paths(&args.out.flags(), &inputs)?;
     let files = args.out.open()?;
     let mut parts = Vec::new();
     for f in &args.files {
@@ -220,6 +227,30 @@ pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
     let merged = merge(parts)?;
     finish_outputs(&merged, files)?;
     report(&merged, json, out)
+}
+
+/// Most worker threads per core accepted by `--jobs`: more only adds memory (one batch of
+/// runs in flight per thread) and contention, never speed.
+pub const MAX_JOBS_PER_CORE: usize = 8;
+
+/// `--jobs`: 0 (default) lets the pool use every core; more than
+/// [`MAX_JOBS_PER_CORE`] × cores is refused.
+fn check_jobs(jobs: Option<usize>) -> Result<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match jobs {
+        None => Ok(0),
+        Some(0) => Err(Invalid::option("--jobs", 0, "must be ≥ 1").into()),
+        Some(j) if j > MAX_JOBS_PER_CORE * cores => Err(Invalid::option(
+            "--jobs",
+            j,
+            format!(
+                "must be ≤ {} ({MAX_JOBS_PER_CORE} per core on this machine's {cores} cores)",
+                MAX_JOBS_PER_CORE * cores
+            ),
+        )
+        .into()),
+        Some(j) => Ok(j),
+    }
 }
 
 fn psd_plot_path(plot: &Path) -> PathBuf {

@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true)]
     pub length: f64,
     /// Seed of the synthesis.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::whole_number::<u64>)]
     pub seed: u64,
     /// Grid spacing, m (default: from the shortest wavelength).
     #[arg(long, allow_negative_numbers = true)]
@@ -75,7 +75,11 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )
         .into());
     }
-    // Open the CSV before the work, so an unwritable path fails fast.
+    // Check and open the CSV before the work, so a bad path fails fast.
+    super::check_paths(
+        &[("--csv", args.csv.as_deref())],
+        &super::input_files(track.source_path(), &track),
+    )?;
     let csv_file = super::output_option(
         args.csv.as_deref().map(AtomicFile::create).transpose(),
         "--csv",

@@ -53,7 +53,7 @@ impl NewmarkIntegrator {
     ) -> Result<Self> {
         check_dt(dt_s)?;
         if !(0.0..=1.0 / 3.0).contains(&alpha) {
-            return Err(Invalid::option("--hht-alpha", alpha, "must lie in [0, 1/3]").into());
+            return Err(Invalid::option("hht_alpha", alpha, "must lie in [0, 1/3]").into());
         }
         let n = system.dof();
         let nw = system.wheelsets();

@@ -33,14 +33,14 @@ pub const HALF_TRANSITION_FRACTION: f64 = 0.1;
 pub fn decimation_factor(sample_rate_hz: f64, rate_hz: f64) -> Result<usize, Invalid> {
     if !(rate_hz.is_finite() && rate_hz > 0.0) {
         return Err(Invalid::option(
-            "--mcap-rate",
+            "mcap_rate_hz",
             rate_hz,
             "must be a finite number > 0 Hz",
         ));
     }
     if rate_hz > sample_rate_hz {
         return Err(Invalid::option(
-            "--mcap-rate",
+            "mcap_rate_hz",
             rate_hz,
             format!("must be ≤ the sample rate ({sample_rate_hz} Hz)"),
         ));
@@ -49,7 +49,7 @@ pub fn decimation_factor(sample_rate_hz: f64, rate_hz: f64) -> Result<usize, Inv
     let k = ratio.round();
     if (ratio - k).abs() > 1e-9 * k || k < 1.0 {
         return Err(Invalid::option(
-            "--mcap-rate",
+            "mcap_rate_hz",
             rate_hz,
             format!("the sample rate ({sample_rate_hz} Hz) divided by it must be an integer"),
         ));

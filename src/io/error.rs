@@ -11,7 +11,7 @@ pub enum IoError {
     #[error("{0}")]
     Invalid(#[from] Invalid),
     /// Writing a file failed part-way.
-    #[error("{}: write failed: {source}", path.display())]
+    #[error("{}: write failed: {}", path.display(), describe(source))]
     Write {
         /// The requested output path.
         path: PathBuf,
@@ -55,6 +55,17 @@ pub enum IoError {
         /// The cause, as the plotting library reports it.
         message: String,
     },
+}
+
+/// An I/O error in words; a full disk says so first.
+fn describe(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::StorageFull => format!("the disk is full ({e}); nothing was left"),
+        std::io::ErrorKind::Interrupted => {
+            "interrupted; the temporary file was removed".to_string()
+        }
+        _ => e.to_string(),
+    }
 }
 
 impl IoError {

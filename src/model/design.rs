@@ -176,6 +176,6 @@ pub fn design_bars(
     }
     Ok((
         chosen,
-        size_bars(&p, target_hz, "command line", "--target-frequency")?,
+        size_bars(&p, target_hz, "options", "target_bending_hz")?,
     ))
 }

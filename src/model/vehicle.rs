@@ -48,58 +48,9 @@ pub fn read_spec(path: &Path) -> Result<(String, VehicleSpec)> {
     Ok((text, spec))
 }
 
-/// Parses vehicle-file text; `source` names it in errors.
+/// Parses vehicle-file text; `source` names it in errors (the field by its path in the file).
 pub fn parse_spec(text: &str, source: &str) -> Result<VehicleSpec> {
-    toml::from_str::<VehicleSpec>(text).map_err(|e| {
-        let msg = e.message().trim().to_string();
-        let span = e.span().filter(|r| r.start <= r.end && r.end <= text.len());
-        // The table governing the error: the last `[header]` at or before the span's start.
-        let (header, line_key, line_no) = match &span {
-            Some(r) => {
-                let before = &text[..r.start];
-                let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
-                let line_end = text[line_start..]
-                    .find('\n')
-                    .map(|i| line_start + i)
-                    .unwrap_or(text.len());
-                let line = &text[line_start..line_end];
-                let header = text[..line_end]
-                    .lines()
-                    .rev()
-                    .map(str::trim)
-                    .find(|l| l.starts_with('['))
-                    .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
-                let key = line
-                    .split_once('=')
-                    .map(|(k, _)| k.trim().to_string())
-                    .filter(|k| !k.is_empty() && !k.starts_with('['));
-                (header, key, Some(before.matches('\n').count() + 1))
-            }
-            None => (None, None, None),
-        };
-        let name = msg.split('`').nth(1).map(str::to_string).or(line_key);
-        let field = match (header, name) {
-            (Some(h), Some(n)) => format!("{h}.{n}"),
-            (None, Some(n)) => n,
-            (Some(h), None) => h,
-            (None, None) => "(document)".to_string(),
-        };
-        let value = match (&span, line_no) {
-            _ if text.trim().is_empty() => "(empty file)".to_string(),
-            (Some(r), Some(line)) if r.end > r.start => {
-                let snippet: String = text[r.clone()].chars().take(60).collect();
-                format!("{} (line {line})", snippet.trim())
-            }
-            (_, Some(line)) => format!("(line {line})"),
-            _ => "(document)".to_string(),
-        };
-        Error::from(Invalid::new(
-            source,
-            field,
-            value,
-            format!("not a valid vehicle file: {msg}"),
-        ))
-    })
+    crate::error::parse_toml(text, source, "vehicle file")
 }
 
 /// Builds the carbody, assembles the system and computes its modes.

@@ -1,6 +1,8 @@
 //! Runs: one time-domain simulation, spectral runs, sweeps.
 
 mod error;
+pub mod limits;
+pub mod merge;
 pub mod run;
 pub mod spectral;
 pub mod sweep;

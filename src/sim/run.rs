@@ -70,11 +70,11 @@ impl RunOptions {
     pub fn validate(&self) -> Result<()> {
         check_speed(self.speed_kmh)?;
         if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
-            return Err(Invalid::option("--duration", self.duration_s, "must be > 0 s").into());
+            return Err(Invalid::option("duration_s", self.duration_s, "must be > 0 s").into());
         }
         if self.duration_s < 5.0 {
             return Err(Invalid::option(
-                "--duration",
+                "duration_s",
                 self.duration_s,
                 "must be at least one 5-s comfort block (EN 12299); 300 s is the standard zone",
             )
@@ -82,16 +82,31 @@ impl RunOptions {
         }
         if !(self.sample_rate_hz.is_finite() && self.sample_rate_hz > 0.0) {
             return Err(
-                Invalid::option("--sample-rate", self.sample_rate_hz, "must be > 0 Hz").into(),
+                Invalid::option("sample_rate_hz", self.sample_rate_hz, "must be > 0 Hz").into(),
             );
         }
         if let Some(s) = self.settle_s
             && !(s.is_finite() && s >= 0.0)
         {
-            return Err(Invalid::option("--settle", s, "must be ≥ 0 s").into());
+            return Err(Invalid::option("settle_s", s, "must be ≥ 0 s").into());
         }
-        Ok(())
+        crate::sim::limits::check_run(self)
     }
+}
+
+/// A run over a track needs a vehicle on wheelsets: a structure on ground springs has no track
+/// input (its comfort would be all zero).
+pub fn check_track_input(vehicle: &VehicleModel) -> Result<()> {
+    if vehicle.has_track_input() {
+        return Ok(());
+    }
+    Err(Invalid::new(
+        vehicle.source_path().display().to_string(),
+        "supports",
+        "ground",
+        "a run over a track needs a vehicle on wheelsets (this structure stands on ground springs)",
+    )
+    .into())
 }
 
 /// Checks a speed given in km/h.
@@ -100,7 +115,7 @@ pub fn check_speed(speed_kmh: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Invalid::option(
-            "--speed",
+            "speed_kmh",
             speed_kmh,
             format!("must be in (0, {MAX_SPEED_KMH}] km/h"),
         )
@@ -166,19 +181,11 @@ impl<'a> Simulator<'a> {
         sample_rate_hz: f64,
         integrator: IntegratorKind,
     ) -> Result<Self> {
-        if !vehicle.has_track_input() {
-            return Err(Invalid::new(
-                vehicle.source_path().display().to_string(),
-                "supports",
-                "ground",
-                "a time-domain run needs a vehicle on wheelsets (this structure stands on ground springs)",
-            )
-            .into());
-        }
+        check_track_input(vehicle)?;
         let needed = required_sample_rate(vehicle);
         if sample_rate_hz.is_nan() || sample_rate_hz < needed {
             return Err(Invalid::option(
-                "--sample-rate",
+                "sample_rate_hz",
                 sample_rate_hz,
                 format!(
                     "must be at least {needed:.0} Hz (twice the highest retained mode, {:.1} Hz, and at least {MIN_SAMPLE_RATE_HZ} Hz for the comfort weightings)",
@@ -279,7 +286,7 @@ impl<'a> Simulator<'a> {
         options.validate()?;
         if options.sample_rate_hz != self.sample_rate_hz || options.integrator != self.integrator {
             return Err(Invalid::option(
-                "--sample-rate",
+                "sample_rate_hz",
                 options.sample_rate_hz,
                 "the simulator was prepared for another sample rate or integrator",
             )
@@ -461,7 +468,7 @@ fn check_run_memory(duration_s: f64, positions: usize) -> Result<()> {
     let bytes = (duration_s / 5.0).ceil() * positions.max(1) as f64 * 8.0;
     if bytes > MAX_COMFORT_BYTES {
         return Err(Invalid::option(
-            "--duration",
+            "duration_s",
             duration_s,
             format!(
                 "needs about {:.1} GiB for the 5-s comfort blocks, more than the {:.0} GiB allowed: shorten the run",

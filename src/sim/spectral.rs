@@ -46,6 +46,7 @@ pub fn spectral_run(
     grid: &SpectralGrid,
 ) -> Result<SpectralResult> {
     check_speed(speed_kmh)?;
+    crate::sim::run::check_track_input(vehicle)?;
     let v = speed_kmh / 3.6;
     let max_offset = vehicle
         .system()

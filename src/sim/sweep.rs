@@ -3,7 +3,7 @@
 //! The run list has a fixed order (variant, then speed, then seed), each run is independent
 //! and seeded by its own seed, and results are collected in list order: the numbers are
 //! bit-identical for any thread count and any sharding. A shard `K/N` runs the K-th of N
-//! contiguous slices of the list; [`merge`] joins shard outputs into exactly the unsharded
+//! contiguous slices of the list; [`merge`](crate::sim::merge::merge) joins shard outputs into exactly the unsharded
 //! result.
 
 use rayon::prelude::*;
@@ -36,16 +36,14 @@ impl Method {
         match s {
             "time" => Ok(Method::Time),
             "spectral" => Ok(Method::Spectral),
-            other => {
-                Err(Invalid::option("--method", other, "must be one of: time, spectral").into())
-            }
+            other => Err(Invalid::option("method", other, "must be one of: time, spectral").into()),
         }
     }
 }
 
 /// Parses a speed range `A:B:STEP` (km/h, inclusive of B when it falls on the grid).
 pub fn parse_speeds(text: &str) -> Result<Vec<f64>> {
-    let bad = |rule: &str| Invalid::option("--speeds", text, rule.to_string());
+    let bad = |rule: &str| Invalid::option("speeds_kmh", text, rule.to_string());
     let parts: Vec<&str> = text.split(':').collect();
     let nums: Vec<f64> = parts
         .iter()
@@ -72,7 +70,15 @@ pub fn parse_speeds(text: &str) -> Result<Vec<f64>> {
     if b > MAX_SPEED_KMH {
         return Err(bad(&format!("speeds must not exceed {MAX_SPEED_KMH} km/h")).into());
     }
-    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
+    let count = ((b - a) / step + 1e-9).floor() + 1.0;
+    if count > crate::sim::limits::MAX_SWEEP_SPEEDS as f64 {
+        return Err(bad(&format!(
+            "gives {count:.3e} speeds, more than the {} a sweep may have: use a larger STEP",
+            crate::sim::limits::MAX_SWEEP_SPEEDS
+        ))
+        .into());
+    }
+    let n = count as usize;
     Ok((0..n).map(|i| a + i as f64 * step).collect())
 }
 
@@ -95,6 +101,21 @@ pub struct SweepPlan {
     pub duration_s: f64,
     /// Sample rate, Hz (time method).
     pub sample_rate_hz: f64,
+    /// Content hashes of the input files and of the options: shards merge only when all agree.
+    pub inputs: SweepInputs,
+}
+
+/// SHA-256 (hex) of what a sweep's results depend on, stored in every sweep output so that
+/// `merge` can refuse shards of sweeps whose files or options differ even when their names
+/// agree.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SweepInputs {
+    /// The vehicle file's text.
+    pub vehicle_sha256: String,
+    /// The track file's text (and a measured profile's rows).
+    pub track_sha256: String,
+    /// The options: speeds, variants, seeds, method, duration, sample rate.
+    pub options_sha256: String,
 }
 
 /// One run of the list.
@@ -140,23 +161,38 @@ pub struct Shard {
 }
 
 impl Shard {
+    /// Checks `1 ≤ K ≤ N` (a shard read from a file is checked like one typed).
+    pub fn validate(&self, source: &str) -> Result<()> {
+        if self.k == 0 || self.n == 0 || self.k > self.n {
+            return Err(Invalid::new(
+                source,
+                "shard",
+                format!("{}/{}", self.k, self.n),
+                "must be K/N with whole numbers 1 ≤ K ≤ N",
+            )
+            .into());
+        }
+        Ok(())
+    }
+
     /// Parses `K/N` with `1 ≤ K ≤ N`.
     pub fn parse(text: &str) -> Result<Self> {
-        let bad = || Invalid::option("--shard", text, "must be K/N with whole numbers 1 ≤ K ≤ N");
+        let bad = || Invalid::option("shard", text, "must be K/N with whole numbers 1 ≤ K ≤ N");
         let (k, n) = text.split_once('/').ok_or_else(bad)?;
         let k: usize = k.trim().parse().map_err(|_| bad())?;
         let n: usize = n.trim().parse().map_err(|_| bad())?;
-        if k == 0 || n == 0 || k > n {
-            return Err(bad().into());
-        }
-        Ok(Shard { k, n })
+        let shard = Shard { k, n };
+        shard.validate(crate::error::OPTIONS)?;
+        Ok(shard)
     }
 
-    /// The contiguous slice of `total` runs this shard covers.
+    /// The contiguous slice of `total` runs this shard covers (empty for an invalid shard).
     pub fn range(&self, total: usize) -> std::ops::Range<usize> {
-        let lo = total * (self.k - 1) / self.n;
-        let hi = total * self.k / self.n;
-        lo..hi
+        if self.k == 0 || self.n == 0 || self.k > self.n {
+            return 0..0;
+        }
+        let part = |k: usize| (total as u128 * k as u128 / self.n as u128) as usize;
+        part(self.k - 1)..part(self.k)
     }
 }
 
@@ -316,7 +352,7 @@ impl Sweep {
         };
         if names.is_empty() || names.iter().any(|n| n.is_empty()) {
             return Err(Invalid::option(
-                "--variants",
+                "variants",
                 variants,
                 "must be `all` or a comma-separated list of names",
             )
@@ -325,15 +361,45 @@ impl Sweep {
         for n in &names {
             if n != BASE && !available.contains(n) {
                 return Err(Invalid::option(
-                    "--variants",
+                    "variants",
                     n,
                     format!("unknown variant; valid: {BASE}, {}", available.join(", ")),
                 )
                 .into());
             }
         }
+        if let Some((i, n)) = names
+            .iter()
+            .enumerate()
+            .find(|(i, n)| names[..*i].contains(n))
+        {
+            return Err(Invalid::option(
+                "variants",
+                n,
+                format!(
+                    "is given twice (entries {} and {})",
+                    names.iter().position(|m| m == n).unwrap_or(0) + 1,
+                    i + 1
+                ),
+            )
+            .into());
+        }
         if seeds.is_empty() {
-            return Err(Invalid::option("--seeds", 0, "must be ≥ 1").into());
+            return Err(Invalid::option("seeds", 0, "must be ≥ 1").into());
+        }
+        crate::sim::limits::check_sweep(speeds_kmh.len(), names.len(), seeds.len())?;
+        if method == Method::Time
+            && let Some(&speed_kmh) = speeds_kmh.first()
+        {
+            RunOptions {
+                speed_kmh,
+                duration_s,
+                sample_rate_hz,
+                seed: seeds[0],
+                integrator: crate::integrate::IntegratorKind::Exact,
+                settle_s: None,
+            }
+            .validate()?;
         }
         let models = names
             .par_iter()
@@ -348,7 +414,14 @@ impl Sweep {
             method,
             duration_s,
             sample_rate_hz,
+            inputs: SweepInputs {
+                vehicle_sha256: crate::sim::merge::sha256_hex(models[0].source_text().as_bytes()),
+                track_sha256: crate::sim::merge::track_hash(&track),
+                options_sha256: String::new(),
+            },
         };
+        let mut plan = plan;
+        plan.inputs.options_sha256 = crate::sim::merge::options_hash(&plan);
         Ok(Sweep {
             plan,
             models,
@@ -604,75 +677,4 @@ pub fn compare(plan: &SweepPlan, runs: &[SweepRun]) -> Vec<Comparison> {
         }
     }
     out
-}
-
-/// Joins shard outputs into the unsharded result. Every shard must belong to the same sweep
-/// (same plan and shard count) and together they must cover each run exactly once.
-pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
-    let Some((first_name, first)) = parts.first() else {
-        return Err(Invalid::option("merge", "no files", "needs at least one shard output").into());
-    };
-    let n = first.shard.map(|s| s.n);
-    let mut seen = vec![false; first.total_runs];
-    let mut runs = Vec::new();
-    for (name, part) in &parts {
-        if part.plan != first.plan || part.total_runs != first.total_runs {
-            return Err(Invalid::new(
-                name.clone(),
-                "plan",
-                "differs",
-                format!("shards of different sweeps cannot be merged (compare with {first_name})"),
-            )
-            .into());
-        }
-        let Some(shard) = part.shard else {
-            return Err(Invalid::new(
-                name.clone(),
-                "shard",
-                "none",
-                "is a whole sweep, not a shard",
-            )
-            .into());
-        };
-        if Some(shard.n) != n {
-            return Err(Invalid::new(
-                name.clone(),
-                "shard",
-                format!("{}/{}", shard.k, shard.n),
-                format!("all shards must split the sweep the same way (as {first_name})"),
-            )
-            .into());
-        }
-        for r in shard.range(part.total_runs) {
-            if seen[r] {
-                return Err(Invalid::new(
-                    name.clone(),
-                    "shard",
-                    format!("{}/{}", shard.k, shard.n),
-                    "is given twice",
-                )
-                .into());
-            }
-            seen[r] = true;
-        }
-        runs.extend(part.runs.iter().cloned());
-    }
-    if let Some(missing) = seen.iter().position(|s| !s) {
-        return Err(Invalid::option(
-            "merge",
-            format!("run {missing}"),
-            "is in no shard: give every shard K/N of the sweep",
-        )
-        .into());
-    }
-    runs.sort_by_key(|r| r.run);
-    let comparison = compare(&first.plan, &runs);
-    Ok(SweepOutput {
-        plan: first.plan.clone(),
-        shard: None,
-        total_runs: first.total_runs,
-        bending_hz: first.bending_hz.clone(),
-        runs,
-        comparison,
-    })
 }

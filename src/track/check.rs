@@ -68,7 +68,7 @@ pub struct CheckReport {
 pub fn check(track: &TrackModel, profile: &Profile, length_m: f64) -> Result<CheckReport> {
     let target_variance = track.band_variance_m2().ok_or_else(|| {
         Invalid::option(
-            "--check",
+            "check",
             track.name(),
             "needs a track given by a PSD (a measured profile has no target)",
         )
@@ -79,9 +79,9 @@ pub fn check(track: &TrackModel, profile: &Profile, length_m: f64) -> Result<Che
     let x = &all[..n];
     if n < 64 {
         return Err(Invalid::option(
-            "--length",
+            "length_m",
             length_m,
-            format!("--check needs ≥ 64 samples (has {n})"),
+            format!("the check needs ≥ 64 samples (has {n})"),
         )
         .into());
     }

@@ -89,23 +89,7 @@ impl TrackModel {
                 .into());
             }
         }
-        let spec: TrackSpec = toml::from_str(text).map_err(|e| {
-            let (line, snippet) = match e.span() {
-                Some(span) => {
-                    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-                    let s = text.get(span).unwrap_or("").trim();
-                    let s: String = s.chars().take(60).collect();
-                    if s.starts_with('[') {
-                        // serde reports a key of a table at the table's header.
-                        (format!("{s} (line {line})"), "(table)".to_string())
-                    } else {
-                        (format!("line {line}"), format!("`{s}`"))
-                    }
-                }
-                None => ("(file)".to_string(), "-".to_string()),
-            };
-            Invalid::new(src.clone(), line, snippet, e.message().trim().to_string())
-        })?;
+        let spec: TrackSpec = crate::error::parse_toml(text, &src, "track file")?;
         TrackModel::from_spec(&spec, path, text)
     }
 

@@ -96,7 +96,7 @@ pub fn sweep_prefix(speed_kmh: f64, variant: &str, seed: Option<u64>) -> String 
 pub(super) fn check_options(options: &McapOptions) -> Result<(), Invalid> {
     match options.rate_hz {
         Some(r) if !(r.is_finite() && r > 0.0) => Err(Invalid::option(
-            "--mcap-rate",
+            "mcap_rate_hz",
             r,
             "must be a finite number > 0 Hz",
         )),

@@ -25,7 +25,7 @@ impl Spool {
         name.push(target.file_name().unwrap_or_default());
         name.push(format!(".spool-{sink}-{run}.tmp-{}", std::process::id()));
         let temp = target.with_file_name(name);
-        let file = File::create(&temp).map_err(|e| IoError::write(target, e))?;
+        let file = crate::io::atomic::create_temporary(&temp, target)?;
         Ok(Spool {
             target: target.to_path_buf(),
             temp,
@@ -86,6 +86,6 @@ impl Spool {
 impl Drop for Spool {
     fn drop(&mut self) {
         self.writer = None;
-        let _ = std::fs::remove_file(&self.temp);
+        crate::io::atomic::remove_temporary(&self.temp);
     }
 }

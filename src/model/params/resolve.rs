@@ -26,7 +26,7 @@ pub fn resolve(spec: &VehicleSpec, variant: Option<&str>, source: &str) -> Resul
         else {
             let names: Vec<&str> = spec.variant.iter().map(|v| v.name.as_str()).collect();
             return Err(Invalid::option(
-                "--variant",
+                "variant",
                 name,
                 format!("must be one of: base, {}", names.join(", ")),
             )

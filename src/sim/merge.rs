@@ -1,0 +1,260 @@
+//! Joining sweep shards, and the content hashes that tell whether shards belong together.
+//!
+//! A shard output is read from a file someone may have edited, truncated or taken from another
+//! sweep. [`merge`] trusts nothing in it: every shard must carry the same plan (including the
+//! SHA-256 of the vehicle file, the track file and the options), a valid `K/N` split of the
+//! same `N`, a `total_runs` equal to the plan's speeds × variants × seeds, and exactly the runs
+//! of its slice, each matching the plan's variant, speed and seed at its index. Together the
+//! shards must cover every run once.
+
+use sha2::{Digest, Sha256};
+
+use crate::error::{Invalid, Result};
+use crate::sim::limits::MAX_SWEEP_RUNS;
+use crate::sim::sweep::{Method, SweepOutput, SweepPlan, SweepRun, compare};
+use crate::track::{Excitation, TrackModel};
+
+/// SHA-256 of `bytes`, lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// SHA-256 of what a track's results depend on: its file's text and, for a measured profile,
+/// the rows read from the CSV (as their exact bits).
+pub fn track_hash(track: &TrackModel) -> String {
+    let mut h = Sha256::new();
+    h.update(track.source_text().as_bytes());
+    if let Excitation::Measured { profile, .. } = track.excitation() {
+        for (x, z) in profile.x_m.iter().zip(&profile.z_m) {
+            h.update(x.to_bits().to_le_bytes());
+            h.update(z.to_bits().to_le_bytes());
+        }
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// SHA-256 of the options that determine a sweep's runs (speeds, variants, seeds, method,
+/// duration, sample rate), written as JSON with exact float text.
+pub fn options_hash(plan: &SweepPlan) -> String {
+    let options = serde_json::json!({
+        "speeds_kmh": plan.speeds_kmh,
+        "variants": plan.variants,
+        "seeds": plan.seeds,
+        "method": plan.method,
+        "duration_s": plan.duration_s,
+        "sample_rate_hz": plan.sample_rate_hz,
+    });
+    sha256_hex(options.to_string().as_bytes())
+}
+
+/// Joins shard outputs (each named by its file) into the unsharded result.
+pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
+    let Some((first_name, first)) = parts.first() else {
+        return Err(Invalid::option("files", "none", "needs at least one shard output").into());
+    };
+    check_plan(first_name, first)?;
+    let total = first.total_runs;
+    let n = first.shard.map(|s| s.n);
+    let mut seen = vec![false; total];
+    let mut runs = Vec::with_capacity(total);
+    for (name, part) in &parts {
+        let bad = |field: &str, value: &dyn std::fmt::Display, rule: String| {
+            Err(Invalid::new(name.clone(), field, value, rule).into())
+        };
+        if part.plan != first.plan || part.total_runs != total {
+            let what = if part.plan.inputs != first.plan.inputs {
+                "its vehicle file, track file or options differ (content hashes)"
+            } else {
+                "its plan differs"
+            };
+            return bad(
+                "plan",
+                &"differs",
+                format!("shards of different sweeps cannot be merged: {what} from {first_name}"),
+            );
+        }
+        let Some(shard) = part.shard else {
+            return bad(
+                "shard",
+                &"none",
+                "is a whole sweep, not a shard".to_string(),
+            );
+        };
+        shard.validate(name)?;
+        if Some(shard.n) != n {
+            return bad(
+                "shard",
+                &format!("{}/{}", shard.k, shard.n),
+                format!("all shards must split the sweep the same way (as {first_name})"),
+            );
+        }
+        if part.bending_hz != first.bending_hz {
+            return bad(
+                "bending_hz",
+                &"differs",
+                format!("must equal that of {first_name} (same vehicle and variants)"),
+            );
+        }
+        let range = shard.range(total);
+        if part.runs.len() != range.len() {
+            return bad(
+                "runs",
+                &format!("{} runs", part.runs.len()),
+                format!(
+                    "shard {}/{} must hold runs {}…{} ({} runs): a run is missing or extra",
+                    shard.k,
+                    shard.n,
+                    range.start,
+                    range.end.saturating_sub(1),
+                    range.len()
+                ),
+            );
+        }
+        for (r, expected) in part.runs.iter().zip(range.clone()) {
+            if r.run != expected {
+                return bad(
+                    &format!("runs[{}].run", expected - range.start),
+                    &r.run,
+                    format!(
+                        "must be {expected}: shard {}/{} holds runs {}…{} in order",
+                        shard.k,
+                        shard.n,
+                        range.start,
+                        range.end.saturating_sub(1)
+                    ),
+                );
+            }
+            check_run_matches_plan(name, &first.plan, r)?;
+            if seen[expected] {
+                return bad(
+                    "shard",
+                    &format!("{}/{}", shard.k, shard.n),
+                    "is given twice".to_string(),
+                );
+            }
+            seen[expected] = true;
+        }
+        runs.extend(part.runs.iter().cloned());
+    }
+    if let Some(missing) = seen.iter().position(|s| !s) {
+        let k_missing = (1..=n.unwrap_or(1))
+            .find(|&k| {
+                crate::sim::sweep::Shard {
+                    k,
+                    n: n.unwrap_or(1),
+                }
+                .range(total)
+                .contains(&missing)
+            })
+            .unwrap_or(0);
+        return Err(Invalid::option(
+            "files",
+            format!("run {missing}"),
+            format!(
+                "is in no shard given: shard {k_missing}/{} is missing (give every shard K/N of the sweep)",
+                n.unwrap_or(1)
+            ),
+        )
+        .into());
+    }
+    let comparison = compare(&first.plan, &runs);
+    Ok(SweepOutput {
+        plan: first.plan.clone(),
+        shard: None,
+        total_runs: total,
+        bending_hz: first.bending_hz.clone(),
+        runs,
+        comparison,
+    })
+}
+
+/// The first shard's plan must be a plan a sweep could have written: sizes within the budget,
+/// `total_runs` equal to their product, the options hash matching the options.
+fn check_plan(name: &str, part: &SweepOutput) -> Result<()> {
+    let plan = &part.plan;
+    let bad = |field: &str, value: &dyn std::fmt::Display, rule: String| -> Result<()> {
+        Err(Invalid::new(name, field, value, rule).into())
+    };
+    let expected = plan
+        .speeds_kmh
+        .len()
+        .saturating_mul(plan.variants.len())
+        .saturating_mul(plan.seeds.len());
+    if expected == 0 || expected > MAX_SWEEP_RUNS {
+        return bad(
+            "plan",
+            &format!("{expected} runs"),
+            format!("a sweep has between 1 and {MAX_SWEEP_RUNS} runs"),
+        );
+    }
+    if part.total_runs != expected {
+        return bad(
+            "total_runs",
+            &part.total_runs,
+            format!(
+                "must be speeds × variants × seeds = {} × {} × {} = {expected}",
+                plan.speeds_kmh.len(),
+                plan.variants.len(),
+                plan.seeds.len()
+            ),
+        );
+    }
+    if plan.inputs.options_sha256 != options_hash(plan) {
+        return bad(
+            "plan.inputs.options_sha256",
+            &plan.inputs.options_sha256,
+            "does not match the plan's options: the file was edited".to_string(),
+        );
+    }
+    if part.bending_hz.len() != plan.variants.len() {
+        return bad(
+            "bending_hz",
+            &format!("{} values", part.bending_hz.len()),
+            format!("must have one per variant ({})", plan.variants.len()),
+        );
+    }
+    Ok(())
+}
+
+/// A run must be the run its index names in the plan: variant, speed and seed.
+fn check_run_matches_plan(name: &str, plan: &SweepPlan, r: &SweepRun) -> Result<()> {
+    let per_variant = plan.speeds_kmh.len() * plan.seeds.len();
+    let (v, rest) = (r.run / per_variant, r.run % per_variant);
+    let (s, k) = (rest / plan.seeds.len(), rest % plan.seeds.len());
+    let seed = match plan.method {
+        Method::Time => plan.seeds[k],
+        Method::Spectral => 0,
+    };
+    if r.variant != plan.variants[v]
+        || r.speed_kmh.to_bits() != plan.speeds_kmh[s].to_bits()
+        || r.seed != seed
+        || r.method != plan.method
+        || r.vehicle != plan.vehicle
+        || r.track != plan.track
+    {
+        return Err(Invalid::new(
+            name,
+            format!("run {}", r.run),
+            format!("{} at {} km/h seed {}", r.variant, r.speed_kmh, r.seed),
+            format!(
+                "must be variant {} at {} km/h seed {seed} ({}, {}), as the plan orders the runs",
+                plan.variants[v],
+                plan.speeds_kmh[s],
+                method_name(plan.method),
+                plan.track
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
+fn method_name(m: Method) -> &'static str {
+    match m {
+        Method::Time => "time",
+        Method::Spectral => "spectral",
+    }
+}

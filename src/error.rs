@@ -213,9 +213,6 @@ fn toml_invalid(
     let msg = e.message().trim().to_string();
     let quoted = msg.split('`').nth(1).map(str::to_string);
     let span = e.span().filter(|r| r.start <= r.end && r.end <= text.len());
-    let line_no = span
-        .as_ref()
-        .map(|r| text[..r.start].matches('\n').count() + 1);
     // The key on the error's line, when it is a `key = value` line.
     let line_key = span.as_ref().and_then(|r| {
         let start = text[..r.start].rfind('\n').map_or(0, |i| i + 1);
@@ -226,6 +223,20 @@ fn toml_invalid(
             .filter(|k| !k.is_empty() && !k.starts_with('['))
     });
     let missing = msg.starts_with("missing field");
+    // An internally tagged table (`[psd]`, chosen by its `type`) reports a wrongly typed value
+    // at the table's header: find the key whose value the message quotes.
+    let (path, span) = match (&path, &span) {
+        (Some(p), Some(r)) if text[r.clone()].trim_start().starts_with('[') => {
+            match key_in_table(text, r.end, &msg) {
+                Some((key, start, end)) => (Some(format!("{p}.{key}")), Some(start..end)),
+                None => (path.clone(), span.clone()),
+            }
+        }
+        _ => (path.clone(), span.clone()),
+    };
+    let line_no = span
+        .as_ref()
+        .map(|r| text[..r.start].matches('\n').count() + 1);
     let field = match (path, missing.then_some(quoted.clone()).flatten()) {
         (Some(p), Some(name)) => format!("{p}.{name}"),
         (None, Some(name)) => name,
@@ -242,4 +253,33 @@ fn toml_invalid(
         _ => "(document)".to_string(),
     };
     Invalid::new(source, field, value, format!("not a valid {what}: {msg}"))
+}
+
+/// In the table whose header ends at `from`, the key whose value is the one quoted in a serde
+/// "invalid type: string \"x\"" / "invalid value: integer `5`" message, with its value's span.
+fn key_in_table(text: &str, from: usize, msg: &str) -> Option<(String, usize, usize)> {
+    let quoted = if let Some(i) = msg.find('"') {
+        let rest = &msg[i..];
+        let end = rest[1..].find('"')? + 2;
+        rest[..end].to_string()
+    } else {
+        msg.split('`').nth(1)?.to_string()
+    };
+    let mut offset = from;
+    for line in text[from..].split_inclusive('\n') {
+        let start = offset;
+        offset += line.len();
+        let trimmed = line.trim();
+        if trimmed.starts_with('[') {
+            break;
+        }
+        if let Some((key, value)) = trimmed.split_once('=') {
+            let value = value.split('#').next().unwrap_or("").trim();
+            if value == quoted || value.trim_matches('\'') == quoted.trim_matches('"') {
+                let vstart = start + line.find(value).unwrap_or(0);
+                return Some((key.trim().to_string(), vstart, vstart + value.len()));
+            }
+        }
+    }
+    None
 }

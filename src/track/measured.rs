@@ -38,7 +38,9 @@ impl MeasuredProfile {
             seen_line = true;
             let fields: Vec<&str> = line.split(',').map(str::trim).collect();
             let parsed: Vec<Option<f64>> = fields.iter().map(|f| f.parse::<f64>().ok()).collect();
-            if first && parsed.iter().any(Option::is_none) {
+            // A header has no number in it; a first row with some numbers is data (a typo in
+            // it is reported, not taken as a header).
+            if first && parsed.iter().all(Option::is_none) {
                 continue; // header
             }
             let field = format!("line {}", number + 1);
@@ -60,6 +62,19 @@ impl MeasuredProfile {
                 return Err(
                     Invalid::new(source, field, format!("`{line}`"), "must be finite").into(),
                 );
+            }
+            let (max_x, max_z) = (
+                super::validate::MAX_DISTANCE_M,
+                super::validate::MAX_ELEVATION_M,
+            );
+            if x.abs() > max_x || (z * unit_scale).abs() > max_z {
+                return Err(Invalid::new(
+                    source,
+                    field,
+                    format!("`{line}`"),
+                    format!("distance must be within ±{max_x:e} m and elevation within ±{max_z} m (a track irregularity)"),
+                )
+                .into());
             }
             if let Some(&prev) = x_m.last()
                 && x <= prev

@@ -131,8 +131,13 @@ impl TrackModel {
                 let lmax = band
                     .and_then(|b| b.lambda_max_m)
                     .unwrap_or(DEFAULT_LAMBDA_MAX_M);
-                positive("band.lambda_min_m", lmin)?;
-                positive("band.lambda_max_m", lmax)?;
+                let (lo, hi) = super::validate::LAMBDA_RANGE_M;
+                for (field, v) in [("band.lambda_min_m", lmin), ("band.lambda_max_m", lmax)] {
+                    positive(field, v)?;
+                    if !(lo..=hi).contains(&v) {
+                        return Err(bad(field, &v, &format!("must lie in [{lo}, {hi}] m")));
+                    }
+                }
                 if lmin >= lmax {
                     return Err(bad(
                         "band.lambda_min_m",
@@ -173,7 +178,14 @@ impl TrackModel {
                     }
                 };
                 let file = path.parent().unwrap_or(Path::new("")).join(&m.file);
-                let profile = MeasuredProfile::read(&file, scale)?;
+                let profile = MeasuredProfile::read(&file, scale).map_err(|e| match e {
+                    Error::Read { path, source } => bad(
+                        "profile.file",
+                        &path.display(),
+                        &format!("the profile CSV cannot be read: {source}"),
+                    ),
+                    other => other,
+                })?;
                 Excitation::Measured { file, profile }
             }
         };
@@ -187,14 +199,26 @@ impl TrackModel {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "track".to_string());
-        Ok(TrackModel {
+        let model = TrackModel {
             name,
             source_path: path.to_path_buf(),
             source_text: text.to_string(),
             description: spec.description.clone(),
             excitation,
             defects,
-        })
+        };
+        if let Some(variance) = model.band_variance_m2() {
+            let rms = variance.sqrt();
+            let max = super::validate::MAX_BAND_RMS_M;
+            if !(rms.is_finite() && rms <= max) {
+                return Err(bad(
+                    "psd",
+                    &format!("band rms {rms:e} m"),
+                    &format!("the irregularity's rms over the band must be finite and ≤ {max} m"),
+                ));
+            }
+        }
+        Ok(model)
     }
 
     /// The track name: the file stem, e.g. `ore-b176-low`.

@@ -9,6 +9,17 @@ use super::psd::{
 use super::spec::{DefectSpec, PsdSpec};
 use crate::error::{Error, Invalid, Result};
 
+/// Largest track elevation (measured profile row, defect depth) accepted, m: track
+/// irregularities are millimetres to centimetres; a metre is already no railway.
+pub const MAX_ELEVATION_M: f64 = 1.0;
+/// Largest band rms of a PSD track accepted, m (ORE B176 high is 2 mm over 1–150 m).
+pub const MAX_BAND_RMS_M: f64 = 0.1;
+/// Largest distance along the track accepted (defect position, profile rows), m.
+pub const MAX_DISTANCE_M: f64 = 1e7;
+/// Shortest and longest wavelengths a band may have, m: the synthesis grid is λ_min/10 and its
+/// period at least 10 λ_max, so these bound the profile's size.
+pub const LAMBDA_RANGE_M: (f64, f64) = (0.1, 1000.0);
+
 /// Validates a `[psd]` table.
 pub(crate) fn psd_model(spec: &PsdSpec, src: &str) -> Result<Psd> {
     let bad = |field: &str, value: &dyn std::fmt::Display, rule: &str| -> Error {
@@ -180,14 +191,29 @@ pub(crate) fn defect_model(spec: &DefectSpec, index: usize, src: &str) -> Result
             return Err(Invalid::new(src, field("shape"), other, "must be `dip` or `bump`").into());
         }
     };
-    if !spec.position_m.is_finite() {
-        return Err(
-            Invalid::new(src, field("position_m"), spec.position_m, "must be finite").into(),
-        );
+    if !(spec.position_m.is_finite() && spec.position_m.abs() <= MAX_DISTANCE_M) {
+        return Err(Invalid::new(
+            src,
+            field("position_m"),
+            spec.position_m,
+            format!("must be finite, within ±{MAX_DISTANCE_M:e} m"),
+        )
+        .into());
     }
-    for (name, v) in [("length_m", spec.length_m), ("depth_m", spec.depth_m)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(Invalid::new(src, field(name), v, "must be finite and > 0").into());
+    // A defect is a local fault of the rail: centimetres to metres deep at most, a few
+    // centimetres to kilometres long.
+    for (name, v, lo, hi) in [
+        ("length_m", spec.length_m, 0.01, 1e4),
+        ("depth_m", spec.depth_m, 0.0, MAX_ELEVATION_M),
+    ] {
+        if !(v.is_finite() && v > lo && v <= hi) {
+            return Err(Invalid::new(
+                src,
+                field(name),
+                v,
+                format!("must be finite, > {lo} and ≤ {hi} m"),
+            )
+            .into());
         }
     }
     Ok(Defect {

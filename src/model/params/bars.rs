@@ -12,9 +12,7 @@ pub(super) fn bar_params(
     check: &Check<'_>,
 ) -> Result<BarParams> {
     let f = |name: &str| format!("{prefix}.{name}");
-    if b.count == 0 {
-        return Err(check.err(&f("count"), 0, "must be >= 1").into());
-    }
+    check.count(&f("count"), b.count as usize, 1, 100)?;
     let x1 = check.on_body(&f("x1_m"), b.x1_m, length)?;
     let x2 = check.on_body(&f("x2_m"), b.x2_m, length)?;
     if x1 >= x2 {
@@ -77,11 +75,12 @@ pub(super) fn bar_params(
                     .into());
             };
             let elements = bs.elements.unwrap_or(DEFAULT_BAR_ELEMENTS);
-            if !(2..=200).contains(&elements) {
-                return Err(check
-                    .err(&f("beam.elements"), elements, "must be between 2 and 200")
-                    .into());
-            }
+            check.count(
+                &f("beam.elements"),
+                elements,
+                2,
+                super::check::MAX_BAR_ELEMENTS,
+            )?;
             let i = std::f64::consts::PI * d.powi(4) / 64.0;
             Some(BarBeam {
                 elements,

@@ -172,11 +172,24 @@ pub(super) fn carbody_params(c: &CarbodySpec, check: &Check<'_>) -> Result<Carbo
         point_masses.push((x, m));
     }
     let elements = c.elements.unwrap_or(DEFAULT_ELEMENTS);
-    if !(2..=2000).contains(&elements) {
-        return Err(check
-            .err("carbody.elements", elements, "must be between 2 and 2000")
-            .into());
-    }
+    check.count(
+        "carbody.elements",
+        elements,
+        2,
+        super::check::MAX_CARBODY_ELEMENTS,
+    )?;
+    check.count(
+        "carbody.segment",
+        c.segment.len(),
+        0,
+        super::check::MAX_LIST,
+    )?;
+    check.count(
+        "carbody.point_mass",
+        c.point_mass.len(),
+        0,
+        super::check::MAX_LIST,
+    )?;
     let mode_cutoff_hz = check.positive(
         "carbody.mode_cutoff_hz",
         c.mode_cutoff_hz.unwrap_or(DEFAULT_MODE_CUTOFF_HZ),

@@ -1,4 +1,11 @@
-//! Field checks: finite, positive, ratios, positions on the carbody.
+//! Field checks: finite, positive, ratios, positions on the carbody, and physically sensible
+//! magnitudes.
+//!
+//! Every positive or non-negative quantity must also lie in a range that a railway vehicle or
+//! a laboratory structure can have, chosen by the unit in its key ([`SENSIBLE`]): a mass of
+//! 1e308 kg or a stiffness of 1e-300 N/m is a typo, and would otherwise end, after seconds of
+//! work, in a numerical failure that names nothing. The ranges are wide (from a 1-g sensor to a
+//! 10 000-t train, a 0.1-mm plate to a 1-km beam) and are documented in `vehicles/README.md`.
 
 use crate::error::{Invalid, Result};
 
@@ -7,7 +14,66 @@ pub(super) struct Check<'a> {
     pub source: &'a str,
 }
 
+/// Most carbody finite elements: the free–free eigenproblem is dense, its cost grows as the
+/// cube of the element count (400 elements take ≈ 3 s on a loaded 2-core machine, 800 take
+/// 45 s). Frequencies converge to 1e-7 by 52 elements, so 400 leaves a wide margin.
+pub const MAX_CARBODY_ELEMENTS: usize = 400;
+/// Most elements along a bar modelled as a beam.
+pub const MAX_BAR_ELEMENTS: usize = 100;
+/// Most variants in one vehicle file (a sweep builds every one).
+pub const MAX_VARIANTS: usize = 100;
+/// Most comfort positions (each keeps its own filters, Welch sums and block list: ≈ 1 MB per
+/// position in a 10-s run).
+pub const MAX_POSITIONS: usize = 64;
+/// Most entries of the other lists (segments, point masses, ground springs).
+pub const MAX_LIST: usize = 1000;
+
+/// Sensible magnitudes by the unit suffix of a field's key, longest suffix first:
+/// (suffix, smallest positive value, largest value, what it is).
+pub(crate) const SENSIBLE: &[(&str, f64, f64, &str)] = &[
+    ("_kg_m3", 1.0, 1e5, "density"),
+    ("_kg_m2", 1e-6, 1e9, "pitch inertia"),
+    ("_kg_m", 1e-3, 1e6, "mass per length"),
+    ("_kg", 1e-3, 1e7, "mass"),
+    ("_n_s_m", 1e-3, 1e9, "damping"),
+    ("_n_m2", 1e-3, 1e13, "bending stiffness"),
+    ("_n_m", 1e-3, 1e12, "stiffness"),
+    ("_n", 1.0, 1e13, "shear stiffness"),
+    ("_pa", 1e5, 1e13, "Young's modulus"),
+    ("_hz", 1e-2, 1e4, "frequency"),
+    ("_m", 1e-4, 1e3, "length"),
+    ("loss_factor", 0.0, 2.0, "loss factor"),
+];
+
+/// The sensible range of a field, from its key's unit suffix.
+fn sensible(field: &str) -> Option<(f64, f64, &'static str)> {
+    let key = field.rsplit('.').next().unwrap_or(field);
+    SENSIBLE
+        .iter()
+        .find(|(suffix, ..)| key.ends_with(suffix))
+        .map(|&(_, lo, hi, what)| (lo, hi, what))
+}
+
 impl Check<'_> {
+    /// Refuses a value outside its field's sensible range (zero passes the lower bound: it is
+    /// checked by the caller's own rule).
+    fn magnitude(&self, field: &str, v: f64) -> Result<f64> {
+        if let Some((lo, hi, what)) = sensible(field)
+            && (v.abs() > hi || (v != 0.0 && v.abs() < lo))
+        {
+            return Err(self
+                .err(
+                    field,
+                    v,
+                    &format!(
+                        "must lie in [{lo:e}, {hi:e}] (a sensible {what}; see vehicles/README.md)"
+                    ),
+                )
+                .into());
+        }
+        Ok(v)
+    }
+
     pub(super) fn err(&self, field: &str, value: impl std::fmt::Display, rule: &str) -> Invalid {
         Invalid::new(self.source, field, value, rule)
     }
@@ -21,7 +87,7 @@ impl Check<'_> {
     pub(super) fn positive(&self, field: &str, v: f64) -> Result<f64> {
         self.finite(field, v)?;
         if v > 0.0 {
-            Ok(v)
+            self.magnitude(field, v)
         } else {
             Err(self.err(field, v, "must be > 0").into())
         }
@@ -29,7 +95,7 @@ impl Check<'_> {
     pub(super) fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
         self.finite(field, v)?;
         if v >= 0.0 {
-            Ok(v)
+            self.magnitude(field, v)
         } else {
             Err(self.err(field, v, "must be >= 0").into())
         }
@@ -53,6 +119,16 @@ impl Check<'_> {
                     v,
                     &format!("must lie on the carbody, 0 <= x <= L = {length} m"),
                 )
+                .into())
+        }
+    }
+    /// A count within `[min, max]`.
+    pub(super) fn count(&self, field: &str, n: usize, min: usize, max: usize) -> Result<usize> {
+        if (min..=max).contains(&n) {
+            Ok(n)
+        } else {
+            Err(self
+                .err(field, n, &format!("must be between {min} and {max}"))
                 .into())
         }
     }

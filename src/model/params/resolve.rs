@@ -76,19 +76,27 @@ pub fn resolve(spec: &VehicleSpec, variant: Option<&str>, source: &str) -> Resul
     })
 }
 
+/// Variant names must be selectable on their own in a comma-separated list (`--variants
+/// a,b`): letters, digits, `-`, `_`, `.`, and neither `base` nor `all`.
 fn check_variant_names(spec: &VehicleSpec, source: &str) -> Result<()> {
+    Check { source }.count("variant", spec.variant.len(), 0, super::check::MAX_VARIANTS)?;
+    let mut seen = std::collections::HashSet::new();
     for (i, v) in spec.variant.iter().enumerate() {
         let field = format!("variant[{i}].name");
-        if v.name.trim().is_empty() || v.name == "base" {
+        let chars_ok = !v.name.is_empty()
+            && v.name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+        if !chars_ok || v.name == "base" || v.name == "all" {
             return Err(Invalid::new(
                 source,
                 field,
                 format!("{:?}", v.name),
-                "must be a non-empty name other than `base`",
+                "must be a name of letters, digits, `-`, `_` or `.`, other than `base` and `all`",
             )
             .into());
         }
-        if spec.variant[..i].iter().any(|w| w.name == v.name) {
+        if !seen.insert(v.name.as_str()) {
             return Err(
                 Invalid::new(source, field, &v.name, "must be unique among the variants").into(),
             );

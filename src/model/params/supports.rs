@@ -23,6 +23,12 @@ pub(super) fn supports(spec: &VehicleSpec, length: f64, check: &Check<'_>) -> Re
             .into()),
         (Some(b), true) => Ok(Supports::Bogies(bogies(b, length, check)?)),
         (None, false) => {
+            check.count(
+                "ground_spring",
+                spec.ground_spring.len(),
+                1,
+                super::check::MAX_LIST,
+            )?;
             let mut springs = Vec::new();
             for (i, g) in spec.ground_spring.iter().enumerate() {
                 let f = |n: &str| format!("ground_spring[{i}].{n}");
@@ -100,6 +106,12 @@ pub(super) fn positions(
     check: &Check<'_>,
 ) -> Result<Vec<crate::model::Position>> {
     use crate::model::Position;
+    check.count(
+        "position",
+        spec.position.len(),
+        0,
+        super::check::MAX_POSITIONS - 3,
+    )?;
     let mut out = vec![Position {
         name: "centre".into(),
         x_m: length / 2.0,

@@ -36,7 +36,7 @@ fn simulate_rejects_bad_options() {
     );
     fails_with(
         &["simulate", "--speed", "100", "--duration", "1e9"],
-        &["--duration", "GiB"],
+        &["--duration", "86400"],
     );
     fails_with(
         &["simulate", "--speed", "100", "--sample-rate", "100"],

@@ -1,6 +1,7 @@
 //! Sweeps give bit-identical results for any thread count and when sharded and merged.
 
-use railride::sim::sweep::{Method, Shard, Sweep, merge};
+use railride::sim::merge::merge;
+use railride::sim::sweep::{Method, Shard, Sweep};
 use railride::track::TrackModel;
 
 fn sweep(method: Method) -> Sweep {
@@ -73,6 +74,8 @@ fn merge_refuses_inconsistent_shards() {
     let p2 = run_with_threads(&a, 1, Some(Shard { k: 2, n: 2 }));
     let mut other = p2.clone();
     other.plan.speeds_kmh[0] = 130.0;
+    // A shard of another sweep carries its own, consistent options hash.
+    other.plan.inputs.options_sha256 = railride::sim::merge::options_hash(&other.plan);
     let err = merge(vec![("a".into(), p1.clone()), ("b".into(), other)]).unwrap_err();
     assert!(
         err.is_invalid_input() && err.to_string().contains("different sweeps"),

@@ -71,9 +71,7 @@ fn check_options(a: &Args) -> Result<()> {
             "give --force-at X (accelerance) or --speed KMH (track input)",
         )
         .into()),
-        (_, Some(v)) if !(v.is_finite() && v > 0.0) => {
-            Err(Invalid::option("--speed", v, "must be a finite speed > 0 km/h").into())
-        }
+        (_, Some(v)) => railride::sim::run::check_speed(v),
         _ => Ok(()),
     }
 }

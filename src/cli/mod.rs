@@ -130,6 +130,7 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("mcap_rate_hz", "--mcap-rate"),
     ("check", "--check"),
     ("spacing_m", "--spacing"),
+    ("length_m / spacing_m", "--length / --spacing"),
 ];
 
 /// Rewrites an invalid option as the user typed it: source `command line`, field its flag.

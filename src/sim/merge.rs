@@ -64,6 +64,7 @@ pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
         let bad = |field: &str, value: &dyn std::fmt::Display, rule: String| {
             Err(Invalid::new(name.clone(), field, value, rule).into())
         };
+        check_plan(name, part)?;
         if part.plan != first.plan || part.total_runs != total {
             let what = if part.plan.inputs != first.plan.inputs {
                 "its vehicle file, track file or options differ (content hashes)"
@@ -171,7 +172,7 @@ pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
     })
 }
 
-/// The first shard's plan must be a plan a sweep could have written: sizes within the budget,
+/// A shard's plan must be a plan a sweep could have written: sizes within the budget,
 /// `total_runs` equal to their product, the options hash matching the options.
 fn check_plan(name: &str, part: &SweepOutput) -> Result<()> {
     let plan = &part.plan;

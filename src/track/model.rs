@@ -182,7 +182,7 @@ impl TrackModel {
                     Error::Read { path, source } => bad(
                         "profile.file",
                         &path.display(),
-                        &format!("the profile CSV cannot be read: {source}"),
+                        &format!("cannot read the profile CSV: {source}"),
                     ),
                     other => other,
                 })?;

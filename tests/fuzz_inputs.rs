@@ -1,0 +1,270 @@
+//! Property: whatever a vehicle file, a track file or a run's options hold, the library's entry
+//! points never panic, and either succeed with finite results or report an `Invalid` error that
+//! names a field. Inputs are random mutations of the shipped files (a number replaced by an
+//! extreme, negative, non-finite or mistyped value; a line removed or doubled) and random
+//! option values.
+//!
+//! `cargo test` runs a fixed number of cases (a few seconds); the `--ignored` test runs many
+//! more: `cargo test --test fuzz_inputs -- --ignored`.
+
+use std::path::Path;
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+use railride::Error;
+use railride::model::VehicleModel;
+use railride::sim::run::{RunOptions, Simulator};
+use railride::sim::spectral::spectral_run;
+use railride::track::TrackModel;
+
+const VEHICLES: [&str; 2] = ["vehicles/coach.toml", "vehicles/demonstrator.toml"];
+const TRACKS: [&str; 3] = [
+    "tracks/ore-b176-low.toml",
+    "tracks/ore-b176-low-dip.toml",
+    "tracks/fra-class-4.toml",
+];
+
+/// Replacement values for a number in a file.
+const EXTREMES: [&str; 14] = [
+    "0",
+    "-1",
+    "-5",
+    "1e308",
+    "1e-300",
+    "nan",
+    "inf",
+    "-inf",
+    "\"x\"",
+    "18446744073709551616",
+    "2000",
+    "1e6",
+    "true",
+    "[]",
+];
+
+/// A mutation of a file's text.
+#[derive(Debug, Clone)]
+enum Mutation {
+    /// The `n`-th number (counting every number on `key = value` lines) becomes an extreme.
+    Number(usize, usize),
+    /// Line `n` removed.
+    Remove(usize),
+    /// Line `n` doubled.
+    Double(usize),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        6 => (0usize..400, 0..EXTREMES.len()).prop_map(|(n, e)| Mutation::Number(n, e)),
+        1 => (0usize..200).prop_map(Mutation::Remove),
+        1 => (0usize..200).prop_map(Mutation::Double),
+    ]
+}
+
+fn apply(text: &str, m: &Mutation) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    match *m {
+        Mutation::Remove(n) | Mutation::Double(n) => {
+            let n = n % lines.len();
+            let mut out: Vec<&str> = Vec::new();
+            for (i, l) in lines.iter().enumerate() {
+                if i == n && matches!(m, Mutation::Remove(_)) {
+                    continue;
+                }
+                out.push(l);
+                if i == n {
+                    out.push(l);
+                }
+            }
+            out.join("\n")
+        }
+        Mutation::Number(n, e) => {
+            // Values on `key = value` lines that parse as numbers.
+            let slots: Vec<usize> = lines
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| {
+                    let l = l.split('#').next().unwrap_or("");
+                    l.split_once('=')
+                        .is_some_and(|(_, v)| v.trim().parse::<f64>().is_ok())
+                })
+                .map(|(i, _)| i)
+                .collect();
+            if slots.is_empty() {
+                return text.to_string();
+            }
+            let i = slots[n % slots.len()];
+            let key = lines[i].split_once('=').map(|(k, _)| k).unwrap_or("");
+            let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+            out[i] = format!("{key}= {}", EXTREMES[e]);
+            out.join("\n")
+        }
+    }
+}
+
+/// The error must be invalid input naming a field, never a panic or another kind.
+fn assert_invalid(e: Error, what: &str) -> Result<(), TestCaseError> {
+    let text = e.to_string();
+    prop_assert!(e.is_invalid_input(), "{what}: not invalid input: {text}");
+    let mut e = e;
+    match e.invalid_mut() {
+        Some(i) => prop_assert!(!i.field.is_empty(), "{what}: no field: {text}"),
+        // A file that cannot be read (not a case here) is the only invalid input without one.
+        None => prop_assert!(false, "{what}: no field named: {text}"),
+    }
+    Ok(())
+}
+
+#[derive(Debug, Clone)]
+struct Case {
+    vehicle: usize,
+    vehicle_mutation: Option<Mutation>,
+    track: usize,
+    track_mutation: Option<Mutation>,
+    variant: Option<String>,
+    speed_kmh: f64,
+    sample_rate_hz: f64,
+    duration_s: f64,
+    settle_s: Option<f64>,
+}
+
+fn option_value(typical: Vec<f64>) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => proptest::sample::select(typical),
+        1 => proptest::sample::select(vec![
+            0.0,
+            -1.0,
+            f64::NAN,
+            f64::INFINITY,
+            1e308,
+            1e-300,
+            1e9
+        ]),
+    ]
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    (
+        0..VEHICLES.len(),
+        proptest::option::weighted(0.8, mutation()),
+        0..TRACKS.len(),
+        proptest::option::weighted(0.5, mutation()),
+        proptest::option::of(proptest::sample::select(vec![
+            "bars-12hz".to_string(),
+            "bars".to_string(),
+            "base".to_string(),
+            "nope".to_string(),
+        ])),
+        option_value(vec![50.0, 200.0, 300.0, 499.0]),
+        option_value(vec![1000.0, 2000.0, 401.0]),
+        option_value(vec![5.0, 6.0]),
+        proptest::option::weighted(0.3, option_value(vec![0.0, 3.0])),
+    )
+        .prop_map(
+            |(vehicle, vm, track, tm, variant, speed, fs, duration, settle)| Case {
+                vehicle,
+                vehicle_mutation: vm,
+                track,
+                track_mutation: tm,
+                variant,
+                speed_kmh: speed,
+                sample_rate_hz: fs,
+                duration_s: duration,
+                settle_s: settle,
+            },
+        )
+}
+
+fn check(case: &Case, dir: &Path) -> Result<(), TestCaseError> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = |p: &str| std::fs::read_to_string(root.join(p)).unwrap();
+    let mut vtext = text(VEHICLES[case.vehicle]);
+    if let Some(m) = &case.vehicle_mutation {
+        vtext = apply(&vtext, m);
+    }
+    let mut ttext = text(TRACKS[case.track]);
+    if let Some(m) = &case.track_mutation {
+        ttext = apply(&ttext, m);
+    }
+    let vpath = dir.join("vehicle.toml");
+    let tpath = dir.join("track.toml");
+    std::fs::write(&vpath, &vtext).unwrap();
+    std::fs::write(&tpath, &ttext).unwrap();
+
+    let vehicle = match VehicleModel::load(&vpath, case.variant.as_deref()) {
+        Ok(v) => v,
+        Err(e) => return assert_invalid(e, "vehicle"),
+    };
+    for m in vehicle.modes() {
+        prop_assert!(m.frequency_hz.is_finite() && m.damping_ratio.is_finite());
+    }
+    let track = match TrackModel::load(&tpath) {
+        Ok(t) => t,
+        Err(e) => return assert_invalid(e, "track"),
+    };
+    let grid = railride::linear::spectrum::SpectralGrid::default();
+    match spectral_run(&vehicle, &track, case.speed_kmh, &grid) {
+        Ok(r) => {
+            for p in &r.positions {
+                prop_assert!(
+                    p.comfort.rms_m_s2.is_finite() && p.comfort.n_mvz.is_finite(),
+                    "spectral result not finite at {}",
+                    p.name
+                );
+            }
+        }
+        Err(e) => assert_invalid(e, "spectral")?,
+    }
+    let options = RunOptions {
+        speed_kmh: case.speed_kmh,
+        duration_s: case.duration_s,
+        sample_rate_hz: case.sample_rate_hz,
+        seed: 7,
+        integrator: railride::integrate::IntegratorKind::Exact,
+        settle_s: case.settle_s,
+    };
+    if let Err(e) = options.validate() {
+        return assert_invalid(e, "options");
+    }
+    let sim = match Simulator::new(&vehicle, options.sample_rate_hz, options.integrator) {
+        Ok(s) => s,
+        Err(e) => return assert_invalid(e, "simulator"),
+    };
+    match sim.run(&track, &options, &mut railride::sim::sweep::NullSink) {
+        Ok(r) => {
+            for p in &r.positions {
+                prop_assert!(p.comfort.rms_m_s2.is_finite() && p.comfort.n_mvz.is_finite());
+            }
+        }
+        Err(e) => assert_invalid(e, "run")?,
+    }
+    Ok(())
+}
+
+fn run_cases(cases: u32) {
+    let dir = tempfile::tempdir().unwrap();
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    // A fixed seed: the same cases on every run and machine.
+    let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    runner
+        .run(&case(), |c| check(&c, dir.path()))
+        .unwrap_or_else(|e| panic!("{e}"));
+}
+
+/// A fixed number of random mutations: no panic; finite results or an `Invalid` naming a field.
+#[test]
+fn mutated_inputs_give_finite_results_or_a_named_field() {
+    run_cases(48);
+}
+
+/// The long run of the same property (`cargo test --test fuzz_inputs -- --ignored`).
+#[test]
+#[ignore = "long: thousands of cases"]
+fn mutated_inputs_long_run() {
+    run_cases(3000);
+}

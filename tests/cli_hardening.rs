@@ -108,7 +108,8 @@ fn merge_refuses_shards_that_do_not_fit() {
     );
 
     let bad = dir.path().join("bad.json");
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut Value)>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
         ("k > n", Box::new(|v| v["shard"]["k"] = 5.into()), "shard"),
         ("n = 0", Box::new(|v| v["shard"]["n"] = 0.into()), "shard"),
         ("k = 0", Box::new(|v| v["shard"]["k"] = 0.into()), "shard"),

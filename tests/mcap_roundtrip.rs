@@ -600,7 +600,7 @@ fn bad_input_is_refused() {
         .err()
         .unwrap();
         assert!(e.is_invalid_input(), "rate {r}: {e}");
-        assert!(e.to_string().contains("--mcap-rate"), "{e}");
+        assert!(e.to_string().contains("mcap_rate_hz"), "{e}");
     }
     let lay = layout(500.0);
     for r in [1000.0, 300.0] {

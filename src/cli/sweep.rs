@@ -157,6 +157,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         .map_err(|e| Invalid::option("--jobs", jobs, format!("cannot start the threads: {e}")))?;
     // Outputs are checked writable before any run starts.
     let files = args.files.open()?;
+    let mcap = super::sweep_mcap::SweepMcap::open(args, method)?;
     let sweep = pool.install(|| {
         Sweep::new(
             &vehicle_path,
@@ -169,7 +170,6 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             args.sample_rate,
         )
     })?;
-    let mcap = super::sweep_mcap::SweepMcap::open(args, method)?;
 
     let total = sweep.plan().runs().len();
     let todo = shard.map_or(total, |s| s.range(total).len());

@@ -268,3 +268,93 @@ fn mutated_inputs_give_finite_results_or_a_named_field() {
 fn mutated_inputs_long_run() {
     run_cases(3000);
 }
+
+/// Numbers a shard file might hold instead of the right ones.
+const SHARD_NUMBERS: [u64; 8] = [0, 1, 2, 3, 5, 999, u32::MAX as u64, u64::MAX];
+
+/// A mutation of a shard output's JSON: which number, and its new value.
+fn shard_mutation() -> impl Strategy<Value = (usize, usize, usize)> {
+    (0usize..6, 0usize..8, 0..SHARD_NUMBERS.len())
+}
+
+fn mutate_shard(v: &mut serde_json::Value, (what, i, n): (usize, usize, usize)) {
+    let x = serde_json::Value::from(SHARD_NUMBERS[n]);
+    match what {
+        0 => v["shard"]["k"] = x,
+        1 => v["shard"]["n"] = x,
+        2 => v["total_runs"] = x,
+        3 => {
+            if let Some(r) = v["runs"].as_array_mut().and_then(|r| {
+                let len = r.len();
+                r.get_mut(i % len.max(1))
+            }) {
+                r["run"] = x;
+            }
+        }
+        4 => {
+            if let Some(r) = v["runs"].as_array_mut()
+                && !r.is_empty()
+            {
+                let len = r.len();
+                r.remove(i % len);
+            }
+        }
+        _ => {
+            if let Some(s) = v["plan"]["seeds"].as_array_mut() {
+                s.push(x);
+            }
+        }
+    }
+}
+
+/// `merge` on shard files with random numbers changed: never a panic; the untouched set merges,
+/// a changed one is refused as invalid input naming a field (or, when the change happened to
+/// keep it valid, merges).
+#[test]
+fn mutated_shards_never_panic_merge() {
+    use railride::sim::merge::merge;
+    use railride::sim::sweep::{Method, Shard, Sweep, SweepOutput};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let track = TrackModel::load(&root.join("tracks/ore-b176-low.toml")).unwrap();
+    let sweep = Sweep::new(
+        &root.join("vehicles/coach.toml"),
+        track,
+        "base,bars-12hz",
+        vec![120.0, 200.0, 280.0],
+        vec![1],
+        Method::Spectral,
+        10.0,
+        1000.0,
+    )
+    .unwrap();
+    let shards: Vec<serde_json::Value> = (1..=2)
+        .map(|k| serde_json::to_value(sweep.run(Some(Shard { k, n: 2 }), &|| {}).unwrap()).unwrap())
+        .collect();
+    let parse = |v: &serde_json::Value| serde_json::from_value::<SweepOutput>(v.clone());
+    let config = Config {
+        cases: 200,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let rng = proptest::test_runner::TestRng::deterministic_rng(config.rng_algorithm);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    runner
+        .run(&(0usize..2, shard_mutation()), |(which, m)| {
+            let mut parts = shards.clone();
+            mutate_shard(&mut parts[which], m);
+            // A value the JSON type cannot hold is refused by the reader (the CLI's exit 2).
+            let Ok(parsed) = parts.iter().map(parse).collect::<Result<Vec<_>, _>>() else {
+                return Ok(());
+            };
+            let named = parsed
+                .into_iter()
+                .enumerate()
+                .map(|(i, p)| (format!("s{i}.json"), p))
+                .collect();
+            if let Err(e) = merge(named) {
+                assert_invalid(e, "merge")?;
+            }
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+}

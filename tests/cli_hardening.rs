@@ -7,7 +7,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{railride, run_ok};
+use common::{railride, run_ok, temporaries};
 use serde_json::Value;
 
 const COACH: &str = "vehicles/coach.toml";
@@ -34,16 +34,6 @@ fn refused(args: &[&str], needles: &[&str]) -> String {
         );
     }
     err
-}
-
-/// Files in `dir` whose names mark a temporary output.
-fn temporaries(dir: &Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".tmp-"))
-        .collect()
 }
 
 fn p(path: &Path) -> String {

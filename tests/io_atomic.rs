@@ -4,16 +4,11 @@
 
 use std::io::Write;
 
+mod common;
+
 use railride::io::atomic::{AtomicFile, check_output_path};
 
-fn temporaries(dir: &std::path::Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".tmp-"))
-        .collect()
-}
+use common::temporaries;
 
 /// A commit whose rename fails (the target became a non-empty directory) is an error naming
 /// the file, and leaves no temporary file; the directory is untouched.

@@ -3,16 +3,11 @@
 
 use std::io::Write;
 
+mod common;
+
 use railride::io::atomic::AtomicFile;
 
-fn temporaries(dir: &std::path::Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".tmp-"))
-        .collect()
-}
+use common::temporaries;
 
 /// The signal handler's clean-up: every live temporary file (outputs being written) goes, the
 /// older output stays, and no temporary file can be created or committed afterwards.

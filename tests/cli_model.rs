@@ -382,7 +382,7 @@ fn bad_options() {
                 "--fmin",
                 "0",
             ],
-            vec!["--fmin", "0", "> 0"],
+            vec!["--fmin", "0", "[0.001, 1e5] Hz"],
         ),
         (
             vec![

@@ -43,10 +43,21 @@ pub struct Args {
 
 /// Most frequency points accepted.
 const MAX_POINTS: usize = 1_000_000;
+/// The frequency range a response may be asked for, Hz: from far below the lowest suspension
+/// mode to far above the highest mode cut-off accepted (10 kHz).
+const FREQUENCY_RANGE_HZ: (f64, f64) = (1e-3, 1e5);
 
 fn check_options(a: &Args) -> Result<()> {
-    if !(a.fmin.is_finite() && a.fmin > 0.0) {
-        return Err(Invalid::option("--fmin", a.fmin, "must be a finite frequency > 0 Hz").into());
+    let (lo, hi) = FREQUENCY_RANGE_HZ;
+    for (flag, f) in [("--fmin", a.fmin), ("--fmax", a.fmax)] {
+        if !(lo..=hi).contains(&f) {
+            return Err(Invalid::option(
+                flag,
+                f,
+                format!("must be a frequency in [{lo}, {hi:e}] Hz"),
+            )
+            .into());
+        }
     }
     if !(a.fmax.is_finite() && a.fmax > a.fmin) {
         return Err(Invalid::option(

@@ -92,7 +92,15 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         }
         options.duration_s = length / options.speed_m_s();
     }
-    options.validate()?;
+    options.validate().map_err(|mut e| {
+        // A duration computed from --length is reported against --length.
+        if let (Some(length), Some(i)) = (args.length, e.invalid_mut())
+            && i.field == "duration_s"
+        {
+            *i = Invalid::option("--length", length, format!("{} (as a duration)", i.rule));
+        }
+        e
+    })?;
     let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
     let track = TrackModel::load(&track_path)?;
     super::check_paths(

@@ -418,7 +418,7 @@ fn bad_options() {
         ),
         (
             vec!["frf", c, "--response-at", "3", "--speed", "0"],
-            vec!["--speed", "0", "(0, 500] km/h"],
+            vec!["--speed", "0", "[1, 500] km/h"],
         ),
         (
             vec![

@@ -23,7 +23,7 @@ fn fails_with(args: &[&str], needles: &[&str]) {
 /// Bad simulate options: speed out of range, duration, sample rate, integrator, variant.
 #[test]
 fn simulate_rejects_bad_options() {
-    fails_with(&["simulate", "--speed", "0"], &["--speed", "0", "(0, 500]"]);
+    fails_with(&["simulate", "--speed", "0"], &["--speed", "0", "[1, 500]"]);
     fails_with(&["simulate", "--speed", "600"], &["--speed", "600"]);
     fails_with(&["simulate", "--speed", "-5"], &["--speed"]);
     fails_with(

@@ -135,7 +135,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let jobs = check_jobs(args.jobs)?;
     if let Some(s) = args.psd_speed {
         railride::sim::run::check_speed(s)
-            .map_err(|_| Invalid::option("--psd-speed", s, "must be in (0, 500] km/h"))?;
+            .map_err(|_| Invalid::option("--psd-speed", s, "must be in [1, 500] km/h"))?;
         if args.files.plot.is_none() {
             return Err(Invalid::option("--psd-speed", s, "needs --plot FILE.svg").into());
         }

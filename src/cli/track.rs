@@ -116,7 +116,18 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     }
 
     let report = if args.check {
-        Some(check::check(&track, &profile, args.length)?)
+        Some(check::check(&track, &profile, args.length).and_then(|r| {
+            if r.ratio_min.is_nan() {
+                Err(Invalid::option(
+                    "--length",
+                    args.length,
+                    "too short for --check: no third-octave band of the track's band is resolved (use a few hundred metres or more)",
+                )
+                .into())
+            } else {
+                Ok(r)
+            }
+        })?)
     } else {
         None
     };

@@ -28,6 +28,9 @@ pub const CUTOFF_FRACTION: f64 = 0.4;
 /// Half the transition band width as a fraction of the output rate (transition `0.3 … 0.5`).
 pub const HALF_TRANSITION_FRACTION: f64 = 0.1;
 
+/// Largest decimation factor accepted (the low-pass has ≈ 3.2 taps per unit of factor).
+pub const MAX_FACTOR: usize = 10_000;
+
 /// The integer decimation factor `k = f_s / rate`. Invalid unless `rate` is finite, `> 0`,
 /// `≤ f_s`, and `f_s / rate` is an integer (to a relative 1e-9).
 pub fn decimation_factor(sample_rate_hz: f64, rate_hz: f64) -> Result<usize, Invalid> {
@@ -46,6 +49,16 @@ pub fn decimation_factor(sample_rate_hz: f64, rate_hz: f64) -> Result<usize, Inv
         ));
     }
     let ratio = sample_rate_hz / rate_hz;
+    if ratio > MAX_FACTOR as f64 {
+        return Err(Invalid::option(
+            "mcap_rate_hz",
+            rate_hz,
+            format!(
+                "must be ≥ the sample rate / {MAX_FACTOR} ({} Hz): a larger decimation needs an unbounded filter",
+                sample_rate_hz / MAX_FACTOR as f64
+            ),
+        ));
+    }
     let k = ratio.round();
     if (ratio - k).abs() > 1e-9 * k || k < 1.0 {
         return Err(Invalid::option(

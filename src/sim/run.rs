@@ -24,6 +24,9 @@ use crate::track::TrackModel;
 
 /// Highest speed accepted, km/h.
 pub const MAX_SPEED_KMH: f64 = 500.0;
+/// Lowest speed accepted, km/h: below walking pace the track's wavelength band maps to
+/// frequencies under the comfort band and the indices are meaningless zeros.
+pub const MIN_SPEED_KMH: f64 = 1.0;
 /// Lowest sample rate accepted, Hz: the comfort weightings' pre-warped discretisation stays
 /// within 1.2 % up to 31.5 Hz from 400 Hz on (`docs/comfort.md`).
 pub const MIN_SAMPLE_RATE_HZ: f64 = 400.0;
@@ -33,7 +36,7 @@ pub const MAX_COMFORT_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
 /// Options of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOptions {
-    /// Speed, km/h, in (0, 500].
+    /// Speed, km/h, in [1, 500].
     pub speed_kmh: f64,
     /// Recorded duration after settling, s (default 300, the EN 12299 5-minute zone).
     pub duration_s: f64,
@@ -111,13 +114,13 @@ pub fn check_track_input(vehicle: &VehicleModel) -> Result<()> {
 
 /// Checks a speed given in km/h.
 pub fn check_speed(speed_kmh: f64) -> Result<()> {
-    if speed_kmh.is_finite() && speed_kmh > 0.0 && speed_kmh <= MAX_SPEED_KMH {
+    if (MIN_SPEED_KMH..=MAX_SPEED_KMH).contains(&speed_kmh) {
         Ok(())
     } else {
         Err(Invalid::option(
             "speed_kmh",
             speed_kmh,
-            format!("must be in (0, {MAX_SPEED_KMH}] km/h"),
+            format!("must be in [{MIN_SPEED_KMH}, {MAX_SPEED_KMH}] km/h"),
         )
         .into())
     }

@@ -61,8 +61,12 @@ pub fn parse_speeds(text: &str) -> Result<Vec<f64>> {
     if step <= 0.0 {
         return Err(bad("STEP must be > 0 km/h").into());
     }
-    if a <= 0.0 {
-        return Err(bad("speeds must be > 0 km/h").into());
+    if a < crate::sim::run::MIN_SPEED_KMH {
+        return Err(bad(&format!(
+            "speeds must be ≥ {} km/h",
+            crate::sim::run::MIN_SPEED_KMH
+        ))
+        .into());
     }
     if b < a {
         return Err(bad("empty range: B must be ≥ A").into());

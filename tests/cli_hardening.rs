@@ -230,6 +230,31 @@ fn budgets_refuse_before_running() {
             sweep(&["--variants", "base,base"]),
             vec!["--variants", "twice"],
         ),
+        (
+            sim(&["--mcap", "never.mcap", "--mcap-rate", "1e-300"]),
+            vec!["--mcap-rate", "10000"],
+        ),
+        (
+            vec![
+                "frf",
+                COACH,
+                "--response-at",
+                "3",
+                "--force-at",
+                "3",
+                "--fmax",
+                "1e308",
+            ],
+            vec!["--fmax", "1e5"],
+        ),
+        (
+            vec!["spectrum", COACH, TRACK, "--speed", "1e-300"],
+            vec!["--speed", "[1, 500]"],
+        ),
+        (
+            vec!["track", TRACK, "--length", "10", "--check"],
+            vec!["--length", "too short"],
+        ),
     ] {
         refused(&args, &needles);
     }

@@ -34,7 +34,7 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true, default_value_t = 80.0)]
     pub fmax: f64,
     /// Number of frequency points (log-spaced).
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, allow_negative_numbers = true, value_parser = super::whole_number::<usize>)]
     pub points: usize,
     /// Write `frequency_hz,magnitude,phase_deg` to this CSV file.
     #[arg(long)]
@@ -43,10 +43,21 @@ pub struct Args {
 
 /// Most frequency points accepted.
 const MAX_POINTS: usize = 1_000_000;
+/// The frequency range a response may be asked for, Hz: from far below the lowest suspension
+/// mode to far above the highest mode cut-off accepted (10 kHz).
+const FREQUENCY_RANGE_HZ: (f64, f64) = (1e-3, 1e5);
 
 fn check_options(a: &Args) -> Result<()> {
-    if !(a.fmin.is_finite() && a.fmin > 0.0) {
-        return Err(Invalid::option("--fmin", a.fmin, "must be a finite frequency > 0 Hz").into());
+    let (lo, hi) = FREQUENCY_RANGE_HZ;
+    for (flag, f) in [("--fmin", a.fmin), ("--fmax", a.fmax)] {
+        if !(lo..=hi).contains(&f) {
+            return Err(Invalid::option(
+                flag,
+                f,
+                format!("must be a frequency in [{lo}, {hi:e}] Hz"),
+            )
+            .into());
+        }
     }
     if !(a.fmax.is_finite() && a.fmax > a.fmin) {
         return Err(Invalid::option(
@@ -71,9 +82,7 @@ fn check_options(a: &Args) -> Result<()> {
             "give --force-at X (accelerance) or --speed KMH (track input)",
         )
         .into()),
-        (_, Some(v)) if !(v.is_finite() && v > 0.0) => {
-            Err(Invalid::option("--speed", v, "must be a finite speed > 0 km/h").into())
-        }
+        (_, Some(v)) => railride::sim::run::check_speed(v),
         _ => Ok(()),
     }
 }
@@ -81,6 +90,7 @@ fn check_options(a: &Args) -> Result<()> {
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     check_options(args)?;
+    super::check_paths(&[("--csv", args.csv.as_deref())], &[&args.vehicle])?;
     let model = VehicleModel::load(&args.vehicle, args.variant.as_deref())?;
     let sys = model.system();
     let response = [model.acceleration_output(args.response_at, "--response-at")?];

@@ -28,28 +28,41 @@ pub const CUTOFF_FRACTION: f64 = 0.4;
 /// Half the transition band width as a fraction of the output rate (transition `0.3 … 0.5`).
 pub const HALF_TRANSITION_FRACTION: f64 = 0.1;
 
+/// Largest decimation factor accepted (the low-pass has ≈ 3.2 taps per unit of factor).
+pub const MAX_FACTOR: usize = 10_000;
+
 /// The integer decimation factor `k = f_s / rate`. Invalid unless `rate` is finite, `> 0`,
 /// `≤ f_s`, and `f_s / rate` is an integer (to a relative 1e-9).
 pub fn decimation_factor(sample_rate_hz: f64, rate_hz: f64) -> Result<usize, Invalid> {
     if !(rate_hz.is_finite() && rate_hz > 0.0) {
         return Err(Invalid::option(
-            "--mcap-rate",
+            "mcap_rate_hz",
             rate_hz,
             "must be a finite number > 0 Hz",
         ));
     }
     if rate_hz > sample_rate_hz {
         return Err(Invalid::option(
-            "--mcap-rate",
+            "mcap_rate_hz",
             rate_hz,
             format!("must be ≤ the sample rate ({sample_rate_hz} Hz)"),
         ));
     }
     let ratio = sample_rate_hz / rate_hz;
+    if ratio > MAX_FACTOR as f64 {
+        return Err(Invalid::option(
+            "mcap_rate_hz",
+            rate_hz,
+            format!(
+                "must be ≥ the sample rate / {MAX_FACTOR} ({} Hz): a larger decimation needs an unbounded filter",
+                sample_rate_hz / MAX_FACTOR as f64
+            ),
+        ));
+    }
     let k = ratio.round();
     if (ratio - k).abs() > 1e-9 * k || k < 1.0 {
         return Err(Invalid::option(
-            "--mcap-rate",
+            "mcap_rate_hz",
             rate_hz,
             format!("the sample rate ({sample_rate_hz} Hz) divided by it must be an integer"),
         ));

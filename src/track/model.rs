@@ -89,23 +89,7 @@ impl TrackModel {
                 .into());
             }
         }
-        let spec: TrackSpec = toml::from_str(text).map_err(|e| {
-            let (line, snippet) = match e.span() {
-                Some(span) => {
-                    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-                    let s = text.get(span).unwrap_or("").trim();
-                    let s: String = s.chars().take(60).collect();
-                    if s.starts_with('[') {
-                        // serde reports a key of a table at the table's header.
-                        (format!("{s} (line {line})"), "(table)".to_string())
-                    } else {
-                        (format!("line {line}"), format!("`{s}`"))
-                    }
-                }
-                None => ("(file)".to_string(), "-".to_string()),
-            };
-            Invalid::new(src.clone(), line, snippet, e.message().trim().to_string())
-        })?;
+        let spec: TrackSpec = crate::error::parse_toml(text, &src, "track file")?;
         TrackModel::from_spec(&spec, path, text)
     }
 
@@ -147,8 +131,13 @@ impl TrackModel {
                 let lmax = band
                     .and_then(|b| b.lambda_max_m)
                     .unwrap_or(DEFAULT_LAMBDA_MAX_M);
-                positive("band.lambda_min_m", lmin)?;
-                positive("band.lambda_max_m", lmax)?;
+                let (lo, hi) = super::validate::LAMBDA_RANGE_M;
+                for (field, v) in [("band.lambda_min_m", lmin), ("band.lambda_max_m", lmax)] {
+                    positive(field, v)?;
+                    if !(lo..=hi).contains(&v) {
+                        return Err(bad(field, &v, &format!("must lie in [{lo}, {hi}] m")));
+                    }
+                }
                 if lmin >= lmax {
                     return Err(bad(
                         "band.lambda_min_m",
@@ -189,7 +178,14 @@ impl TrackModel {
                     }
                 };
                 let file = path.parent().unwrap_or(Path::new("")).join(&m.file);
-                let profile = MeasuredProfile::read(&file, scale)?;
+                let profile = MeasuredProfile::read(&file, scale).map_err(|e| match e {
+                    Error::Read { path, source } => bad(
+                        "profile.file",
+                        &path.display(),
+                        &format!("cannot read the profile CSV: {source}"),
+                    ),
+                    other => other,
+                })?;
                 Excitation::Measured { file, profile }
             }
         };
@@ -203,14 +199,26 @@ impl TrackModel {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "track".to_string());
-        Ok(TrackModel {
+        let model = TrackModel {
             name,
             source_path: path.to_path_buf(),
             source_text: text.to_string(),
             description: spec.description.clone(),
             excitation,
             defects,
-        })
+        };
+        if let Some(variance) = model.band_variance_m2() {
+            let rms = variance.sqrt();
+            let max = super::validate::MAX_BAND_RMS_M;
+            if !(rms.is_finite() && rms <= max) {
+                return Err(bad(
+                    "psd",
+                    &format!("band rms {rms:e} m"),
+                    &format!("the irregularity's rms over the band must be finite and ≤ {max} m"),
+                ));
+            }
+        }
+        Ok(model)
     }
 
     /// The track name: the file stem, e.g. `ore-b176-low`.

@@ -16,14 +16,16 @@
 //! eigenvalues keep their dense cluster block.
 //!
 //! **When the dense form is used instead** ([`StepperInfo::reason`]):
-//! - the Schur iteration fails or the subspaces do not span the space (defective, e.g. a
-//!   Jordan block, or numerically so);
+//! - the Schur iteration fails or the subspaces do not span the space (`T` singular). A
+//!   defective eigenvalue (a Jordan block, e.g. critical damping) is not a reason: its nearly
+//!   equal computed eigenvalues fall in one cluster, whose invariant subspace is stepped as one
+//!   dense block;
 //! - `cond₁(T) > ` [`MAX_CONDITION`]: rounding in modal coordinates reaches the physical state
 //!   amplified by up to `cond(T)`; each step's relative rounding is ≈ 10⁻¹⁶ and a lightly damped
 //!   mode accumulates it over ≈ 1/(ζωΔt) steps (≈ 10³ for the coach's bounce at 1 kHz), so
 //!   `cond(T) ≤ 10⁴` keeps the worst-case disagreement with the dense stepper near 10⁻⁸ and the
-//!   typical one (random-walk accumulation) near 10⁻¹¹; the shipped vehicles have cond(T) of a few
-//!   hundred at most (measured in the tests);
+//!   typical one (random-walk accumulation) near 10⁻¹¹; the shipped vehicles and variants have cond(T)
+//!   = 2·10²–7.4·10³ (`tests/integrate_modal.rs`), and agree with the dense form to ≤ 7·10⁻¹²;
 //! - an entry of `T⁻¹ΦT` outside the blocks exceeds [`DROP_REL`]·max|Λ|;
 //! - a cluster larger than [`ModalBlocks::MAX_CLUSTER`].
 

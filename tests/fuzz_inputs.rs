@@ -17,7 +17,11 @@ use railride::sim::run::{RunOptions, Simulator};
 use railride::sim::spectral::spectral_run;
 use railride::track::TrackModel;
 
-const VEHICLES: [&str; 2] = ["vehicles/coach.toml", "vehicles/demonstrator.toml"];
+const VEHICLES: [&str; 3] = [
+    "vehicles/coach.toml",
+    "vehicles/demonstrator.toml",
+    "vehicles/manchester.toml",
+];
 const TRACKS: [&str; 3] = [
     "tracks/ore-b176-low.toml",
     "tracks/ore-b176-low-dip.toml",
@@ -151,6 +155,9 @@ fn case() -> impl Strategy<Value = Case> {
         proptest::option::weighted(0.5, mutation()),
         proptest::option::of(proptest::sample::select(vec![
             "bars-12hz".to_string(),
+            "air-springs".to_string(),
+            "damper-bushes".to_string(),
+            "equipment-absorber".to_string(),
             "bars".to_string(),
             "base".to_string(),
             "nope".to_string(),
@@ -259,7 +266,7 @@ fn run_cases(cases: u32) {
 /// A fixed number of random mutations: no panic; finite results or an `Invalid` naming a field.
 #[test]
 fn mutated_inputs_give_finite_results_or_a_named_field() {
-    run_cases(48);
+    run_cases(64);
 }
 
 /// The long run of the same property (`cargo test --test fuzz_inputs -- --ignored`).

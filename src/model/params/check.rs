@@ -25,6 +25,9 @@ pub const MAX_VARIANTS: usize = 100;
 /// Most comfort positions (each keeps its own filters, Welch sums and block list: ≈ 1 MB per
 /// position in a 10-s run).
 pub const MAX_POSITIONS: usize = 64;
+/// Most suspended equipment items (each adds up to two coordinates to the dense state-space
+/// model, whose exponential costs the cube of its size).
+pub const MAX_EQUIPMENT: usize = 50;
 /// Most entries of the other lists (segments, point masses, ground springs).
 pub const MAX_LIST: usize = 1000;
 

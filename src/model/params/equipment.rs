@@ -14,6 +14,7 @@ pub(super) fn equipment(
     length: f64,
     check: &Check<'_>,
 ) -> Result<Vec<EquipmentParams>> {
+    check.count("equipment", items.len(), 0, super::check::MAX_EQUIPMENT)?;
     let mut out: Vec<EquipmentParams> = Vec::new();
     for (e, prefix) in items {
         let f = |n: &str| format!("{prefix}.{n}");

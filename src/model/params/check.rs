@@ -25,12 +25,18 @@ pub const MAX_VARIANTS: usize = 100;
 /// Most comfort positions (each keeps its own filters, Welch sums and block list: ≈ 1 MB per
 /// position in a 10-s run).
 pub const MAX_POSITIONS: usize = 64;
+/// Most suspended equipment items (each adds up to two coordinates to the dense state-space
+/// model, whose exponential costs the cube of its size).
+pub const MAX_EQUIPMENT: usize = 50;
 /// Most entries of the other lists (segments, point masses, ground springs).
 pub const MAX_LIST: usize = 1000;
 
 /// Sensible magnitudes by the unit suffix of a field's key, longest suffix first:
 /// (suffix, smallest positive value, largest value, what it is).
 pub(crate) const SENSIBLE: &[(&str, f64, f64, &str)] = &[
+    ("tolerance_m", 1e-12, 1e3, "length tolerance"),
+    ("unit_m", 1e-9, 1e3, "length unit"),
+    ("unit_kg", 1e-9, 1e6, "mass unit"),
     ("_kg_m3", 1.0, 1e5, "density"),
     ("_kg_m2", 1e-6, 1e9, "pitch inertia"),
     ("_kg_m", 1e-3, 1e6, "mass per length"),

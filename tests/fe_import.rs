@@ -213,7 +213,7 @@ fn bars_on_imported_carbody_converge_with_modes() {
     for n in [1usize, 2, 4, 8, 16] {
         let imported = |residual: bool| {
             let carbody = format!(
-                "[carbody]\nlength_m = 26.0\n[carbody.fe_modes]\nfile = \"beam-modes.json\"\nmass_kg = 34000.0\nmodes = {n}\nmode_cutoff_hz = 1e6\nresidual_flexibility = {residual}\n"
+                "[carbody]\nlength_m = 26.0\n[carbody.fe_modes]\nfile = \"beam-modes.json\"\nmass_kg = 34000.0\nmodes = {n}\nmode_cutoff_hz = 1e4\nresidual_flexibility = {residual}\n"
             );
             load(dir.path(), &coach_with(&carbody, COACH_BARS)).unwrap()
         };

@@ -25,6 +25,9 @@ pub enum FrfInput {
 
 /// Most frequency points accepted.
 pub const MAX_POINTS: usize = 1_000_000;
+/// The frequency range a response may be asked for, Hz: from far below the lowest suspension
+/// mode to far above the highest mode cut-off accepted (10 kHz).
+pub const FREQUENCY_RANGE_HZ: (f64, f64) = (1e-3, 1e5);
 
 /// What to compute (fields named after `railride frf`'s options in errors).
 #[derive(Debug, Clone, PartialEq)]
@@ -55,13 +58,16 @@ impl FrfOptions {
 
     /// Checks the options that do not depend on the vehicle.
     pub fn validate(&self) -> Result<()> {
-        if !(self.fmin_hz.is_finite() && self.fmin_hz > 0.0) {
-            return Err(Invalid::option(
-                "--fmin",
-                self.fmin_hz,
-                "must be a finite frequency > 0 Hz",
-            )
-            .into());
+        let (lo, hi) = FREQUENCY_RANGE_HZ;
+        for (flag, f) in [("--fmin", self.fmin_hz), ("--fmax", self.fmax_hz)] {
+            if !(lo..=hi).contains(&f) {
+                return Err(Invalid::option(
+                    flag,
+                    f,
+                    format!("must be a frequency in [{lo}, {hi:e}] Hz"),
+                )
+                .into());
+            }
         }
         if !(self.fmax_hz.is_finite() && self.fmax_hz > self.fmin_hz) {
             return Err(Invalid::option(
@@ -79,12 +85,8 @@ impl FrfOptions {
             )
             .into());
         }
-        if let FrfInput::Track { speed_kmh } = self.input
-            && !(speed_kmh.is_finite() && speed_kmh > 0.0)
-        {
-            return Err(
-                Invalid::option("--speed", speed_kmh, "must be a finite speed > 0 km/h").into(),
-            );
+        if let FrfInput::Track { speed_kmh } = self.input {
+            crate::sim::run::check_speed(speed_kmh)?;
         }
         Ok(())
     }

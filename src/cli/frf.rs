@@ -33,7 +33,7 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true, default_value_t = 80.0)]
     pub fmax: f64,
     /// Number of frequency points (log-spaced).
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, allow_negative_numbers = true, value_parser = super::whole_number::<usize>)]
     pub points: usize,
     /// Write `frequency_hz,magnitude,phase_deg` to this CSV file.
     #[arg(long)]
@@ -68,6 +68,13 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         points: args.points,
     };
     options.validate()?;
+    super::check_paths(
+        &[
+            ("--csv", args.csv.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[&args.vehicle],
+    )?;
     if args.variants.is_some() && args.plot.is_none() {
         return Err(Invalid::option(
             "--variants",

@@ -55,12 +55,26 @@ pub struct CarbodySpec {
     /// Bending stiffness `EI`, N·m² (uniform beam).
     #[serde(default)]
     pub bending_stiffness_n_m2: Option<f64>,
-    /// Shear stiffness `κGA`, N: given → Timoshenko elements (rotary inertia neglected).
+    /// Shear stiffness `κGA`, N: given → Timoshenko elements.
     #[serde(default)]
     pub shear_stiffness_n: Option<f64>,
+    /// Rotary inertia per length `ρI`, kg·m (uniform beam). Default: `ρ·EI/E` from
+    /// `youngs_modulus_pa` and `density_kg_m3` when `shear_stiffness_n` is given with both, else 0.
+    /// `0` leaves it out; given without `shear_stiffness_n`: a Rayleigh beam.
+    #[serde(default)]
+    pub rotary_inertia_kg_m: Option<f64>,
+    /// Young's modulus of the load-carrying section's material, Pa (for the default `ρI`).
+    #[serde(default)]
+    pub youngs_modulus_pa: Option<f64>,
+    /// Density of the load-carrying section's material, kg/m³ (for the default `ρI`).
+    #[serde(default)]
+    pub density_kg_m3: Option<f64>,
     /// Beam segments with their own properties (cover `[0, L]` in order).
     #[serde(default)]
     pub segment: Vec<SegmentSpec>,
+    /// Modes imported from a 3-D FE model instead of a beam.
+    #[serde(default)]
+    pub fe_modes: Option<FeModesSpec>,
     /// Point masses (equipment).
     #[serde(default)]
     pub point_mass: Vec<PointMassSpec>,
@@ -87,6 +101,53 @@ pub struct CarbodySpec {
     pub modal_damping_bar: Option<Vec<f64>>,
 }
 
+/// Carbody modes imported from a 3-D FE model (`docs/fe-import.md`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeModesSpec {
+    /// The modal file, relative to the vehicle file: CalculiX `.frd` (ASCII, `*FREQUENCY` with
+    /// `*NODE FILE` `U`) or the neutral `.json` format.
+    pub file: String,
+    /// Total mass of the FE model, kg (checks the unit-modal-mass normalisation).
+    pub mass_kg: f64,
+    /// Lateral position of the line of nodes carrying the vertical motion, m (default 0).
+    #[serde(default)]
+    pub y_m: Option<f64>,
+    /// Vertical position of that line, m (default 0).
+    #[serde(default)]
+    pub z_m: Option<f64>,
+    /// Distance within which a node belongs to the line, m (default 1e-6 m).
+    #[serde(default)]
+    pub tolerance_m: Option<f64>,
+    /// Metres per length unit of the file (default 1; 0.001 for mm).
+    #[serde(default)]
+    pub length_unit_m: Option<f64>,
+    /// Kilograms per mass unit of the file (default 1; 1000 for tonnes).
+    #[serde(default)]
+    pub mass_unit_kg: Option<f64>,
+    /// Number of elastic modes to keep (default: all below `mode_cutoff_hz`).
+    #[serde(default)]
+    pub modes: Option<usize>,
+    /// Highest elastic mode kept, Hz (default: `carbody.mode_cutoff_hz`, else 300).
+    #[serde(default)]
+    pub mode_cutoff_hz: Option<f64>,
+    /// Modes below this frequency are the rigid modes, Hz (default 0.5).
+    #[serde(default)]
+    pub rigid_below_hz: Option<f64>,
+    /// Correct the bars' coupling with the static flexibility of the modes not kept
+    /// (default true).
+    #[serde(default)]
+    pub residual_flexibility: Option<bool>,
+    /// The FE model's static response to a self-equilibrated moment pair about `y` at the bar
+    /// anchor sections (`±static_moment_n_m`, either sense; statically determinate supports): `.frd` or `.json` like `file`. Gives the exact static correction; without it
+    /// the correction comes from the file's modes above those kept.
+    #[serde(default)]
+    pub static_file: Option<String>,
+    /// The moment of each section in `static_file`, N·m.
+    #[serde(default)]
+    pub static_moment_n_m: Option<f64>,
+}
+
 /// A beam segment `[from_m, to_m]` with its own section properties.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -104,6 +165,10 @@ pub struct SegmentSpec {
     /// Shear stiffness `κGA`, N (default: the carbody's value, if any).
     #[serde(default)]
     pub shear_stiffness_n: Option<f64>,
+    /// Rotary inertia per length `ρI`, kg·m (default: the carbody's value, or `ρ·EI/E` of this
+    /// segment as for the carbody).
+    #[serde(default)]
+    pub rotary_inertia_kg_m: Option<f64>,
 }
 
 /// A point mass on the carbody.
@@ -159,6 +224,44 @@ pub struct BarsSpec {
     /// Model each bar as a beam with its own bending modes.
     #[serde(default)]
     pub beam: Option<BarBeamSpec>,
+    /// The anchorage stiffness from the support's geometry (instead of `anchor_stiffness_n_m`).
+    #[serde(default)]
+    pub anchorage: Option<AnchorageSpec>,
+}
+
+/// The geometry of a T-shaped bar support screwed to the carbody (`docs/anchorage.md`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnchorageSpec {
+    /// Leg height from the sole's lower face to the bar axis, m.
+    pub leg_height_m: f64,
+    /// Leg thickness along the bar, m.
+    pub leg_thickness_m: f64,
+    /// Leg width across the bar, m.
+    pub leg_width_m: f64,
+    /// Sole length along the bar, m.
+    pub sole_length_m: f64,
+    /// Sole width across the bar, m.
+    pub sole_width_m: f64,
+    /// Sole thickness, m.
+    pub sole_thickness_m: f64,
+    /// Distance between the fastener lines along the bar, m.
+    pub fastener_pitch_m: f64,
+    /// Support modulus, Pa (default steel, 210 GPa).
+    #[serde(default)]
+    pub support_modulus_pa: Option<f64>,
+    /// Support Poisson ratio (default 0.3).
+    #[serde(default)]
+    pub support_poisson: Option<f64>,
+    /// Carbody plate thickness under the sole, m.
+    pub plate_thickness_m: f64,
+    /// Carbody plate modulus, Pa.
+    pub plate_modulus_pa: f64,
+    /// Carbody plate Poisson ratio (default 0.3).
+    #[serde(default)]
+    pub plate_poisson: Option<f64>,
+    /// Width of the carbody plate (or of the floor panel the support sits on), m.
+    pub plate_width_m: f64,
 }
 
 /// The bar as a beam, clamped to the carbody at the anchor sections.

@@ -12,18 +12,23 @@ use serde::Serialize;
 
 use crate::comfort::{ComfortAccumulator, PositionComfort};
 use crate::error::{Invalid, Result};
-use crate::integrate::exact::{Discretisation, ExactIntegrator};
+use crate::integrate::IntegratorKind;
+use crate::integrate::block::BlockForm;
+use crate::integrate::exact::Discretisation;
+use crate::integrate::modal::{FormChoice, StepperInfo, block_form};
 use crate::integrate::newmark::NewmarkIntegrator;
 use crate::integrate::state_space::StateSpace;
-use crate::integrate::{Integrator, IntegratorKind};
 use crate::model::VehicleModel;
 use crate::model::system::{ChannelGroup, OutputDef};
-use crate::sim::SimError;
+use crate::sim::stepping::{Loop, Stepper};
 use crate::sim::trace::{Channel, PositionSpectrum, RunInfo, RunSummary, TraceLayout, TraceSink};
 use crate::track::TrackModel;
 
 /// Highest speed accepted, km/h.
 pub const MAX_SPEED_KMH: f64 = 500.0;
+/// Lowest speed accepted, km/h: below walking pace the track's wavelength band maps to
+/// frequencies under the comfort band and the indices are meaningless zeros.
+pub const MIN_SPEED_KMH: f64 = 1.0;
 /// Lowest sample rate accepted, Hz: the comfort weightings' pre-warped discretisation stays
 /// within 1.2 % up to 31.5 Hz from 400 Hz on (`docs/comfort.md`).
 pub const MIN_SAMPLE_RATE_HZ: f64 = 400.0;
@@ -33,7 +38,7 @@ pub const MAX_COMFORT_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
 /// Options of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOptions {
-    /// Speed, km/h, in (0, 500].
+    /// Speed, km/h, in [1, 500].
     pub speed_kmh: f64,
     /// Recorded duration after settling, s (default 300, the EN 12299 5-minute zone).
     pub duration_s: f64,
@@ -70,11 +75,11 @@ impl RunOptions {
     pub fn validate(&self) -> Result<()> {
         check_speed(self.speed_kmh)?;
         if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
-            return Err(Invalid::option("--duration", self.duration_s, "must be > 0 s").into());
+            return Err(Invalid::option("duration_s", self.duration_s, "must be > 0 s").into());
         }
         if self.duration_s < 5.0 {
             return Err(Invalid::option(
-                "--duration",
+                "duration_s",
                 self.duration_s,
                 "must be at least one 5-s comfort block (EN 12299); 300 s is the standard zone",
             )
@@ -82,27 +87,42 @@ impl RunOptions {
         }
         if !(self.sample_rate_hz.is_finite() && self.sample_rate_hz > 0.0) {
             return Err(
-                Invalid::option("--sample-rate", self.sample_rate_hz, "must be > 0 Hz").into(),
+                Invalid::option("sample_rate_hz", self.sample_rate_hz, "must be > 0 Hz").into(),
             );
         }
         if let Some(s) = self.settle_s
             && !(s.is_finite() && s >= 0.0)
         {
-            return Err(Invalid::option("--settle", s, "must be ≥ 0 s").into());
+            return Err(Invalid::option("settle_s", s, "must be ≥ 0 s").into());
         }
-        Ok(())
+        crate::sim::limits::check_run(self)
     }
+}
+
+/// A run over a track needs a vehicle on wheelsets: a structure on ground springs has no track
+/// input (its comfort would be all zero).
+pub fn check_track_input(vehicle: &VehicleModel) -> Result<()> {
+    if vehicle.has_track_input() {
+        return Ok(());
+    }
+    Err(Invalid::new(
+        vehicle.source_path().display().to_string(),
+        "supports",
+        "ground",
+        "a run over a track needs a vehicle on wheelsets (this structure stands on ground springs)",
+    )
+    .into())
 }
 
 /// Checks a speed given in km/h.
 pub fn check_speed(speed_kmh: f64) -> Result<()> {
-    if speed_kmh.is_finite() && speed_kmh > 0.0 && speed_kmh <= MAX_SPEED_KMH {
+    if (MIN_SPEED_KMH..=MAX_SPEED_KMH).contains(&speed_kmh) {
         Ok(())
     } else {
         Err(Invalid::option(
-            "--speed",
+            "speed_kmh",
             speed_kmh,
-            format!("must be in (0, {MAX_SPEED_KMH}] km/h"),
+            format!("must be in [{MIN_SPEED_KMH}, {MAX_SPEED_KMH}] km/h"),
         )
         .into())
     }
@@ -143,6 +163,9 @@ pub struct RunResult {
     pub settle_s: f64,
     /// First symmetric bending frequency of the carbody in the coupled vehicle, Hz.
     pub carbody_first_bending_hz: Option<f64>,
+    /// The exact integrator's stepping form (modal or dense, and why); absent for HHT-α.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stepper: Option<StepperInfo>,
     /// Results per comfort position.
     pub positions: Vec<PositionResult>,
 }
@@ -153,32 +176,36 @@ pub struct Simulator<'a> {
     vehicle: &'a VehicleModel,
     outputs: Vec<OutputDef>,
     ss: StateSpace,
-    disc: Option<Discretisation>,
+    form: Option<BlockForm>,
     integrator: IntegratorKind,
     sample_rate_hz: f64,
     slowest_decay_s: f64,
 }
 
 impl<'a> Simulator<'a> {
-    /// Prepares `vehicle` for runs at `sample_rate_hz` with `integrator`.
+    /// Prepares `vehicle` for runs at `sample_rate_hz` with `integrator` (the exact one in
+    /// modal form where it is well conditioned).
     pub fn new(
         vehicle: &'a VehicleModel,
         sample_rate_hz: f64,
         integrator: IntegratorKind,
     ) -> Result<Self> {
-        if !vehicle.has_track_input() {
-            return Err(Invalid::new(
-                vehicle.source_path().display().to_string(),
-                "supports",
-                "ground",
-                "a time-domain run needs a vehicle on wheelsets (this structure stands on ground springs)",
-            )
-            .into());
-        }
+        Self::with_form(vehicle, sample_rate_hz, integrator, FormChoice::Auto)
+    }
+
+    /// As [`new`](Self::new), choosing the exact integrator's stepping form (`Dense` is the
+    /// reference the modal form is checked against).
+    pub fn with_form(
+        vehicle: &'a VehicleModel,
+        sample_rate_hz: f64,
+        integrator: IntegratorKind,
+        choice: FormChoice,
+    ) -> Result<Self> {
+        check_track_input(vehicle)?;
         let needed = required_sample_rate(vehicle);
         if sample_rate_hz.is_nan() || sample_rate_hz < needed {
             return Err(Invalid::option(
-                "--sample-rate",
+                "sample_rate_hz",
                 sample_rate_hz,
                 format!(
                     "must be at least {needed:.0} Hz (twice the highest retained mode, {:.1} Hz, and at least {MIN_SAMPLE_RATE_HZ} Hz for the comfort weightings)",
@@ -190,8 +217,12 @@ impl<'a> Simulator<'a> {
         let outputs = vehicle.outputs();
         let ss = StateSpace::new(vehicle.system(), &outputs)?;
         let dt = 1.0 / sample_rate_hz;
-        let disc = match integrator {
-            IntegratorKind::Exact => Some(Discretisation::first_order_hold(&ss.a, &ss.b, dt)),
+        let form = match integrator {
+            IntegratorKind::Exact => Some(block_form(
+                &ss,
+                &Discretisation::first_order_hold(&ss.a, &ss.b, dt),
+                choice,
+            )),
             IntegratorKind::Newmark { .. } => None,
         };
         let slowest_decay_s = slowest_time_constant(&ss);
@@ -199,11 +230,16 @@ impl<'a> Simulator<'a> {
             vehicle,
             outputs,
             ss,
-            disc,
+            form,
             integrator,
             sample_rate_hz,
             slowest_decay_s,
         })
+    }
+
+    /// The exact integrator's stepping form (`None` for HHT-α).
+    pub fn stepper(&self) -> Option<&StepperInfo> {
+        self.form.as_ref().map(|f| f.info())
     }
 
     /// The vehicle.
@@ -279,7 +315,7 @@ impl<'a> Simulator<'a> {
         options.validate()?;
         if options.sample_rate_hz != self.sample_rate_hz || options.integrator != self.integrator {
             return Err(Invalid::option(
-                "--sample-rate",
+                "sample_rate_hz",
                 options.sample_rate_hz,
                 "the simulator was prepared for another sample rate or integrator",
             )
@@ -299,31 +335,50 @@ impl<'a> Simulator<'a> {
         let length = travel + max_offset + 2.0;
         check_run_memory(options.duration_s, self.vehicle.positions().len())?;
         let mut profile = track.stream(start, length, options.seed, None, max_offset)?;
-
-        let mut u = vec![0.0; 2 * nw];
-        let mut input_at = |k: usize, u: &mut [f64]| {
-            let s = v * k as f64 * dt;
-            for (j, d) in offsets.iter().enumerate() {
-                let (eta, slope) = profile.elevation_and_slope(s - d);
-                u[j] = eta;
-                u[nw + j] = v * slope;
-            }
+        let lp = Loop {
+            dt,
+            v,
+            offsets,
+            n_settle,
+            n_record,
         };
-        let mut integ: Box<dyn Integrator> = match (&self.disc, self.integrator) {
-            (Some(disc), _) => Box::new(ExactIntegrator::from_parts(self.ss.clone(), disc.clone())),
-            (None, IntegratorKind::Newmark { alpha }) => Box::new(NewmarkIntegrator::new(
-                self.vehicle.system(),
-                &self.outputs,
-                dt,
-                alpha,
-            )?),
+        let mut eta0 = vec![0.0; nw];
+        let mut etad0 = vec![0.0; nw];
+        lp.input_at(&mut profile, 0, &mut eta0, &mut etad0);
+        let q0 = self.static_equilibrium(&eta0);
+        let n = q0.len();
+        let n_out = self.outputs.len();
+        let mut stepper = match (&self.form, self.integrator) {
+            (Some(form), _) => {
+                // x = [q; q̇ − M⁻¹E_v η] at rest on the initial elevations.
+                let mut u0 = eta0.clone();
+                u0.extend_from_slice(&etad0);
+                let x0 = self.ss.state_from(q0.as_slice(), &vec![0.0; n], &u0);
+                let mut ws = Box::new(form.workspace());
+                form.set_state(&mut ws, x0.as_slice(), &eta0, &etad0);
+                Stepper::Block { form, ws }
+            }
+            (None, IntegratorKind::Newmark { alpha }) => {
+                let mut integ = Box::new(NewmarkIntegrator::new(
+                    self.vehicle.system(),
+                    &self.outputs,
+                    dt,
+                    alpha,
+                )?);
+                let mut u0 = eta0.clone();
+                u0.extend_from_slice(&etad0);
+                crate::integrate::Integrator::set_state(
+                    integ.as_mut(),
+                    q0.as_slice(),
+                    &vec![0.0; n],
+                    &u0,
+                );
+                Stepper::sample(integ, n_out, nw)
+            }
             (None, IntegratorKind::Exact) => {
-                unreachable!("exact integrator always has a discretisation")
+                unreachable!("the exact integrator always has a stepping form")
             }
         };
-        input_at(0, &mut u);
-        let q0 = self.static_equilibrium(&u[..nw]);
-        integ.set_state(q0.as_slice(), &vec![0.0; q0.len()], &u);
 
         let layout = self.layout();
         let info = RunInfo {
@@ -348,61 +403,32 @@ impl<'a> Simulator<'a> {
 
         let positions = self.vehicle.positions();
         let np = positions.len();
-        let n_out = self.outputs.len();
         let mut comfort: Vec<ComfortAccumulator> = (0..np)
             .map(|_| ComfortAccumulator::new(fs))
             .collect::<Result<_>>()?;
-        let mut values = vec![0.0; layout.channels.len()];
         let accelerations: Vec<usize> = (0..np)
             .map(|i| {
-                layout.acceleration_channel(i).ok_or_else(|| {
-                    crate::Error::from(Invalid::new(
-                        "model",
-                        "outputs",
-                        &positions[i].name,
-                        "every comfort position needs an acceleration output",
-                    ))
-                })
+                layout
+                    .acceleration_channel(i)
+                    .filter(|&c| c < n_out)
+                    .ok_or_else(|| {
+                        crate::Error::from(Invalid::new(
+                            "model",
+                            "outputs",
+                            &positions[i].name,
+                            "every comfort position needs an acceleration output",
+                        ))
+                    })
             })
             .collect::<Result<_>>()?;
-        // Sample `k` is at `t = k·Δt − T_settle`, where the leading wheelset is at `s = v·k·Δt`;
-        // the record keeps `k = n_settle … n_settle + n_record − 1`, so row `t` reads the profile
-        // at `s = v·(t + T_settle)`.
-        for k in 0..(n_settle + n_record) {
-            if k > 0 {
-                input_at(k, &mut u);
-                integ.step(&u);
-            }
-            if k < n_settle {
-                if k % 1024 == 0 && !integ.is_finite() {
-                    return Err(SimError::NonFinite {
-                        time_s: (k as f64 - n_settle as f64) * dt,
-                        quantity: "state".into(),
-                    }
-                    .into());
-                }
-                continue;
-            }
-            let t = (k - n_settle) as f64 * dt;
-            integ.outputs(&mut values[..n_out]);
-            for j in 0..nw {
-                values[n_out + j] = u[j];
-                values[n_out + nw + j] = u[nw + j] / v;
-            }
-            let base = n_out + 2 * nw;
-            for (i, acc) in comfort.iter_mut().enumerate() {
-                values[base + i] = acc.push(values[accelerations[i]]);
-                values[base + np + i] = acc.continuous_comfort().unwrap_or(f64::NAN);
-            }
-            if let Some(i) = values[..base + np].iter().position(|x| !x.is_finite()) {
-                return Err(SimError::NonFinite {
-                    time_s: t,
-                    quantity: layout.channels[i].name.clone(),
-                }
-                .into());
-            }
-            sink.sample(t, &values)?;
-        }
+        lp.run(
+            &mut profile,
+            &mut stepper,
+            &mut comfort,
+            (n_out, &accelerations),
+            &layout,
+            sink,
+        )?;
 
         let mut results = Vec::with_capacity(np);
         let mut spectra = Vec::with_capacity(np);
@@ -434,6 +460,7 @@ impl<'a> Simulator<'a> {
             integrator: info.integrator,
             settle_s: n_settle as f64 * dt,
             carbody_first_bending_hz: self.vehicle.carbody_first_bending_hz(),
+            stepper: self.stepper().cloned(),
             positions: results,
         })
     }
@@ -476,7 +503,7 @@ fn check_run_memory(duration_s: f64, positions: usize) -> Result<()> {
     let bytes = (duration_s / 5.0).ceil() * positions.max(1) as f64 * 8.0;
     if bytes > MAX_COMFORT_BYTES {
         return Err(Invalid::option(
-            "--duration",
+            "duration_s",
             duration_s,
             format!(
                 "needs about {:.1} GiB for the 5-s comfort blocks, more than the {:.0} GiB allowed: shorten the run",

@@ -151,7 +151,12 @@ impl Profile {
 
     /// Elevation (m) and slope (m/m) at `s_m` together: `(elevation(s), slope(s))`.
     pub fn elevation_and_slope(&self, s_m: f64) -> (f64, f64) {
-        (self.elevation(s_m), self.slope(s_m))
+        // One interval search for both; the same arithmetic as `elevation` and `slope`.
+        let (z, m) = self.base_elevation_and_slope(s_m);
+        (
+            z + self.defects.iter().map(|d| d.elevation(s_m)).sum::<f64>(),
+            m + self.defects.iter().map(|d| d.slope(s_m)).sum::<f64>(),
+        )
     }
 
     /// Elevation (m) and slope (m/m) of the random (or measured) part alone at `s_m`, without
@@ -177,12 +182,18 @@ impl Profile {
         match self.extension {
             Extension::Periodic => {
                 let nf = n as f64;
-                let mut w = u.rem_euclid(nf);
+                // `rem_euclid` returns u itself for 0 ≤ u < n (fmod is exact): skip it there.
+                let mut w = if (0.0..nf).contains(&u) {
+                    u
+                } else {
+                    u.rem_euclid(nf)
+                };
                 if !w.is_finite() {
                     w = 0.0;
                 }
                 // `rem_euclid` may round up to exactly n.
-                let i = (w.floor() as usize).min(n - 1);
+                // w ∈ [0, n]: truncation is the floor (no libm call).
+                let i = (w as usize).min(n - 1);
                 let t = (w - i as f64).clamp(0.0, 1.0);
                 Located::Inside {
                     i,
@@ -197,7 +208,7 @@ impl Profile {
                 if u > (n - 1) as f64 {
                     return Located::Held(n - 1);
                 }
-                let i = (u.floor() as usize).min(n - 2);
+                let i = (u as usize).min(n - 2); // u ∈ [0, n − 1]: truncation is the floor
                 Located::Inside {
                     i,
                     j: i + 1,

@@ -1,6 +1,8 @@
 //! Canonical small systems with known solutions, shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod calculix;
+
 use nalgebra::{DMatrix, DVector};
 use railride::model::system::{
     ChannelGroup, Coordinate, InternalStates, LinearSystem, OutputDef, Quantity,
@@ -137,4 +139,14 @@ pub fn run_ok(args: &[&str]) -> std::process::Output {
         String::from_utf8_lossy(&out.stderr)
     );
     out
+}
+
+/// Files in `dir` whose names mark a temporary output (`.NAME.tmp-PID`, MCAP spools).
+pub fn temporaries(dir: &std::path::Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp-"))
+        .collect()
 }

@@ -1,11 +1,13 @@
-//! The carbody body: free–free beam modes (modal coordinates, structural damping and loss
-//! factors of its own) or a rigid body (bounce at the centre of mass and pitch).
+//! The carbody body: free–free beam modes or modes imported from a 3-D FE model (modal
+//! coordinates, structural damping and loss factors of their own) or a rigid body (bounce at the
+//! centre of mass and pitch).
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use super::registry::Registry;
 use crate::model::elements::Stamp;
-use crate::model::structure::CarbodyModes;
+use crate::model::fe::ImportedModes;
+use crate::model::structure::{CarbodyModeKind, CarbodyModes};
 use crate::model::system::{Coordinate, ModeClass};
 
 /// The carbody as the system sees it.
@@ -13,6 +15,8 @@ use crate::model::system::{Coordinate, ModeClass};
 pub enum CarbodyRep {
     /// Free–free modes of the flexible carbody.
     Modal(Box<CarbodyModes>),
+    /// Free–free modes imported from a 3-D FE model.
+    Imported(Box<ImportedModes>),
     /// A rigid carbody.
     Rigid {
         /// Length, m.
@@ -31,6 +35,7 @@ impl CarbodyRep {
     pub fn dof(&self) -> usize {
         match self {
             CarbodyRep::Modal(m) => m.shapes.ncols(),
+            CarbodyRep::Imported(m) => m.frequencies_hz.len(),
             CarbodyRep::Rigid { .. } => 2,
         }
     }
@@ -39,6 +44,7 @@ impl CarbodyRep {
     pub fn row(&self, x: f64) -> DVector<f64> {
         match self {
             CarbodyRep::Modal(m) => m.displacement_row(x),
+            CarbodyRep::Imported(m) => m.displacement_row(x),
             CarbodyRep::Rigid { cg_m, .. } => DVector::from_vec(vec![1.0, x - cg_m]),
         }
     }
@@ -47,10 +53,39 @@ impl CarbodyRep {
     pub fn length_m(&self) -> f64 {
         match self {
             CarbodyRep::Modal(m) => *m.structure.nodes_x.last().unwrap_or(&0.0),
+            CarbodyRep::Imported(m) => m.length_m,
             CarbodyRep::Rigid { length_m, .. } => *length_m,
         }
     }
+
+    /// The modal carbody's frequencies (Hz), damping ratios, mode kinds and modal hysteretic
+    /// stiffness (`None` for a rigid carbody).
+    pub fn modal(&self) -> Option<ModalView<'_>> {
+        match self {
+            CarbodyRep::Modal(m) => Some((
+                &m.frequencies_hz,
+                &m.damping_ratios,
+                &m.kinds,
+                &m.hysteretic,
+            )),
+            CarbodyRep::Imported(m) => Some((
+                &m.frequencies_hz,
+                &m.damping_ratios,
+                &m.kinds,
+                &m.hysteretic,
+            )),
+            CarbodyRep::Rigid { .. } => None,
+        }
+    }
 }
+
+/// A modal carbody's frequencies (Hz), damping ratios, mode kinds and modal hysteretic stiffness.
+pub type ModalView<'a> = (
+    &'a [f64],
+    &'a [f64],
+    &'a [CarbodyModeKind],
+    &'a DMatrix<f64>,
+);
 
 /// Where the carbody's coordinates sit in the system.
 #[derive(Debug, Clone, Copy)]
@@ -75,13 +110,17 @@ impl CarbodyBody {
 pub fn add(reg: &mut Registry, carbody: &CarbodyRep) -> CarbodyBody {
     let first = reg.len();
     match carbody {
-        CarbodyRep::Modal(modes) => {
-            for i in 0..carbody.dof() {
-                let kind = modes.kinds[i];
+        CarbodyRep::Modal(_) | CarbodyRep::Imported(_) => {
+            let (frequencies_hz, kinds) = carbody
+                .modal()
+                .map(|(f, _, k, _)| (f, k))
+                .unwrap_or((&[], &[]));
+            for i in 0..frequencies_hz.len() {
+                let kind = kinds[i];
                 reg.add(
                     Coordinate::CarbodyMode {
                         index: i,
-                        frequency_hz: modes.frequencies_hz[i],
+                        frequency_hz: frequencies_hz[i],
                     },
                     ModeClass::from(kind),
                     None,
@@ -114,16 +153,16 @@ pub fn add(reg: &mut Registry, carbody: &CarbodyRep) -> CarbodyBody {
 /// Stamps the modal carbody's own terms: unit modal mass, `ω_i²`, `2ζ_iω_i` and the modal
 /// hysteretic matrix of the bars' and structure's loss factors.
 pub fn stamp(carbody: &CarbodyRep, body: &CarbodyBody, st: &mut Stamp) {
-    if let CarbodyRep::Modal(modes) = carbody {
+    if let Some((frequencies_hz, damping_ratios, _, hysteretic)) = carbody.modal() {
         let o = body.first;
         for i in 0..body.count {
             st.m[(o + i, o + i)] = 1.0;
-            let w = 2.0 * std::f64::consts::PI * modes.frequencies_hz[i];
+            let w = 2.0 * std::f64::consts::PI * frequencies_hz[i];
             st.k[(o + i, o + i)] = w * w;
-            st.c[(o + i, o + i)] = 2.0 * modes.damping_ratios[i] * w;
+            st.c[(o + i, o + i)] = 2.0 * damping_ratios[i] * w;
         }
         st.kh
             .view_mut((o, o), (body.count, body.count))
-            .copy_from(&modes.hysteretic);
+            .copy_from(hysteretic);
     }
 }

@@ -276,7 +276,7 @@ impl ProfileStream {
             let Kind::Fixed(p) = &self.kind else {
                 unreachable!()
             };
-            return (p.elevation(s_m), p.slope(s_m));
+            return p.elevation_and_slope(s_m);
         };
         let k = b.block_of(s_m);
         if b.first_is_profile
@@ -284,7 +284,7 @@ impl ProfileStream {
             && let Some(p) = &b.first
         {
             // The one-shot profile, read exactly as before streaming.
-            return (p.elevation(s_m), p.slope(s_m));
+            return p.elevation_and_slope(s_m);
         }
         b.hold(k);
         let (z, m) = b.eval(s_m);

@@ -484,7 +484,7 @@ fn bad_records_and_options() {
     // 10. unknown time column.
     fails_with(
         &["comfort", &good, "--z", "acc", "--time", "time"],
-        &["--time", "time", "t_s, acc"],
+        &["`time`", "t_s, acc"],
     );
     // 11. no channel chosen in a non-railride file.
     fails_with(&["comfort", &good], &["--z", "t_s, acc"]);
@@ -522,7 +522,7 @@ fn bad_records_and_options() {
     // 14. a topic for a CSV file.
     fails_with(
         &["comfort", &good, "--z", "acc", "--topic", "/x"],
-        &["--topic", "CSV"],
+        &["topic", "CSV"],
     );
     // 15. the same column twice.
     fails_with(

@@ -14,7 +14,7 @@ mod run;
 use std::path::Path;
 use std::sync::Arc;
 
-pub use frf::{FrfInput, FrfOptions, FrfResult, frf};
+pub use frf::{FREQUENCY_RANGE_HZ, FrfInput, FrfOptions, FrfResult, frf};
 pub use run::{
     Simulation, SweepOptions, TrackProfile, comfort_signal, comfort_signals, simulate, spectrum,
     sweep, track_profile,

@@ -133,23 +133,23 @@ pub struct SweepOptions {
 /// of its own. The vehicle's file is read again for its variants, so it must exist on disk.
 pub fn sweep(vehicle: &Vehicle, track: &Track, options: &SweepOptions) -> Result<SweepOutput> {
     if options.seeds.is_empty() {
-        return Err(Invalid::option("--seeds", 0, "must be ≥ 1").into());
+        return Err(Invalid::option("seeds", 0, "must be ≥ 1").into());
     }
     if options.jobs == Some(0) {
-        return Err(Invalid::option("--jobs", 0, "must be ≥ 1").into());
+        return Err(Invalid::option("jobs", 0, "must be ≥ 1").into());
     }
     for &s in &options.speeds_kmh {
         check_speed(s)?;
     }
     if options.speeds_kmh.is_empty() {
-        return Err(Invalid::option("--speeds", "none", "give at least one speed").into());
+        return Err(Invalid::option("speeds", "none", "give at least one speed").into());
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs.unwrap_or(0))
         .build()
         .map_err(|e| {
             Invalid::option(
-                "--jobs",
+                "jobs",
                 options.jobs.unwrap_or(0),
                 format!("cannot start the threads: {e}"),
             )
@@ -188,12 +188,12 @@ pub fn track_profile(
     spacing_m: Option<f64>,
 ) -> Result<TrackProfile> {
     if !(length_m.is_finite() && length_m > 0.0) {
-        return Err(Invalid::option("--length", length_m, "must be finite and > 0").into());
+        return Err(Invalid::option("length", length_m, "must be finite and > 0").into());
     }
     if let Some(s) = spacing_m
         && !(s.is_finite() && s > 0.0)
     {
-        return Err(Invalid::option("--spacing", s, "must be finite and > 0").into());
+        return Err(Invalid::option("spacing", s, "must be finite and > 0").into());
     }
     let model = track.model();
     let start = match model.excitation() {

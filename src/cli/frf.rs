@@ -67,7 +67,18 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         fmax_hz: args.fmax,
         points: args.points,
     };
-    options.validate()?;
+    let (lo, hi) = railride::api::FREQUENCY_RANGE_HZ;
+    for (flag, f) in [("--fmin", args.fmin), ("--fmax", args.fmax)] {
+        if !(lo..=hi).contains(&f) {
+            return Err(Invalid::option(
+                flag,
+                f,
+                format!("must be a frequency in [{lo}, {hi:e}] Hz"),
+            )
+            .into());
+        }
+    }
+    options.validate().map_err(to_flag)?;
     super::check_paths(
         &[
             ("--csv", args.csv.as_deref()),
@@ -87,7 +98,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         drop(output_option(AtomicFile::create(p), "--plot")?);
     }
     let vehicle = Vehicle::load(&args.vehicle, args.variant.as_deref())?;
-    let r = frf(&vehicle, &options)?;
+    let r = frf(&vehicle, &options).map_err(to_flag)?;
     if let Some(path) = &args.csv {
         let mut text = String::from("frequency_hz,magnitude,phase_deg\n");
         for i in 0..r.frequency_hz.len() {
@@ -188,4 +199,17 @@ fn plot(
         ),
     };
     plot_frf(path, &title, y_label, &series, PLOT_PEAK_LABELS)
+}
+
+/// The library names the option fields (`fmin`, `speed`, …); the command line calls them flags.
+fn to_flag(e: railride::Error) -> railride::Error {
+    match e {
+        railride::Error::Invalid(mut i)
+            if i.source == "command line" && !i.field.starts_with('-') =>
+        {
+            i.field = format!("--{}", i.field);
+            railride::Error::Invalid(i)
+        }
+        other => other,
+    }
 }

@@ -74,7 +74,7 @@ impl CsvRows {
                 .position(|n| n == name)
                 .ok_or_else(|| unknown_column(&source, option, name, &names))
         };
-        let time = time.map(|t| find(t, "--time")).transpose()?;
+        let time = time.map(|t| find(t, "time")).transpose()?;
         let columns = columns
             .iter()
             .map(|c| find(c, "column"))

@@ -70,7 +70,7 @@ impl McapRows {
                     }
                     return Err(Invalid::new(
                         source,
-                        "--topic",
+                        "topic",
                         topic,
                         format!(
                             "no message on this topic; topics in the file: {}",
@@ -88,7 +88,7 @@ impl McapRows {
         rows.names = first.keys().filter(|k| *k != "t_s").cloned().collect();
         for (option, name) in time
             .iter()
-            .map(|t| ("--time", *t))
+            .map(|t| ("time", *t))
             .chain(fields.iter().map(|f| ("field", f.as_str())))
         {
             if !first.contains_key(name) {

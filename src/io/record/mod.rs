@@ -184,7 +184,7 @@ fn open_rows(
             if let Some(t) = &options.topic {
                 return Err(Invalid::new(
                     path.display().to_string(),
-                    "--topic",
+                    "topic",
                     t,
                     "a topic applies to MCAP files; this file is CSV",
                 )
@@ -234,7 +234,7 @@ fn channels(
         if out.is_empty() {
             return Err(Invalid::new(
                 source,
-                "--z",
+                "z",
                 "none",
                 format!(
                     "give the acceleration column(s) with --z (and --y, --x); the file's columns: {}",
@@ -354,7 +354,7 @@ pub fn prepare(path: &Path, options: &RecordOptions) -> Result<PreparedRecord> {
     let source = path.display().to_string();
     if !(options.m_s2_per_unit.is_finite() && options.m_s2_per_unit > 0.0) {
         return Err(
-            Invalid::option("--unit", options.m_s2_per_unit, "must be a positive factor").into(),
+            Invalid::option("unit", options.m_s2_per_unit, "must be a positive factor").into(),
         );
     }
     let probe = open_rows(path, options, None, &[])?.1;
@@ -371,7 +371,7 @@ pub fn prepare(path: &Path, options: &RecordOptions) -> Result<PreparedRecord> {
         TimeSource::SampleRate(fs) => {
             if !(fs.is_finite() && *fs > 0.0) {
                 return Err(
-                    Invalid::option("--sample-rate", fs, "must be a finite rate > 0 Hz").into(),
+                    Invalid::option("sample-rate", fs, "must be a finite rate > 0 Hz").into(),
                 );
             }
             (
@@ -390,7 +390,7 @@ pub fn prepare(path: &Path, options: &RecordOptions) -> Result<PreparedRecord> {
     if fs <= needed {
         let (field, value) = match &time_field {
             Some(t) => (t.clone(), format!("{fs:.6} Hz (from the time steps)")),
-            None => ("--sample-rate".into(), format!("{fs} Hz")),
+            None => ("sample-rate".into(), format!("{fs} Hz")),
         };
         return Err(Invalid::new(
             &source,

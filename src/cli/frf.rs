@@ -203,12 +203,16 @@ fn plot(
 
 /// The library names the option fields (`fmin`, `speed`, …); the command line calls them flags.
 fn to_flag(e: railride::Error) -> railride::Error {
-    match e {
-        railride::Error::Invalid(mut i)
-            if i.source == "command line" && !i.field.starts_with('-') =>
-        {
+    fn flag(mut i: railride::Invalid) -> railride::Invalid {
+        if !i.field.starts_with('-') && !i.field.contains('.') {
             i.field = format!("--{}", i.field);
-            railride::Error::Invalid(i)
+        }
+        i
+    }
+    match e {
+        railride::Error::Invalid(i) => railride::Error::Invalid(flag(i)),
+        railride::Error::Model(railride::model::ModelError::Invalid(i)) => {
+            railride::Error::Invalid(flag(i))
         }
         other => other,
     }

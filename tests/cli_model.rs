@@ -397,7 +397,7 @@ fn bad_options() {
                 "--fmax",
                 "5",
             ],
-            vec!["--fmax", "5", "> --fmin"],
+            vec!["--fmax", "5", "greater than the lowest frequency"],
         ),
         (
             vec![

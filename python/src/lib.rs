@@ -17,7 +17,8 @@ use railride::sim::run::RunOptions;
 use railride::sim::sweep::{Method, parse_speeds};
 use serde_json::Value;
 
-/// Invalid input → `ValueError` with the CLI's message; anything else → `RuntimeError`.
+/// Invalid input → `ValueError` with the CLI's message (naming the field, which is the keyword
+/// argument, where the CLI names its flag); anything else → `RuntimeError`.
 fn py_err(e: railride::Error) -> PyErr {
     if e.is_invalid_input() {
         PyValueError::new_err(e.to_string())

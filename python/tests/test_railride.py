@@ -184,8 +184,33 @@ def test_comfort_equals_cli(cli, tmp_path):
     assert f == doc
 
 
+# The CLI's field-to-flag table (`src/cli/mod.rs`, `FLAGS`) for the fields these cases name. The
+# library (and so Python) names an invalid option by its field, which is also the keyword
+# argument's name (`speed_kmh`, `variant`); the CLI renames source and field to what was typed.
+CLI_FLAGS = {
+    "speed_kmh": "--speed",
+    "speeds_kmh": "--speeds",
+    "duration_s": "--duration",
+    "sample_rate_hz": "--sample-rate",
+    "variant": "--variant",
+    "variants": "--variants",
+    "response_at_m": "--response-at",
+    "force_at_m": "--force-at",
+}
+
+
+def as_cli(message):
+    """The library's message as the CLI prints it: `options: field `f`` → `command line: field `--flag``."""
+    prefix = "options: field `"
+    if not message.startswith(prefix):
+        return message
+    field, rest = message[len(prefix):].split("`", 1)
+    return f"command line: field `{CLI_FLAGS.get(field, field)}`{rest}"
+
+
 def test_errors_raise_value_error_with_the_cli_message(cli, coach, track, coach_path, track_path, tmp_path):
-    """Invalid input raises ValueError whose message is the CLI's error message."""
+    """Invalid input raises ValueError whose message is the CLI's, naming the field (the keyword
+    argument) where the CLI names its flag."""
     cases = [
         (lambda: railride.Vehicle(coach_path, variant="bars-99hz"),
          ["modes", coach_path, "--variant", "bars-99hz"]),
@@ -207,12 +232,12 @@ def test_errors_raise_value_error_with_the_cli_message(cli, coach, track, coach_
     for call, args in cases:
         with pytest.raises(ValueError) as e:
             call()
-        assert str(e.value) == cli.error(*args), args
+        assert as_cli(str(e.value)) == cli.error(*args), (args, str(e.value))
     short = tmp_path / "short.csv"
     _write(short, ["az"], [np.zeros(1000)])
     with pytest.raises(ValueError) as e:
         railride.comfort_file(short, z="az", sample_rate_hz=500)
-    assert str(e.value) == cli.error("comfort", short, "--z", "az", "--sample-rate", "500")
+    assert as_cli(str(e.value)) == cli.error("comfort", short, "--z", "az", "--sample-rate", "500")
     with pytest.raises(ValueError, match="5-s comfort block"):
         railride.comfort(np.zeros(100), 500)
     with pytest.raises(ValueError, match="above 200 Hz"):

@@ -59,7 +59,7 @@ impl FrfOptions {
     /// Checks the options that do not depend on the vehicle.
     pub fn validate(&self) -> Result<()> {
         let (lo, hi) = FREQUENCY_RANGE_HZ;
-        for (flag, f) in [("fmin", self.fmin_hz), ("fmax", self.fmax_hz)] {
+        for (flag, f) in [("fmin_hz", self.fmin_hz), ("fmax_hz", self.fmax_hz)] {
             if !(lo..=hi).contains(&f) {
                 return Err(Invalid::option(
                     flag,
@@ -71,9 +71,12 @@ impl FrfOptions {
         }
         if !(self.fmax_hz.is_finite() && self.fmax_hz > self.fmin_hz) {
             return Err(Invalid::option(
-                "fmax",
+                "fmax_hz",
                 self.fmax_hz,
-                format!("must be finite and > --fmin = {}", self.fmin_hz),
+                format!(
+                    "must be finite and greater than the lowest frequency, {} Hz",
+                    self.fmin_hz
+                ),
             )
             .into());
         }
@@ -135,13 +138,13 @@ pub fn frf(vehicle: &Vehicle, options: &FrfOptions) -> Result<FrfResult> {
     options.validate()?;
     let model = vehicle.model();
     let sys = model.system();
-    let response = [model.acceleration_output(options.response_at_m, "response-at")?];
+    let response = [model.acceleration_output(options.response_at_m, "response_at_m")?];
     let (force, speed_m_s) = match options.input {
-        FrfInput::Force { at_m } => (Some(model.point_force_input(at_m, "force-at")?), None),
+        FrfInput::Force { at_m } => (Some(model.point_force_input(at_m, "force_at_m")?), None),
         FrfInput::Track { speed_kmh } => {
             if !model.has_track_input() {
                 return Err(Invalid::option(
-                    "speed",
+                    "speed_kmh",
                     speed_kmh,
                     "this vehicle stands on ground springs: it has no track input (use --force-at)",
                 )

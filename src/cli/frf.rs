@@ -201,18 +201,14 @@ fn plot(
     plot_frf(path, &title, y_label, &series, PLOT_PEAK_LABELS)
 }
 
-/// The library names the option fields (`fmin`, `speed`, …); the command line calls them flags.
+/// The library names the option fields (`fmin_hz`, `speed_kmh`, …); the command line calls
+/// them by their flags (the one table, [`super::FLAGS`]), model errors included.
 fn to_flag(e: railride::Error) -> railride::Error {
-    fn flag(mut i: railride::Invalid) -> railride::Invalid {
-        if !i.field.starts_with('-') && !i.field.contains('.') {
-            i.field = format!("--{}", i.field);
-        }
-        i
-    }
     match e {
-        railride::Error::Invalid(i) => railride::Error::Invalid(flag(i)),
-        railride::Error::Model(railride::model::ModelError::Invalid(i)) => {
-            railride::Error::Invalid(flag(i))
+        railride::Error::Invalid(mut i)
+        | railride::Error::Model(railride::model::ModelError::Invalid(mut i)) => {
+            super::name_flag(&mut i);
+            railride::Error::Invalid(i)
         }
         other => other,
     }

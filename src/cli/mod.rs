@@ -135,6 +135,11 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("check", "--check"),
     ("spacing_m", "--spacing"),
     ("length_m / spacing_m", "--length / --spacing"),
+    ("response_at_m", "--response-at"),
+    ("force_at_m", "--force-at"),
+    ("fmin_hz", "--fmin"),
+    ("fmax_hz", "--fmax"),
+    ("points", "--points"),
 ];
 
 /// Rewrites an invalid option as the user typed it: source `command line`, field its flag.

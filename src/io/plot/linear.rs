@@ -7,9 +7,8 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{colour, linear_range, log_range, plot_err};
+use super::{colour, linear_range, log_range, nothing, plot_err};
 use crate::error::Result;
-use crate::io::IoError;
 use crate::io::atomic::write_atomic;
 
 /// One frequency response of [`plot_frf`].
@@ -23,14 +22,6 @@ pub struct FrfSeries {
     pub magnitude: Vec<f64>,
     /// Peaks to annotate: `(frequency Hz, magnitude)`.
     pub peaks: Vec<(f64, f64)>,
-}
-
-fn nothing(path: &Path, what: &str) -> crate::Error {
-    IoError::Plot {
-        path: path.to_path_buf(),
-        message: format!("nothing to plot ({what})"),
-    }
-    .into()
 }
 
 fn positive(f: &[f64], v: &[f64]) -> Vec<(f64, f64)> {

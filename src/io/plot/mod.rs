@@ -66,6 +66,15 @@ pub(crate) fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> IoError
     }
 }
 
+/// The error of a plot with no drawable data (`what` says which).
+pub(crate) fn nothing(path: &Path, what: &str) -> crate::Error {
+    IoError::Plot {
+        path: path.to_path_buf(),
+        message: format!("nothing to plot ({what})"),
+    }
+    .into()
+}
+
 /// Range `[lo, hi]` of finite values, padded by 5 % (or ±0.5 around a single value).
 pub(crate) fn linear_range(
     values: impl Iterator<Item = f64>,
@@ -116,11 +125,7 @@ pub(crate) fn log_range(values: impl Iterator<Item = f64>) -> Option<Range<f64>>
 /// line (with point markers) per variant. `path` is written atomically.
 pub fn plot_comfort_vs_speed(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
     if panels.is_empty() {
-        return Err(IoError::Plot {
-            path: path.to_path_buf(),
-            message: "nothing to plot (no panels)".into(),
-        }
-        .into());
+        return Err(nothing(path, "no panels"));
     }
     let cols = panels.len().min(3);
     let rows = panels.len().div_ceil(cols);
@@ -209,11 +214,7 @@ pub fn plot_psd_overlay(
         log_range(data.iter().flatten().map(|p| p.0)),
         log_range(data.iter().flatten().map(|p| p.1)),
     ) else {
-        return Err(IoError::Plot {
-            path: path.to_path_buf(),
-            message: "nothing to plot (no positive frequency and PSD values)".into(),
-        }
-        .into());
+        return Err(nothing(path, "no positive frequency and PSD values"));
     };
     let mut svg = String::new();
     {

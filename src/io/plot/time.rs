@@ -4,9 +4,8 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{colour, linear_range, plot_err};
+use super::{colour, linear_range, nothing, plot_err};
 use crate::error::Result;
-use crate::io::IoError;
 use crate::io::atomic::write_atomic;
 
 /// Most points drawn per line of [`plot_time_series`]: longer series are thinned to the
@@ -58,11 +57,7 @@ pub fn plot_time_series(
         linear_range(data.iter().flatten().map(|p| p.0), false),
         linear_range(data.iter().flatten().map(|p| p.1), true),
     ) else {
-        return Err(IoError::Plot {
-            path: path.to_path_buf(),
-            message: "nothing to plot (no finite values)".into(),
-        }
-        .into());
+        return Err(nothing(path, "no finite values"));
     };
     let mut svg = String::new();
     {

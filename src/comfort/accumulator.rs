@@ -126,15 +126,68 @@ impl ComfortAccumulator {
     /// [`finish`](Self::finish) fail.
     pub fn push(&mut self, a_m_s2: f64) -> f64 {
         if !a_m_s2.is_finite() {
-            if self.first_nonfinite.is_none() {
-                self.first_nonfinite = Some((self.n, a_m_s2));
-            }
+            self.note_nonfinite(a_m_s2);
             return f64::NAN;
         }
         let a = a_m_s2;
         let wb = self.wb.process(a);
         let wk = self.wk.process(a);
         let bs = self.bs.process(a);
+        self.accumulate(a, wb, wk, bs);
+        wb
+    }
+
+    fn note_nonfinite(&mut self, a: f64) {
+        if self.first_nonfinite.is_none() {
+            self.first_nonfinite = Some((self.n, a));
+        }
+    }
+
+    /// The filters Wb, Wk, B_S (for a [`ComfortGroup`](super::ComfortGroup) that runs several
+    /// positions' filters side by side).
+    pub(crate) fn filters(&self) -> [&SosFilter; 3] {
+        [&self.wb, &self.wk, &self.bs]
+    }
+
+    pub(crate) fn filters_mut(&mut self) -> [&mut SosFilter; 3] {
+        [&mut self.wb, &mut self.wk, &mut self.bs]
+    }
+
+    /// Adds a block of samples `a` already filtered outside (`w[0]`, `w[1]`, `w[2]`: Wb, Wk,
+    /// B_S of each sample, by this accumulator's filters), exactly as [`push`](Self::push) on
+    /// each; writes `Cc(t)` into `cc` when given. A non-finite sample is noted and skipped.
+    pub(crate) fn push_filtered(&mut self, a: &[f64], w: [&[f64]; 3], mut cc: Option<&mut [f64]>) {
+        let mut start = 0;
+        for (i, &x) in a.iter().enumerate() {
+            if x.is_finite() {
+                self.accumulate_one(x, w[0][i], w[1][i], w[2][i]);
+            } else {
+                self.welch_block(&a[start..i], &w[0][start..i]);
+                start = i + 1;
+                self.note_nonfinite(x);
+            }
+            if let Some(c) = cc.as_deref_mut() {
+                c[i] = self.continuous_comfort().unwrap_or(f64::NAN);
+            }
+        }
+        self.welch_block(&a[start..], &w[0][start..]);
+    }
+
+    fn welch_block(&mut self, a: &[f64], wb: &[f64]) {
+        self.welch_raw.push_slice(a);
+        self.welch_wb.push_slice(wb);
+    }
+
+    /// One finite sample and its weighted values into the sums, blocks, `Cc` ring and PSDs.
+    fn accumulate(&mut self, a: f64, wb: f64, wk: f64, bs: f64) {
+        self.accumulate_one(a, wb, wk, bs);
+        self.welch_raw.push(a);
+        self.welch_wb.push(wb);
+    }
+
+    /// [`accumulate`](Self::accumulate) without the PSDs.
+    #[inline]
+    fn accumulate_one(&mut self, a: f64, wb: f64, wk: f64, bs: f64) {
         self.n += 1;
         self.sum_sq += a * a;
         let wb2 = wb * wb;
@@ -165,10 +218,6 @@ impl ComfortAccumulator {
         if self.ring_full && self.ring_sum > self.cc_max_sq {
             self.cc_max_sq = self.ring_sum;
         }
-
-        self.welch_raw.push(a);
-        self.welch_wb.push(wb);
-        wb
     }
 
     /// Adds a block of samples (m/s²), as [`push`](Self::push) on each in turn (the same

@@ -16,6 +16,7 @@
 
 mod accumulator;
 mod error;
+mod group;
 mod horizontal;
 pub mod record;
 mod scales;
@@ -24,6 +25,7 @@ mod stats;
 
 pub use accumulator::{ComfortAccumulator, evaluate};
 pub use error::ComfortError;
+pub use group::ComfortGroup;
 pub use horizontal::{HorizontalAccumulator, HorizontalComfort, MeanComfort};
 pub use scales::{en12299_scale, iso2631_scale, sperling_comfort_scale, sperling_quality_scale};
 pub use spectral::{from_psd, from_psd_in_band};

@@ -7,7 +7,10 @@
 //!   fitted to the analog magnitude) or [`Discretisation::PrewarpedBilinear`] (textbook).
 //! - [`Weighting`]: EN 12299 Wb/Wd/Wc, ISO 2631-1 Wk, ISO 2631-4 Wb, Sperling B_S/B_W with exact
 //!   `|W(f)|` and digital filters.
+//! - [`FilterBank`]: several cascades run side by side, one sample of each per step (the same
+//!   bits as each [`SosFilter`] alone).
 
+mod bank;
 mod error;
 mod matched;
 pub mod plan;
@@ -15,6 +18,7 @@ mod sos;
 mod weighting;
 mod welch;
 
+pub use bank::FilterBank;
 pub use error::SignalError;
 pub use sos::{AnalogSection, AnalogSos, Biquad, Discretisation, SosFilter};
 pub use weighting::Weighting;

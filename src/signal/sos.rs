@@ -208,8 +208,8 @@ pub struct Biquad {
     pub b: [f64; 3],
     /// Denominator `[a1, a2]` (`a0 = 1`).
     pub a: [f64; 2],
-    s1: f64,
-    s2: f64,
+    pub(crate) s1: f64,
+    pub(crate) s2: f64,
 }
 
 impl Biquad {
@@ -276,7 +276,7 @@ impl Biquad {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SosFilter {
     gain: f64,
-    sections: Vec<Biquad>,
+    pub(crate) sections: Vec<Biquad>,
     fs_hz: f64,
 }
 

@@ -196,6 +196,32 @@ impl WelchAccumulator {
         }
     }
 
+    /// Adds the samples of `x` in order, as [`push`](Self::push) on each (the same bits), a
+    /// run of samples up to the next segment boundary at a time.
+    pub fn push_slice(&mut self, mut x: &[f64]) {
+        while !x.is_empty() {
+            let take = x.len().min(self.to_next).min(self.nperseg - self.pos);
+            let (now, rest) = x.split_at(take);
+            if self.first_nonfinite.is_none()
+                && let Some(i) = now.iter().position(|v| !v.is_finite())
+            {
+                self.first_nonfinite = Some((self.count + i as u64, now[i]));
+            }
+            self.ring[self.pos..self.pos + take].copy_from_slice(now);
+            self.pos += take;
+            if self.pos == self.nperseg {
+                self.pos = 0;
+            }
+            self.count += take as u64;
+            self.to_next -= take;
+            if self.to_next == 0 {
+                self.segment();
+                self.to_next = self.hop;
+            }
+            x = rest;
+        }
+    }
+
     /// Periodogram of the last `nperseg` samples, added to the running sum.
     fn segment(&mut self) {
         // Oldest sample sits at `pos` (the ring is full).
@@ -223,15 +249,22 @@ impl WelchAccumulator {
             self.fft
                 .process_with_scratch(&mut self.output, &mut self.scratch);
             let h = self.output.len();
-            for (k, (s, w)) in self.sum.iter_mut().zip(&self.twiddles).enumerate() {
-                let zk = self.output[k % h];
-                let zc = self.output[(h - k) % h].conj();
+            // Bins k = 0 and k = h pair Z_0 with itself (Z_h = Z_0); 0 < k < h pairs Z_k with
+            // Z̄_{h−k}.
+            let z = &self.output;
+            let bin = |zk: Complex64, zc: Complex64, w: &Complex64| {
                 let e = (zk + zc) * 0.5;
                 let d = (zk - zc) * 0.5;
                 // O_k = d / i = −i·d.
                 let o = Complex64::new(d.im, -d.re);
-                *s += (e + w * o).norm_sqr();
+                (e + w * o).norm_sqr()
+            };
+            let (sum, tw) = (&mut self.sum[..=h], &self.twiddles[..=h]);
+            sum[0] += bin(z[0], z[0].conj(), &tw[0]);
+            for k in 1..h {
+                sum[k] += bin(z[k], z[h - k].conj(), &tw[k]);
             }
+            sum[h] += bin(z[0], z[0].conj(), &tw[h]);
         }
         self.n_segments += 1;
     }

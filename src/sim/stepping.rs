@@ -6,7 +6,7 @@
 //! the HHT-α integrator steps sample by sample behind the same interface. Nothing allocates in
 //! the loop: every buffer is sized before the first block.
 
-use crate::comfort::ComfortAccumulator;
+use crate::comfort::{ComfortAccumulator, ComfortGroup};
 use crate::error::Result;
 use crate::integrate::Integrator;
 use crate::integrate::block::{BLOCK_STEPS as L, BlockForm, BlockWorkspace};
@@ -188,6 +188,35 @@ impl Loop<'_> {
         if self.n_record == 0 {
             return Ok(());
         }
+        // The positions' weighting filters run side by side; their state goes back to the
+        // accumulators at the end.
+        let mut group = ComfortGroup::new(comfort, L);
+        let ran = self.blocks(
+            profile,
+            stepper,
+            (comfort, &mut group),
+            (n_out, rows, &acc_slot),
+            &mut buf,
+            layout,
+            sink,
+        );
+        group.finish(comfort);
+        ran
+    }
+
+    /// The blocks of [`run`](Self::run).
+    #[allow(clippy::too_many_arguments)]
+    fn blocks(
+        &self,
+        profile: &mut ProfileStream,
+        stepper: &mut Stepper<'_>,
+        (comfort, group): (&mut [ComfortAccumulator], &mut ComfortGroup),
+        (n_out, rows, acc_slot): (usize, &[usize], &[usize]),
+        buf: &mut Buffers,
+        layout: &TraceLayout,
+        sink: &mut dyn TraceSink,
+    ) -> Result<()> {
+        let nw = self.offsets.len();
         let last = self.n_settle + self.n_record - 1;
         if self.n_settle == 0 {
             // The initial state is the record's first sample.
@@ -198,7 +227,7 @@ impl Loop<'_> {
             }
             stepper.observe(&buf.eta, &buf.etad, rows);
             self.record(
-                stepper, comfort, &acc_slot, n_out, 0, 1, &mut buf, layout, sink,
+                stepper, comfort, group, acc_slot, n_out, 0, 1, buf, layout, sink,
             )?;
         }
         let mut k0 = 0; // the current state is step k0
@@ -234,11 +263,12 @@ impl Loop<'_> {
             self.record(
                 stepper,
                 comfort,
-                &acc_slot,
+                group,
+                acc_slot,
                 n_out,
                 k0 + 1 - count,
                 count,
-                &mut buf,
+                buf,
                 layout,
                 sink,
             )?;
@@ -253,6 +283,7 @@ impl Loop<'_> {
         &self,
         stepper: &Stepper<'_>,
         comfort: &mut [ComfortAccumulator],
+        group: &mut ComfortGroup,
         acc_slot: &[usize],
         n_out: usize,
         first: usize,
@@ -264,18 +295,14 @@ impl Loop<'_> {
         let nw = self.offsets.len();
         let np = comfort.len();
         let records = !buf.cc.is_empty() || (np == 0 && sink.records());
-        for (i, acc) in comfort.iter_mut().enumerate() {
-            let cc_i = if records {
-                Some(&mut buf.cc[i * L..i * L + count])
-            } else {
-                None
-            };
-            acc.push_block(
-                stepper.output(acc_slot[i]),
-                &mut buf.wb[i * L..i * L + count],
-                cc_i,
-            );
-        }
+        let cc = if records { Some(&mut buf.cc[..]) } else { None };
+        group.push_block(
+            comfort,
+            |i| &stepper.output(acc_slot[i])[..count],
+            &mut buf.wb,
+            cc,
+            L,
+        );
         for b in 0..count {
             let k = first + b;
             let bad = (0..np).find(|&i| {

@@ -1,0 +1,144 @@
+//! The comfort positions of a run evaluated together: their weighting filters (Wb, Wk, B_S of
+//! every position) run side by side in one [`FilterBank`], a block of samples at a time, then
+//! each position's accumulator takes its block of weighted samples. The same bits as pushing
+//! each position's samples into its own [`ComfortAccumulator`] one by one.
+
+use crate::comfort::ComfortAccumulator;
+use crate::signal::FilterBank;
+
+/// Filters of several [`ComfortAccumulator`]s side by side, with the scratch for one block of
+/// up to `max_block` samples (sized once; `push_block` allocates nothing).
+#[derive(Debug, Clone)]
+pub struct ComfortGroup {
+    bank: FilterBank,
+    max_block: usize,
+    /// The block's samples of every lane, sample-major (`max_block × bank.width()`; lane
+    /// `3i + f`: position i, filter f = Wb, Wk, B_S).
+    samples: Vec<f64>,
+    /// Weighted samples of the block, lane-major (`lanes × max_block`).
+    weighted: Vec<f64>,
+}
+
+impl ComfortGroup {
+    /// A group taking over the filters (and their current state) of `accs`, for blocks of up
+    /// to `max_block` samples.
+    pub fn new(accs: &[ComfortAccumulator], max_block: usize) -> ComfortGroup {
+        let filters: Vec<_> = accs.iter().flat_map(|a| a.filters()).collect();
+        let bank = FilterBank::new(&filters);
+        ComfortGroup {
+            samples: vec![0.0; bank.width() * max_block],
+            weighted: vec![0.0; bank.lanes() * max_block],
+            bank,
+            max_block,
+        }
+    }
+
+    /// Adds one block: `a(i)` is position i's acceleration samples (m/s², all of one length
+    /// ≤ `max_block`), as [`ComfortAccumulator::push_block`] on each accumulator would: writes
+    /// position i's Wb-weighted samples into `wb[i·stride ..]` and, when given, `Cc(t)` into
+    /// `cc[i·stride ..]`.
+    ///
+    /// A non-finite sample is noted by its accumulator (its [`finish`](ComfortAccumulator::finish)
+    /// fails) as with `push`; the filters of that position are not defined after it (the
+    /// time loop stops at the first non-finite sample).
+    pub fn push_block<'s>(
+        &mut self,
+        accs: &mut [ComfortAccumulator],
+        a: impl Fn(usize) -> &'s [f64],
+        wb: &mut [f64],
+        mut cc: Option<&mut [f64]>,
+        stride: usize,
+    ) {
+        let np = accs.len();
+        let count = if np == 0 { 0 } else { a(0).len() };
+        assert!(count <= self.max_block && count <= stride);
+        let width = self.bank.width();
+        let xs = &mut self.samples[..count * width];
+        for i in 0..np {
+            for (b, &x) in a(i).iter().enumerate() {
+                xs[b * width + 3 * i..b * width + 3 * i + 3].fill(x);
+            }
+        }
+        self.bank.process_block(xs, count);
+        let m = self.max_block;
+        for l in 0..3 * np {
+            for (b, w) in self.weighted[l * m..l * m + count].iter_mut().enumerate() {
+                *w = xs[b * width + l];
+            }
+        }
+        for (i, acc) in accs.iter_mut().enumerate() {
+            let w = |f: usize| &self.weighted[(3 * i + f) * m..(3 * i + f) * m + count];
+            let cc_i = cc
+                .as_deref_mut()
+                .map(|c| &mut c[i * stride..i * stride + count]);
+            let ai = a(i);
+            acc.push_filtered(ai, [w(0), w(1), w(2)], cc_i);
+            for ((v, &x), &y) in wb[i * stride..i * stride + count]
+                .iter_mut()
+                .zip(ai)
+                .zip(w(0))
+            {
+                *v = if x.is_finite() { y } else { f64::NAN };
+            }
+        }
+    }
+
+    /// Hands the filters' state back to `accs` (the accumulators that built the group), so
+    /// that they continue where the group stopped.
+    pub fn finish(&self, accs: &mut [ComfortAccumulator]) {
+        let mut filters: Vec<_> = accs.iter_mut().flat_map(|a| a.filters_mut()).collect();
+        self.bank.store_state(&mut filters);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn group_gives_the_bits_of_each_accumulator_alone() {
+        let fs = 1000.0;
+        let np = 3;
+        let mut alone: Vec<ComfortAccumulator> = (0..np)
+            .map(|_| ComfortAccumulator::new(fs).unwrap())
+            .collect();
+        let mut grouped = alone.clone();
+        let l = 128;
+        let mut group = ComfortGroup::new(&grouped, l);
+        let signal = |i: usize, k: usize| {
+            let t = k as f64 / fs;
+            (2.0 * std::f64::consts::PI * (1.0 + i as f64) * t).sin()
+                + 0.2 * ((k * 7919 + i * 104_729) % 1000) as f64 / 1000.0
+        };
+        let total = 12_345;
+        let (mut wb, mut cc) = (vec![0.0; np * l], vec![0.0; np * l]);
+        let (mut wb1, mut cc1) = (vec![0.0; l], vec![0.0; l]);
+        let mut k0 = 0;
+        while k0 < total {
+            let count = (total - k0).min(l - (k0 / l) % 3); // uneven blocks
+            let block: Vec<Vec<f64>> = (0..np)
+                .map(|i| (k0..k0 + count).map(|k| signal(i, k)).collect())
+                .collect();
+            group.push_block(&mut grouped, |i| &block[i], &mut wb, Some(&mut cc), l);
+            for (i, acc) in alone.iter_mut().enumerate() {
+                acc.push_block(&block[i], &mut wb1[..count], Some(&mut cc1[..count]));
+                for b in 0..count {
+                    assert_eq!(wb[i * l + b].to_bits(), wb1[b].to_bits());
+                    assert_eq!(cc[i * l + b].to_bits(), cc1[b].to_bits());
+                }
+            }
+            k0 += count;
+        }
+        group.finish(&mut grouped);
+        for (g, a) in grouped.iter_mut().zip(&mut alone) {
+            assert_eq!(g.push(0.5).to_bits(), a.push(0.5).to_bits());
+            let (rg, ra) = (g.finish().unwrap(), a.finish().unwrap());
+            assert_eq!(rg.n_mvz.to_bits(), ra.n_mvz.to_bits());
+            assert_eq!(rg.a_w_iso.to_bits(), ra.a_w_iso.to_bits());
+            assert_eq!(rg.wz.to_bits(), ra.wz.to_bits());
+            assert_eq!(rg.psd, ra.psd);
+            assert_eq!(rg.psd_wb, ra.psd_wb);
+            assert_eq!(rg.block_rms_wb_m_s2, ra.block_rms_wb_m_s2);
+        }
+    }
+}

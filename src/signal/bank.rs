@@ -114,10 +114,10 @@ impl FilterBank {
     /// One sample of chunk `c`'s lanes: gain, then each section (transposed direct form II,
     /// the order of [`SosFilter::process`]).
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // one index over seven arrays
     fn chunk(&mut self, c: usize, v: &mut [f64; W]) {
-        let g = &self.gain[c];
-        for k in 0..W {
-            v[k] *= g[k];
+        for (x, g) in v.iter_mut().zip(&self.gain[c]) {
+            *x *= g;
         }
         for s in 0..self.sections {
             let e = &mut self.coef[s * self.chunks + c];

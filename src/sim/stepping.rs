@@ -151,6 +151,22 @@ impl Loop<'_> {
         }
     }
 
+    /// [`input_at`](Self::input_at) for the `count` steps from step `k`, into the block's
+    /// input rows (the same numbers), the track sampled a wheelset's block at a time.
+    fn inputs_block(&self, profile: &mut ProfileStream, k: usize, count: usize, buf: &mut Buffers) {
+        for (j, d) in self.offsets.iter().enumerate() {
+            let s = &mut buf.s[..count];
+            for (b, s) in s.iter_mut().enumerate() {
+                *s = self.distance(k + b) - d;
+            }
+            let (eta, etad) = (&mut buf.eta[j * L..], &mut buf.etad[j * L..]);
+            profile.elevation_and_slope_block(s, eta, etad);
+            for e in &mut etad[..count] {
+                *e *= self.v;
+            }
+        }
+    }
+
     /// Runs the loop: steps `1 … n_settle + n_record − 1`; the record keeps steps
     /// `n_settle … n_settle + n_record − 1` (the initial state too when there is no settling),
     /// sent to `comfort` (one accumulator per comfort position; `outputs.1[i]` is position i's
@@ -184,6 +200,7 @@ impl Loop<'_> {
             values: vec![0.0; layout.channels.len()],
             one_eta: vec![0.0; nw],
             one_etad: vec![0.0; nw],
+            s: vec![0.0; L],
         };
         if self.n_record == 0 {
             return Ok(());
@@ -236,13 +253,7 @@ impl Loop<'_> {
             let recorded = k0 + 1 >= self.n_settle;
             let end = if recorded { last } else { self.n_settle - 1 };
             let count = (end - k0).min(L);
-            for b in 0..count {
-                self.input_at(profile, k0 + 1 + b, &mut buf.one_eta, &mut buf.one_etad);
-                for j in 0..nw {
-                    buf.eta[j * L + b] = buf.one_eta[j];
-                    buf.etad[j * L + b] = buf.one_etad[j];
-                }
-            }
+            self.inputs_block(profile, k0 + 1, count, buf);
             stepper.advance(
                 &buf.eta,
                 &buf.etad,
@@ -346,7 +357,8 @@ impl Loop<'_> {
 }
 
 /// The loop's buffers, sized once: the block's inputs (wheelset-major), Wb-weighted samples and
-/// `Cc(t)` per position (position-major), one sample's trace values, one step's inputs.
+/// `Cc(t)` per position (position-major), one sample's trace values, one step's inputs, one
+/// wheelset's distances.
 struct Buffers {
     eta: Vec<f64>,
     etad: Vec<f64>,
@@ -355,4 +367,6 @@ struct Buffers {
     values: Vec<f64>,
     one_eta: Vec<f64>,
     one_etad: Vec<f64>,
+    /// One wheelset's distances over the block.
+    s: Vec<f64>,
 }

@@ -197,7 +197,8 @@ impl Profile {
                 let t = (w - i as f64).clamp(0.0, 1.0);
                 Located::Inside {
                     i,
-                    j: (i + 1) % n,
+                    // (i + 1) mod n without an integer division.
+                    j: if i + 1 == n { 0 } else { i + 1 },
                     t,
                 }
             }

@@ -293,6 +293,37 @@ impl ProfileStream {
         (z + dz, m + dm)
     }
 
+    /// [`elevation_and_slope`](Self::elevation_and_slope) at each of the distances `s_m`
+    /// (non-decreasing, as a run's wheelset moves), into `z` and `slope`: the same numbers,
+    /// with the stream's dispatch done once for the whole slice when it lies in the one-shot
+    /// first block or a fixed profile.
+    pub fn elevation_and_slope_block(&mut self, s_m: &[f64], z: &mut [f64], slope: &mut [f64]) {
+        let (z, slope) = (&mut z[..s_m.len()], &mut slope[..s_m.len()]);
+        let fixed = match &self.kind {
+            Kind::Fixed(p) => Some(p),
+            Kind::Blocks(b) => match (&b.first, s_m.first(), s_m.last()) {
+                (Some(p), Some(&s0), Some(&s1))
+                    if b.first_is_profile && b.block_of(s0) == 0 && b.block_of(s1) == 0 =>
+                {
+                    Some(p)
+                }
+                _ => None,
+            },
+        };
+        match fixed {
+            Some(p) => {
+                for ((&s, z), m) in s_m.iter().zip(z.iter_mut()).zip(slope.iter_mut()) {
+                    (*z, *m) = p.elevation_and_slope(s);
+                }
+            }
+            None => {
+                for ((&s, z), m) in s_m.iter().zip(z.iter_mut()).zip(slope.iter_mut()) {
+                    (*z, *m) = self.elevation_and_slope(s);
+                }
+            }
+        }
+    }
+
     /// Complex samples (elevation, slope pairs) the stream's buffers can hold, FFT scratch and
     /// one-shot first block (3 values per node) included: constant once the stream has passed
     /// its second block, whatever the distance.

@@ -43,6 +43,22 @@ fn thread_count_does_not_change_results() {
     assert_eq!(one, again);
 }
 
+/// The sweep reports each variant's stepper (modal for both here, with its state size).
+#[test]
+fn sweep_reports_the_stepper_per_variant() {
+    let s = sweep(Method::Time);
+    let out = run_with_threads(&s, 2, Some(Shard { k: 1, n: 6 }));
+    assert_eq!(out.steppers.len(), 2);
+    for st in &out.steppers {
+        let st = st.as_ref().expect("exact runs have a block stepper");
+        assert_eq!(st.form, "modal", "{:?}", st.reason);
+        assert!(st.states >= 12, "{st:?}");
+        assert!(st.condition.is_some_and(|c| c >= 1.0 && c < 1e4), "{st:?}");
+    }
+    let spectral = run_with_threads(&sweep(Method::Spectral), 1, Some(Shard { k: 1, n: 6 }));
+    assert!(spectral.steppers.is_empty());
+}
+
 /// Shards 1/3, 2/3, 3/3 merged equal the unsharded sweep exactly (after a JSON round trip, as
 /// the files between machines are).
 #[test]

@@ -92,6 +92,13 @@ pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
                 format!("all shards must split the sweep the same way (as {first_name})"),
             );
         }
+        if part.steppers != first.steppers {
+            return bad(
+                "steppers",
+                &"differs",
+                format!("must equal that of {first_name} (same vehicle, variants and sample rate)"),
+            );
+        }
         if part.bending_hz != first.bending_hz {
             return bad(
                 "bending_hz",
@@ -167,6 +174,7 @@ pub fn merge(parts: Vec<(String, SweepOutput)>) -> Result<SweepOutput> {
         shard: None,
         total_runs: total,
         bending_hz: first.bending_hz.clone(),
+        steppers: first.steppers.clone(),
         runs,
         comparison,
     })

@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Invalid, Result};
+use crate::integrate::modal::StepperInfo;
 use crate::linear::spectrum::SpectralGrid;
 use crate::model::VehicleModel;
 use crate::sim::run::{MAX_SPEED_KMH, PositionResult, RunOptions, Simulator};
@@ -319,6 +320,10 @@ pub struct SweepOutput {
     pub total_runs: usize,
     /// First bending frequency per variant (same order as `plan.variants`), Hz.
     pub bending_hz: Vec<Option<f64>>,
+    /// The stepper of each variant's time-domain runs (same order as `plan.variants`; empty
+    /// for the spectral method): `modal` or `dense`, the state size, cond(T), and why dense.
+    #[serde(default)]
+    pub steppers: Vec<Option<StepperInfo>>,
     /// The runs, in run-list order.
     pub runs: Vec<SweepRun>,
     /// Seed-averaged comparison against the base (whole sweeps only; empty for a shard).
@@ -513,11 +518,17 @@ impl Sweep {
         } else {
             Vec::new()
         };
+        let steppers = simulators
+            .iter()
+            .flatten()
+            .map(|s| s.stepper().cloned())
+            .collect();
         let output = SweepOutput {
             plan: self.plan.clone(),
             shard,
             total_runs: total,
             bending_hz,
+            steppers,
             runs,
             comparison,
         };

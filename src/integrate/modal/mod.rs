@@ -32,7 +32,7 @@
 pub mod decompose;
 
 use nalgebra::DMatrix;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::integrate::block::{BlockForm, Transition};
 use crate::integrate::exact::Discretisation;
@@ -46,10 +46,10 @@ pub const MAX_CONDITION: f64 = 1e4;
 pub const DROP_REL: f64 = 1e-12;
 
 /// Which stepper a run uses, and why (reported in the run's JSON).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepperInfo {
     /// `modal` (block-diagonal, O(n) per step) or `dense` (O(n²)).
-    pub form: &'static str,
+    pub form: std::borrow::Cow<'static, str>,
     /// State size n_s.
     pub states: usize,
     /// 1-norm condition number of the modal transform (when one was computed).
@@ -113,7 +113,7 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
             &ss.out_x,
             &ss.out_u,
             StepperInfo {
-                form: "dense",
+                form: "dense".into(),
                 states: ns,
                 condition,
                 reason,
@@ -227,7 +227,7 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
         &ss.out_x,
         &ss.out_u,
         StepperInfo {
-            form: "modal",
+            form: "modal".into(),
             states: ns,
             condition: Some(cond),
             reason: None,

@@ -129,6 +129,13 @@ fn modal_equals_dense_on_every_shipped_vehicle_and_variant() {
                 info.condition.unwrap()
             );
             assert!(max <= 1e-10, "{file} {name:?}: {worst:?}");
+            // Balancing keeps every shipped model a decade or more inside the fallback bound
+            // (1e4): unbalanced, `damper-bushes` had cond(T) = 7.4e3; balanced it is ≈ 97.
+            assert!(
+                info.condition.unwrap() < 1e3,
+                "{file} {name:?}: cond {:?}",
+                info.condition
+            );
         }
     }
 }

@@ -24,11 +24,15 @@
 //!   amplified by up to `cond(T)`; each step's relative rounding is ≈ 10⁻¹⁶ and a lightly damped
 //!   mode accumulates it over ≈ 1/(ζωΔt) steps (≈ 10³ for the coach's bounce at 1 kHz), so
 //!   `cond(T) ≤ 10⁴` keeps the worst-case disagreement with the dense stepper near 10⁻⁸ and the
-//!   typical one (random-walk accumulation) near 10⁻¹¹; the shipped vehicles and variants have cond(T)
-//!   = 2·10²–7.4·10³ (`tests/integrate_modal.rs`), and agree with the dense form to ≤ 7·10⁻¹²;
+//!   typical one (random-walk accumulation) near 10⁻¹¹. `T` is computed for the balanced matrix
+//!   `D⁻¹AD` ([`balance`]: powers of two equalising row and column norms, exact) and the bound
+//!   applies to its condition: the shipped vehicles and variants have cond = 5.3–97 balanced
+//!   (2·10²–7.4·10³ unbalanced, `damper-bushes` the largest; `tests/integrate_modal.rs`), and
+//!   agree with the dense form to ≤ 7·10⁻¹²;
 //! - an entry of `T⁻¹ΦT` outside the blocks exceeds [`DROP_REL`]·max|Λ|;
 //! - a cluster larger than [`ModalBlocks::MAX_CLUSTER`].
 
+mod balance;
 pub mod decompose;
 
 use nalgebra::DMatrix;
@@ -52,7 +56,8 @@ pub struct StepperInfo {
     pub form: std::borrow::Cow<'static, str>,
     /// State size n_s.
     pub states: usize,
-    /// 1-norm condition number of the modal transform (when one was computed).
+    /// 1-norm condition number of the modal transform of the balanced state matrix (when one
+    /// was computed; see `balance`).
     pub condition: Option<f64>,
     /// Why the dense form is used (when it is).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -123,10 +128,16 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
     if choice == FormChoice::Dense {
         return dense(Some("requested".into()), None);
     }
-    let dec = match decompose::decompose(&ss.a) {
+    // Decompose the balanced matrix D⁻¹AD; T = D T_b (see `balance`).
+    let (a_b, d) = balance::balance(&ss.a);
+    let mut dec = match decompose::decompose(&a_b) {
         Ok(d) => d,
         Err(r) => return dense(Some(format!("no modal transform: {r:?}")), None),
     };
+    for i in 0..ns {
+        dec.t.row_mut(i).scale_mut(d[i]);
+        dec.t_inv.column_mut(i).scale_mut(1.0 / d[i]);
+    }
     let cond = dec.condition;
     if cond > MAX_CONDITION {
         return dense(

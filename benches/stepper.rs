@@ -124,7 +124,12 @@ fn bench(c: &mut Criterion) {
             let ns = ss.a.nrows();
             let disc = Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
             let modal = block_form(&ss, &disc, FormChoice::Auto);
-            assert_eq!(modal.info().form, "modal");
+            assert_eq!(
+                modal.info().form,
+                "modal",
+                "cutoff {cutoff}: {:?}",
+                modal.info()
+            );
             let dense = block_form(&ss, &disc, FormChoice::Dense);
             let mut integ = ExactIntegrator::from_parts(ss.clone(), disc.clone());
             group.bench_with_input(

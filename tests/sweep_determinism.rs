@@ -53,7 +53,10 @@ fn sweep_reports_the_stepper_per_variant() {
         let st = st.as_ref().expect("exact runs have a block stepper");
         assert_eq!(st.form, "modal", "{:?}", st.reason);
         assert!(st.states >= 12, "{st:?}");
-        assert!(st.condition.is_some_and(|c| c >= 1.0 && c < 1e4), "{st:?}");
+        assert!(
+            st.condition.is_some_and(|c| (1.0..1e4).contains(&c)),
+            "{st:?}"
+        );
     }
     let spectral = run_with_threads(&sweep(Method::Spectral), 1, Some(Shard { k: 1, n: 6 }));
     assert!(spectral.steppers.is_empty());

@@ -24,11 +24,12 @@
 //!   amplified by up to `cond(T)`; each step's relative rounding is ≈ 10⁻¹⁶ and a lightly damped
 //!   mode accumulates it over ≈ 1/(ζωΔt) steps (≈ 10³ for the coach's bounce at 1 kHz), so
 //!   `cond(T) ≤ 10⁴` keeps the worst-case disagreement with the dense stepper near 10⁻⁸ and the
-//!   typical one (random-walk accumulation) near 10⁻¹¹. `T` is computed for the balanced matrix
-//!   `D⁻¹AD` ([`balance`]: powers of two equalising row and column norms, exact) and the bound
-//!   applies to its condition: the shipped vehicles and variants have cond = 5.3–97 balanced
-//!   (2·10²–7.4·10³ unbalanced, `damper-bushes` the largest; `tests/integrate_modal.rs`), and
-//!   agree with the dense form to ≤ 7·10⁻¹²;
+//!   typical one (random-walk accumulation) near 10⁻¹¹. When the transform of `A` has cond above
+//!   [`BALANCE_ABOVE`] (10³), `T` is also computed for the balanced matrix `D⁻¹AD` ([`balance`]:
+//!   powers of two equalising row and column norms, exact) and the better-conditioned form is
+//!   kept; the bound applies to the condition of the transform used. The shipped vehicles and
+//!   variants have cond = 7–2.8·10² (unbalanced up to 7.4·10³, `damper-bushes`, now 97;
+//!   `tests/integrate_modal.rs`), and agree with the dense form to ≤ 7·10⁻¹²;
 //! - an entry of `T⁻¹ΦT` outside the blocks exceeds [`DROP_REL`]·max|Λ|;
 //! - a cluster larger than [`ModalBlocks::MAX_CLUSTER`].
 
@@ -96,6 +97,10 @@ impl ModalBlocks {
     }
 }
 
+/// Above this condition number of the unbalanced transform the balanced one is tried too
+/// (and kept when better conditioned).
+pub const BALANCE_ABOVE: f64 = 1e3;
+
 /// Which stepping form to build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FormChoice {
@@ -128,24 +133,52 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
     if choice == FormChoice::Dense {
         return dense(Some("requested".into()), None);
     }
-    // Decompose the balanced matrix D⁻¹AD; T = D T_b (see `balance`).
-    let (a_b, d) = balance::balance(&ss.a);
-    let mut dec = match decompose::decompose(&a_b) {
-        Ok(d) => d,
-        Err(r) => return dense(Some(format!("no modal transform: {r:?}")), None),
+    // Unbalanced first; when its transform is poorly conditioned (or refused), the balanced
+    // matrix D⁻¹AD (T = D T_b, see `balance`); the better-conditioned modal form is kept.
+    let plain = modal_form(ss, disc, None);
+    let plain = match plain {
+        Ok(f) if f.info.condition.is_some_and(|c| c <= BALANCE_ABOVE) => return f,
+        other => other,
     };
-    for i in 0..ns {
-        dec.t.row_mut(i).scale_mut(d[i]);
-        dec.t_inv.column_mut(i).scale_mut(1.0 / d[i]);
+    let balanced = modal_form(ss, disc, Some(balance::balance(&ss.a)));
+    match (plain, balanced) {
+        (Ok(p), Ok(b)) => {
+            if b.info.condition < p.info.condition {
+                b
+            } else {
+                p
+            }
+        }
+        (Ok(f), Err(_)) | (Err(_), Ok(f)) => f,
+        (Err((reason, cond)), Err(_)) => dense(Some(reason), cond),
+    }
+}
+
+/// The modal form from the decomposition of `A` (`balanced = None`) or of the balanced
+/// `D⁻¹AD` (`Some((D⁻¹AD, d))`), or why not (reason, condition).
+fn modal_form(
+    ss: &StateSpace,
+    disc: &Discretisation,
+    balanced: Option<(DMatrix<f64>, Vec<f64>)>,
+) -> Result<BlockForm, (String, Option<f64>)> {
+    let ns = ss.a.nrows();
+    let mut dec = match &balanced {
+        None => decompose::decompose(&ss.a),
+        Some((a_b, _)) => decompose::decompose(a_b),
+    }
+    .map_err(|r| (format!("no modal transform: {r:?}"), None))?;
+    if let Some((_, d)) = &balanced {
+        for (i, &di) in d.iter().enumerate() {
+            dec.t.row_mut(i).scale_mut(di);
+            dec.t_inv.column_mut(i).scale_mut(1.0 / di);
+        }
     }
     let cond = dec.condition;
     if cond > MAX_CONDITION {
-        return dense(
-            Some(format!(
-                "modal transform ill-conditioned: cond = {cond:.3e} > {MAX_CONDITION:.0e}"
-            )),
+        return Err((
+            format!("modal transform ill-conditioned: cond = {cond:.3e} > {MAX_CONDITION:.0e}"),
             Some(cond),
-        );
+        ));
     }
     let lam = &dec.t_inv * &disc.phi * &dec.t;
     let scale = lam
@@ -162,13 +195,10 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
         if split || c.size == sub {
             blocks.extend((0..c.size / sub).map(|i| (c.start + i * sub, sub)));
         } else if c.size > ModalBlocks::MAX_CLUSTER {
-            return dense(
-                Some(format!(
-                    "a cluster of {} nearly repeated eigenvalues",
-                    c.size
-                )),
+            return Err((
+                format!("a cluster of {} nearly repeated eigenvalues", c.size),
                 Some(cond),
-            );
+            ));
         } else {
             blocks.push((c.start, c.size));
         }
@@ -187,13 +217,13 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
     }
     // NaN (a non-finite transform) fails as well.
     if dropped.is_nan() || dropped > tol {
-        return dense(
-            Some(format!(
+        return Err((
+            format!(
                 "T⁻¹ΦT outside the blocks reaches {:.2e} of its largest entry (> {DROP_REL:.0e})",
                 dropped / scale
-            )),
+            ),
             Some(cond),
-        );
+        ));
     }
     // Stepping order: the pairs' first states, their second states, the 1×1, the clusters.
     let pairs: Vec<usize> = blocks
@@ -231,7 +261,7 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
             })
             .collect(),
     };
-    BlockForm::new(
+    Ok(BlockForm::new(
         Transition::Modal(modal),
         Some((t, t_inv)),
         disc,
@@ -243,7 +273,7 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
             condition: Some(cond),
             reason: None,
         },
-    )
+    ))
 }
 
 /// True when the 2-column block at `start` is one complex vector's `[Re v, Im v]`.

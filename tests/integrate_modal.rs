@@ -221,6 +221,54 @@ fn a_defective_double_eigenvalue_is_one_cluster_block() {
     assert!(worst.iter().all(|w| *w <= 1e-12), "{worst:?}");
 }
 
+/// The benchmark's state sizes 20 / 28 / 44 (coach `bars-12hz` with modes up to 100 / 300 /
+/// 1000 Hz): modal at every size, within 1e-10 of the dense stepper over 300 s at 1 kHz. At 44
+/// states (0.5–1000 Hz in one model) the inverse iteration leaves off-block residue of
+/// ≈ 2–3e-12 of max|Λ|; the refinement step of the subspaces brings it under the 1e-12 bound.
+#[test]
+fn modal_equals_dense_at_the_benchmark_state_sizes() {
+    let track = TrackModel::load(&data("tracks/ore-b176-low.toml")).unwrap();
+    let path = data("vehicles/coach.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (fs, v, steps) = (1000.0, 200.0 / 3.6, 300_000);
+    let mut sizes = Vec::new();
+    for cutoff in [100.0, 300.0, 1000.0] {
+        let t = text.replace(
+            "mode_cutoff_hz = 300.0",
+            &format!("mode_cutoff_hz = {cutoff:.1}"),
+        );
+        let model = VehicleModel::from_text(t, &path, Some("bars-12hz")).unwrap();
+        let sys = model.system();
+        let (modal, dense) = forms(sys, &model.outputs(), 1.0 / fs);
+        let info = modal.info();
+        assert_eq!(info.form, "modal", "cutoff {cutoff}: {info:?}");
+        sizes.push(info.states);
+        let offsets = sys.wheelset_offsets_m.clone();
+        let lead = offsets.iter().copied().fold(0.0, f64::max);
+        let mut profile = track
+            .stream(
+                -lead - 1.0,
+                v * steps as f64 / fs + lead + 2.0,
+                7,
+                None,
+                lead,
+            )
+            .unwrap();
+        let worst = disagreement(&modal, &dense, offsets.len(), steps, |k, eta, etad| {
+            let s = v * k as f64 / fs;
+            for (j, d) in offsets.iter().enumerate() {
+                let (z, m) = profile.elevation_and_slope(s - d);
+                eta[j] = z;
+                etad[j] = v * m;
+            }
+        });
+        let max = worst.iter().copied().fold(0.0, f64::max);
+        eprintln!("cutoff {cutoff}: {info:?}, worst relative output difference {max:.2e}");
+        assert!(max <= 1e-10, "cutoff {cutoff}: {worst:?}");
+    }
+    assert_eq!(sizes, [20, 28, 44]);
+}
+
 /// Just below critical damping the pair λ, λ̄ is 1.1e-4 apart (relative), so it is not
 /// clustered, but its eigenvectors are nearly parallel: cond(T) ≈ 1/(Im λ/|λ|) ≈ 2e4 exceeds
 /// the bound, and the form falls back to the dense stepper, saying why.

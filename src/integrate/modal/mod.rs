@@ -30,11 +30,15 @@
 //!   kept; the bound applies to the condition of the transform used. The shipped vehicles and
 //!   variants have cond = 7–2.8·10² (unbalanced up to 7.4·10³, `damper-bushes`, now 97;
 //!   `tests/integrate_modal.rs`), and agree with the dense form to ≤ 7·10⁻¹²;
-//! - an entry of `T⁻¹ΦT` outside the blocks exceeds [`DROP_REL`]·max|Λ|;
+//! - an entry of `T⁻¹ΦT` outside the blocks exceeds [`DROP_REL`]·max|Λ| after one refinement
+//!   step of the subspaces (`refine`: a Sylvester solve per pair of blocks, which takes the
+//!   residue of the inverse iteration — up to a few 10⁻¹² relative when the model spans
+//!   0.5–1000 Hz — down to the rounding of forming `T⁻¹ΦT`);
 //! - a cluster larger than [`ModalBlocks::MAX_CLUSTER`].
 
 mod balance;
 pub mod decompose;
+mod refine;
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -180,7 +184,7 @@ fn modal_form(
             Some(cond),
         ));
     }
-    let lam = &dec.t_inv * &disc.phi * &dec.t;
+    let mut lam = &dec.t_inv * &disc.phi * &dec.t;
     let scale = lam
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()))
@@ -203,15 +207,32 @@ fn modal_form(
             blocks.push((c.start, c.size));
         }
     }
-    let mut dropped = 0.0f64;
     let mut owner = vec![0usize; ns];
     for (k, &(s, n)) in blocks.iter().enumerate() {
         owner[s..s + n].fill(k);
     }
-    for i in 0..ns {
-        for j in 0..ns {
-            if owner[i] != owner[j] {
-                dropped = dropped.max(lam[(i, j)].abs());
+    let off_max = |lam: &DMatrix<f64>| {
+        let mut dropped = 0.0f64;
+        for i in 0..ns {
+            for j in 0..ns {
+                if owner[i] != owner[j] {
+                    dropped = dropped.max(lam[(i, j)].abs());
+                }
+            }
+        }
+        dropped
+    };
+    let mut dropped = off_max(&lam);
+    // Above the bound, one refinement step of the subspaces (see `refine`): T ← T(I + X).
+    if dropped > tol {
+        let x = refine::correction(&lam, &blocks, 1e-15 * scale);
+        let ix = DMatrix::identity(ns, ns) + x;
+        if let Some(ix_inv) = ix.clone().try_inverse() {
+            let (t, t_inv) = (&dec.t * &ix, ix_inv * &dec.t_inv);
+            let lam_r = &t_inv * &disc.phi * &t;
+            let refined = off_max(&lam_r);
+            if refined < dropped {
+                (dec.t, dec.t_inv, lam, dropped) = (t, t_inv, lam_r, refined);
             }
         }
     }

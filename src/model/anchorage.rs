@@ -303,7 +303,10 @@ mod tests {
         // a = 0.04514, b = 0.2: annulus 2.594e-6, beam strip 1.437e-6 rad/(N·m); ·0.0036 =
         // 4.167e-9; the plate's root lag under the sole (8 cm strip, 14 mm, clamped at ±0.2 m,
         // root 8 cm, lever 53 mm), by the same second method: 1.7047e-9.
-        assert!((t.plate_local_m_n / (4.167e-9 + 1.7047e-9) - 1.0).abs() < 1e-3, "{t:?}");
+        assert!(
+            (t.plate_local_m_n / (4.167e-9 + 1.7047e-9) - 1.0).abs() < 1e-3,
+            "{t:?}"
+        );
         // The rigid-insert rotation reduces to span/(16 EI) for a point couple on a slender beam.
         assert!((insert_rotation(2.0, None, 3.0, 0.0) - 3.0 / 32.0).abs() < 1e-12);
         assert!((t.stiffness_n_m * t.total_m_n - 1.0).abs() < 1e-12);
@@ -331,7 +334,10 @@ mod tests {
             + a / (2.0 * e * b * t);
         let lagging = bonded_root_compliance(&s);
         let rigid_root = lagging - root_shear_lag_compliance(&s);
-        assert!((rigid_root / rigid - 1.0).abs() < 1e-9, "{rigid_root} vs {rigid}");
+        assert!(
+            (rigid_root / rigid - 1.0).abs() < 1e-9,
+            "{rigid_root} vs {rigid}"
+        );
         // The lag only adds compliance; it lives in a boundary layer of width 1/λ ∝ G^(−1/2) at
         // the root's edges, so 1e4 times the shear modulus leaves about 1e-2 of it.
         assert!(lagging > rigid);

@@ -29,6 +29,12 @@ pub enum CarbodyModeKind {
         /// 1-based index among the bar modes.
         number: usize,
     },
+    /// A mode of an imported FE carbody that is not beam-like (a plate or local mode: its
+    /// cross-sections distort; `fe::imported`).
+    Local {
+        /// 1-based index among the local modes.
+        number: usize,
+    },
 }
 
 impl CarbodyModeKind {
@@ -242,6 +248,7 @@ pub fn modal_damping(kinds: &[CarbodyModeKind], d: &ModalDamping) -> Vec<f64> {
                     bar += 1;
                     d.bar.get(bar - 1)
                 }
+                CarbodyModeKind::Local { .. } => None,
             };
             elastic += 1;
             class

@@ -219,6 +219,7 @@ impl From<crate::model::structure::CarbodyModeKind> for ModeClass {
             K::Pitch => ModeClass::CarbodyPitch,
             K::Bending { number, symmetric } => ModeClass::CarbodyBending { number, symmetric },
             K::Bar { .. } => ModeClass::Bar,
+            K::Local { number } => ModeClass::CarbodyLocal { number },
         }
     }
 }
@@ -236,6 +237,11 @@ pub enum ModeClass {
         number: usize,
         /// Symmetric about mid-length.
         symmetric: bool,
+    },
+    /// A plate or local mode of an imported FE carbody (not beam-like).
+    CarbodyLocal {
+        /// 1-based index among the local modes.
+        number: usize,
     },
     /// A local mode of the anti-bending bars.
     Bar,
@@ -272,6 +278,7 @@ impl ModeClass {
                     "antisymmetric"
                 }
             ),
+            ModeClass::CarbodyLocal { number } => format!("carbody plate/local mode {number}"),
             ModeClass::Bar => "bar".into(),
             ModeClass::BogieBounce => "bogie bounce".into(),
             ModeClass::BogiePitch => "bogie pitch".into(),

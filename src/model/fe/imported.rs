@@ -22,6 +22,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::classify::{LINE_SAMPLES, beam_like, line_share};
 use super::{LineModes, LineSpline};
 use crate::error::{Error, Invalid};
 use crate::linear::eigen::generalized_symmetric;
@@ -358,21 +359,34 @@ pub fn build(
         freqs.push(l.max(0.0).sqrt() / std::f64::consts::TAU);
     }
     let mut kinds = vec![CarbodyModeKind::Bounce, CarbodyModeKind::Pitch];
-    for (n, col) in columns.iter_mut().skip(2).enumerate() {
-        let samples: Vec<f64> = (0..=200)
-            .map(|s| {
-                let row = base.value(o.length_m * s as f64 / 200.0);
-                row.iter().zip(col.iter()).map(|(a, b)| a * b).sum()
-            })
+    let (mut n_bend, mut n_local) = (0, 0);
+    let line_density = file_mass / o.length_m;
+    for col in columns.iter_mut().skip(2) {
+        let w = |x: f64| -> f64 {
+            let row = base.value(x);
+            row.iter().zip(col.iter()).map(|(a, b)| a * b).sum()
+        };
+        let samples: Vec<f64> = (0..=LINE_SAMPLES)
+            .map(|s| w(o.length_m * s as f64 / LINE_SAMPLES as f64))
             .collect();
+        let anchors: f64 = bars
+            .map(|b| b.anchor_mass_kg * (w(b.x1_m).powi(2) + w(b.x2_m).powi(2)))
+            .unwrap_or(0.0);
+        let share = line_share(&samples, o.length_m, line_density) + anchors;
         let (flip, symmetric) = classify_shape(&samples);
         if flip {
             *col *= -1.0;
         }
-        kinds.push(CarbodyModeKind::Bending {
-            number: n + 1,
-            symmetric,
-        });
+        if beam_like(share) {
+            n_bend += 1;
+            kinds.push(CarbodyModeKind::Bending {
+                number: n_bend,
+                symmetric,
+            });
+        } else {
+            n_local += 1;
+            kinds.push(CarbodyModeKind::Local { number: n_local });
+        }
     }
     let shapes = DMatrix::from_columns(&columns);
     let damping_ratios = modal_damping(&kinds, &o.damping);

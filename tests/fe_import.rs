@@ -71,6 +71,44 @@ fn shipped_plate_results_are_read_and_mass_normalised() {
     assert!((c.pitch_inertia_kg_m2 - i_exact).abs() / i_exact < 1e-3);
 }
 
+/// The shipped plate's modes up to 600 Hz, classified by their line share (`docs/fe-import.md`):
+/// bending 1–9 up to 440 Hz (shares 0.94–0.995, symmetry alternating) and the six modes between
+/// 485 and 600 Hz plate/local modes (shares 1.15–1.54: the centre line moves more than a rigid
+/// section could, against the plate's edges).
+#[test]
+fn plate_modes_are_beam_like_or_local() {
+    use railride::model::structure::CarbodyModeKind as K;
+    let m = VehicleModel::load(&root().join("vehicles/demonstrator-fe.toml"), None).unwrap();
+    let railride::model::assembly::CarbodyRep::Imported(c) = m.carbody() else {
+        panic!("imported carbody expected")
+    };
+    let elastic: Vec<(f64, K)> = c
+        .frequencies_hz
+        .iter()
+        .copied()
+        .zip(c.kinds.iter().copied())
+        .skip(2)
+        .collect();
+    let bending: Vec<_> = elastic.iter().filter(|(f, _)| *f < 445.0).collect();
+    assert_eq!(bending.len(), 9, "{elastic:?}");
+    for (n, (f, k)) in bending.iter().enumerate() {
+        let symmetric = n % 2 == 0;
+        assert_eq!(
+            *k,
+            K::Bending {
+                number: n + 1,
+                symmetric
+            },
+            "{f} Hz"
+        );
+    }
+    let local: Vec<_> = elastic.iter().filter(|(f, _)| *f > 445.0).collect();
+    assert_eq!(local.len(), 6, "{elastic:?}");
+    for (n, (f, k)) in local.iter().enumerate() {
+        assert_eq!(*k, K::Local { number: n + 1 }, "{f} Hz");
+    }
+}
+
 /// CalculiX reruns the shipped deck (which is this generator's output) and gives the shipped
 /// frequencies to 0.1 %; the imported free–free carbody's frequencies are CalculiX's to 1e-9.
 #[test]
@@ -479,7 +517,8 @@ fn bad_fe_input_exits_2_naming_file_and_rule() {
 /// within 1 % of 15 (the issue's criterion for "few modes"); with 3 modes the quasi-static
 /// correction of the 147 Hz mode left out is 1.6 % high. Against the beam model with the same
 /// bars as axial springs it is printed, not asserted: the plate's static flexibility between
-/// the anchors is 4 % below the beam's `Δx/EI` (open, see docs/fe-import.md).
+/// the anchor sections is 4 % below the beam's `Δx/EI` (a plate effect of the line moment:
+/// `plate_static_flexibility_is_the_beams_away_from_the_anchors`).
 #[test]
 fn static_correction_from_calculix_attachment_mode() {
     let deck = plate().static_deck(0.85, 1.75, 1.0);
@@ -538,4 +577,85 @@ fn static_correction_from_calculix_attachment_mode() {
     );
     assert!((f6 - f15).abs() / f15 < 1e-2);
     assert!(f3 > f6 && f6 > f15, "converges from above");
+}
+
+/// The plate's static response to the bars' moment pair (a line moment across the whole width at
+/// each anchor section) against the beam's `Δx/EI` (`docs/fe-import.md`, "Plate and beam with
+/// bars"): `(outer, sections)` — the relative rotation of the plate's two outer parts (slopes of
+/// straight-line fits over `x ≤ 0.7 m` and `x ≥ 1.9 m`, where the plate carries no moment), and
+/// the rotation difference between the anchor sections themselves (the line's spline, as the
+/// bars' coupling uses it), both over the beam's.
+fn static_rotation_ratios(frd: &Path) -> (f64, f64) {
+    let line = read_line(frd, &centre_line(), 2.6, "static_file").unwrap();
+    let (x, w): (Vec<f64>, Vec<f64>) = line
+        .x_m
+        .iter()
+        .copied()
+        .zip(line.w.column(0).iter().copied())
+        .unzip();
+    let fit = |lo: f64, hi: f64| {
+        let pts: Vec<(f64, f64)> = x
+            .iter()
+            .zip(&w)
+            .filter(|(x, _)| (lo..=hi).contains(*x))
+            .map(|(x, w)| (*x, *w))
+            .collect();
+        let n = pts.len() as f64;
+        let (sx, sw) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+        let (mx, mw) = (sx / n, sw / n);
+        let num: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - mw)).sum();
+        let den: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        num / den
+    };
+    let beam = 0.9 / (70e9 * 0.4 * 0.014f64.powi(3) / 12.0);
+    let outer = (fit(1.9, 2.6) - fit(0.0, 0.7)).abs() / beam;
+    let sp = railride::model::fe::LineSpline::new(
+        x.clone(),
+        nalgebra::DMatrix::from_column_slice(x.len(), 1, &w),
+    );
+    let sections = (sp.slope(1.75)[0] - sp.slope(0.85)[0]).abs() / beam;
+    (outer, sections)
+}
+
+/// The shipped static response: away from the anchors the plate turns exactly as the beam
+/// (`E·I`) does — its bending stiffness under the moment pair is the beam's (0.2 %, the
+/// free–free frequencies agree to 0.15 %) — but between the anchor sections it turns 4 % less:
+/// the plate cannot switch its anticlastic curvature on and off at a section, so the moment's
+/// curvature spreads over about ±0.15 m around each anchor (part of it outside the span). A
+/// genuine plate effect of a line moment, not an error (0.5 % on the outer parts; the section
+/// ratio between 0.94 and 0.98, printed).
+#[test]
+fn plate_static_flexibility_is_the_beams_away_from_the_anchors() {
+    let (outer, sections) =
+        static_rotation_ratios(&root().join("vehicles/fe/demonstrator-plate-static.frd"));
+    eprintln!(
+        "plate/beam rotation under the bars' moment pair: outer parts {outer:.4}, anchor sections {sections:.4}"
+    );
+    assert!((outer - 1.0).abs() < 5e-3, "{outer}");
+    assert!((0.94..0.98).contains(&sections), "{sections}");
+}
+
+/// The same with the mesh refined (`docs/fe-import.md`): the outer ratio stays at 0.998, the
+/// section ratio rises with the elements along the plate (0.957 → 0.965 at twice as many) towards
+/// about 0.97, not 1 — the spread is the plate's; the shipped mesh adds about 1.5 %. Seconds of
+/// CalculiX: `cargo test --test fe_import -- --ignored`.
+#[test]
+#[ignore]
+fn plate_static_flexibility_mesh_convergence() {
+    if calculix::ccx().is_none() {
+        eprintln!("ccx not found: skipping");
+        return;
+    }
+    for (nx, ny, nz) in [(52, 4, 1), (104, 4, 1), (52, 8, 1), (104, 8, 1), (52, 4, 3)] {
+        let b = Block {
+            nx,
+            ny,
+            nz,
+            ..plate()
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let frd = calculix::run(dir.path(), "s", &b.static_deck(0.85, 1.75, 1.0));
+        let (outer, sections) = static_rotation_ratios(&frd);
+        eprintln!("{nx} x {ny} x {nz}: outer parts {outer:.4}, anchor sections {sections:.4}");
+    }
 }

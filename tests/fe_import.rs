@@ -290,6 +290,46 @@ fn bars_on_imported_carbody_converge_with_modes() {
     }
 }
 
+/// Bars as beams (`[bars.beam]`) on an imported carbody (railride's own beam modes in the
+/// neutral format) against the full beam model with the same bars as beams coupled before its
+/// modes are computed: the first bending and the bars' first local mode converge with the modes
+/// kept and, with the residual flexibility of the axial coupling, are within 1 % (the issue's
+/// criterion for the coupling) from 8 modes on.
+#[test]
+fn bars_as_beams_on_imported_carbody_match_the_beam_model() {
+    let dir = tempfile::tempdir().unwrap();
+    beam_modes_json(dir.path(), 120);
+    let bars = "[bars]\ncount = 2\nx1_m = 8.5\nx2_m = 17.5\noffset_m = 1.5\nyoungs_modulus_pa = 210.0e9\n\
+                diameter_m = 0.1\ndensity_kg_m3 = 7850.0\nsystem_mass_kg = 1500.0\n[bars.beam]\nelements = 8\n";
+    let beam = "[carbody]\nlength_m = 26.0\nmass_kg = 34000.0\nbending_stiffness_n_m2 = 3.0e9\nelements = 80\nmode_cutoff_hz = 1000.0\n";
+    let first = |m: &VehicleModel, label: &str| {
+        m.modes()
+            .iter()
+            .find(|x| x.label.starts_with(label))
+            .unwrap_or_else(|| panic!("no {label} mode"))
+            .frequency_hz
+    };
+    let full = load(dir.path(), &coach_with(beam, bars)).unwrap();
+    let (bend_full, bar_full) = (
+        full.carbody_first_bending_hz().unwrap(),
+        first(&full, "bar"),
+    );
+    for n in [4usize, 8, 16] {
+        let carbody = format!(
+            "[carbody]\nlength_m = 26.0\n[carbody.fe_modes]\nfile = \"beam-modes.json\"\nmass_kg = 34000.0\nmodes = {n}\nmode_cutoff_hz = 1e4\n"
+        );
+        let m = load(dir.path(), &coach_with(&carbody, bars)).unwrap();
+        let (bend, bar) = (m.carbody_first_bending_hz().unwrap(), first(&m, "bar"));
+        let (eb, er) = ((bend - bend_full) / bend_full, (bar - bar_full) / bar_full);
+        eprintln!(
+            "bars as beams on imported beam, {n:>2} modes: first bending {bend:.4} Hz ({eb:+.2e}), bar {bar:.4} Hz ({er:+.2e}); full {bend_full:.4} / {bar_full:.4} Hz"
+        );
+        if n >= 8 {
+            assert!(eb.abs() < 1e-2 && er.abs() < 1e-2, "{n} modes: {eb} {er}");
+        }
+    }
+}
+
 fn json_out(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&common::run_ok(args).stdout).unwrap()
 }
@@ -516,7 +556,7 @@ fn bad_fe_input_exits_2_naming_file_and_rule() {
 /// first bending frequency with bars converges with the kept modes — 6 modes (3 symmetric)
 /// within 1 % of 15 (the issue's criterion for "few modes"); with 3 modes the quasi-static
 /// correction of the 147 Hz mode left out is 1.6 % high. Against the beam model with the same
-/// bars as axial springs it is printed, not asserted: the plate's static flexibility between
+/// bars (as beams) it is printed, not asserted: the plate's static flexibility between
 /// the anchor sections is 4 % below the beam's `Δx/EI` (a plate effect of the line moment:
 /// `plate_static_flexibility_is_the_beams_away_from_the_anchors`).
 #[test]
@@ -563,17 +603,12 @@ fn static_correction_from_calculix_attachment_mode() {
             .unwrap()
     };
     let (f3, f6, f15) = (first(3), first(6), first(15));
-    let beam_text = std::fs::read_to_string(root().join("vehicles/demonstrator.toml"))
-        .unwrap()
-        .replace("[variant.bars.beam]\nelements = 8\n", "");
-    let p = dir.path().join("beam.toml");
-    std::fs::write(&p, beam_text).unwrap();
-    let beam = VehicleModel::load(&p, Some("bars"))
+    let beam = VehicleModel::load(&root().join("vehicles/demonstrator.toml"), Some("bars"))
         .unwrap()
         .carbody_first_bending_hz()
         .unwrap();
     eprintln!(
-        "plate with bars, static correction: 3/6/15 modes {f3:.4} {f6:.4} {f15:.4} Hz; beam (bars as springs) {beam:.4} Hz"
+        "plate with bars, static correction: 3/6/15 modes {f3:.4} {f6:.4} {f15:.4} Hz; beam {beam:.4} Hz"
     );
     assert!((f6 - f15).abs() / f15 < 1e-2);
     assert!(f3 > f6 && f6 > f15, "converges from above");

@@ -22,6 +22,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::bar_beam::BarBeamCoupling;
 use super::classify::{LINE_SAMPLES, beam_like, line_share};
 use super::{LineModes, LineSpline};
 use crate::error::{Error, Invalid};
@@ -266,13 +267,6 @@ pub fn build(
     let mut kh = DMatrix::zeros(nk, nk);
     let mut d_r = 0.0;
     if let Some(b) = bars {
-        if b.beam.is_some() {
-            return Err(bad(
-                "[bars.beam]".into(),
-                "bars as beams are not coupled to an imported carbody: leave out [bars.beam]"
-                    .into(),
-            ));
-        }
         let g = DVector::from_vec(base.slope(b.x2_m)) - DVector::from_vec(base.slope(b.x1_m));
         if o.residual_flexibility {
             d_r = match &o.static_response {
@@ -325,6 +319,14 @@ pub fn build(
             m += (&r * r.transpose()) * b.anchor_mass_kg;
         }
     }
+    let bar_beam = bars.and_then(|b| {
+        b.beam
+            .map(|bb| BarBeamCoupling::add(&base, b, &bb, &mut k, &mut kh, &mut m))
+    });
+    let follow = |v: DVector<f64>| match &bar_beam {
+        Some(c) => c.follow(&base, &v),
+        None => v,
+    };
     let (lam, vec) = generalized_symmetric(&k, &m).ok_or_else(|| {
         Error::from(ModelError::Numerical(
             "imported carbody eigenproblem (mass matrix not positive definite)".into(),
@@ -332,17 +334,22 @@ pub fn build(
     })?;
     // Exact rigid modes of the coupled body (translation and rotation about its centre of mass),
     // as in the beam model; elastic modes from the eigenproblem.
-    let total_mass = 1.0 / inv_m + bars.map(|b| 2.0 * b.anchor_mass_kg).unwrap_or(0.0);
+    let total_mass = 1.0 / inv_m
+        + bars
+            .map(|b| {
+                2.0 * b.anchor_mass_kg + b.beam.map_or(0.0, |bb| BarBeamCoupling::mass(b, &bb))
+            })
+            .unwrap_or(0.0);
     let tr = {
         let mut v = DVector::zeros(nk);
         v[0] = 1.0 / inv_m.sqrt();
-        v
+        follow(v)
     };
     let rot = |x0: f64| {
         let mut v = DVector::zeros(nk);
         v[0] = (x_g - x0) / inv_m.sqrt();
         v[1] = inertia.sqrt();
-        v
+        follow(v)
     };
     let mt = &m * &tr;
     let mass_t = tr.dot(&mt);
@@ -359,9 +366,12 @@ pub fn build(
         freqs.push(l.max(0.0).sqrt() / std::f64::consts::TAU);
     }
     let mut kinds = vec![CarbodyModeKind::Bounce, CarbodyModeKind::Pitch];
-    let (mut n_bend, mut n_local) = (0, 0);
+    let (mut n_bend, mut n_local, mut n_bar) = (0, 0, 0);
     let line_density = file_mass / o.length_m;
     for col in columns.iter_mut().skip(2) {
+        let bar_share = bar_beam
+            .as_ref()
+            .map_or(0.0, |c| col.dot(&(&c.m_bar * &*col)));
         let w = |x: f64| -> f64 {
             let row = base.value(x);
             row.iter().zip(col.iter()).map(|(a, b)| a * b).sum()
@@ -377,7 +387,10 @@ pub fn build(
         if flip {
             *col *= -1.0;
         }
-        if beam_like(share) {
+        if bar_share > 0.5 {
+            n_bar += 1;
+            kinds.push(CarbodyModeKind::Bar { number: n_bar });
+        } else if beam_like(share) {
             n_bend += 1;
             kinds.push(CarbodyModeKind::Bending {
                 number: n_bend,
@@ -391,7 +404,7 @@ pub fn build(
     let shapes = DMatrix::from_columns(&columns);
     let damping_ratios = modal_damping(&kinds, &o.damping);
     Ok(ImportedModes {
-        spline: base.combine(&shapes),
+        spline: base.combine(&shapes.rows(0, nk).into_owned()),
         frequencies_hz: freqs,
         kinds,
         damping_ratios,

@@ -9,6 +9,7 @@
 //! modal equations are `q̈_i + 2ζ_i ω_i q̇_i + ω_i² q_i = Σ φ_i(x_k) F_k`, exact for forces
 //! applied on the line. Details and checks: [`imported`], `docs/fe-import.md`.
 
+pub mod bar_beam;
 pub mod classify;
 pub mod frd;
 pub mod imported;

@@ -59,6 +59,16 @@ fn massless_bars(k: f64) -> BarParams {
         anchor_mass_kg: 0.0,
         loss_factor: 0.0,
         beam: None,
+        section: railride::model::params::BarSection {
+            diameter_m: None,
+            wall_thickness_m: None,
+            density_kg_m3: None,
+            supports_mass_kg: 0.0,
+            beam_elements: None,
+            yield_strength_pa: None,
+            fatigue_detail_category_mpa: 71.0,
+            buckling_length_factor: 1.0,
+        },
     }
 }
 

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use railride::Result;
+use railride::model::design::section_reach;
 use railride::model::design_bars;
 use serde_json::json;
 
@@ -23,11 +24,16 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
-    let (variant, d) = design_bars(
+    let (variant, p, d) = design_bars(
         &args.vehicle,
         args.variant.as_deref(),
         args.target_frequency,
     )?;
+    let reach = if d.mass_consistent {
+        Some(section_reach(&p)?)
+    } else {
+        None
+    };
     let name = args
         .vehicle
         .file_stem()
@@ -49,6 +55,26 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 "rigid_bar_limit_hz": d.limit_hz,
                 "evaluations": d.evaluations,
                 "anchorage": d.anchorage,
+                "mass_consistent": d.mass_consistent,
+                "diameter_m": d.diameter_m,
+                "wall_thickness_m": d.bars.section.wall_thickness_m,
+                "bar_mass_per_bar_kg": d.bar_mass_per_bar_kg,
+                "bar_mass_total_kg": d.bar_mass_total_kg,
+                "carbody_mass_kg": d.carbody_mass_kg,
+                "added_mass_share": d.bar_mass_total_kg / d.carbody_mass_kg,
+                "k_bar_n_m": d.axial_stiffness_n_m,
+                "k_eff_n_m": d.effective_stiffness_n_m,
+                "frequency_with_bar_mass_hz": d.achieved_hz,
+                "frequency_without_bar_mass_hz": d.massless_hz,
+                "euler_load_n": d.bars.euler_load_n(),
+                "reach": reach.map(|r| json!({
+                    "min_diameter_m": r.min_diameter_m,
+                    "min_hz": r.min_hz,
+                    "peak_diameter_m": r.peak_diameter_m,
+                    "peak_hz": r.peak_hz,
+                    "peak_bar_mass_kg": r.peak_bar_mass_kg,
+                    "peak_at_bound": r.at_bound,
+                })),
             }),
         );
     }
@@ -66,10 +92,50 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     ));
     if let (Some(k), Some(dm)) = (d.axial_stiffness_n_m, d.diameter_m) {
         text.push_str(&format!("  bar axial stiffness / bar        {k:.6e} N/m\n"));
+        let shape = match d.bars.section.wall_thickness_m {
+            Some(t) => format!("tube, wall {:.2} mm, outer diameter", t * 1e3),
+            None => "solid bar diameter".to_string(),
+        };
         text.push_str(&format!(
-            "  solid bar diameter               {:.2} mm (E = {:.0} GPa)\n",
+            "  {shape:<32} {:.2} mm (E = {:.0} GPa)\n",
             dm * 1e3,
             d.youngs_modulus_pa / 1e9
+        ));
+    }
+    if d.mass_consistent {
+        text.push_str(&format!(
+            "  bar mass                         {:.1} kg per bar, {:.1} kg in all ({:.2} % of the carbody's {:.0} kg)\n",
+            d.bar_mass_per_bar_kg,
+            d.bar_mass_total_kg,
+            100.0 * d.bar_mass_total_kg / d.carbody_mass_kg,
+            d.carbody_mass_kg
+        ));
+        text.push_str(&format!(
+            "  same k_eff, bars' mass left out  {:.4} Hz\n",
+            d.massless_hz
+        ));
+    } else {
+        text.push_str(
+            "  bars massless (no density_kg_m3): the section's mass is not in the model\n",
+        );
+    }
+    if let Some(r) = reach {
+        text.push_str(&format!(
+            "  highest reachable with this section {:.4} Hz at {:.2} mm ({:.1} kg per bar){}\n",
+            r.peak_hz,
+            r.peak_diameter_m * 1e3,
+            r.peak_bar_mass_kg,
+            if r.at_bound {
+                ", at the bound of bars as heavy as the carbody"
+            } else {
+                ""
+            }
+        ));
+    }
+    if let Some(pe) = d.bars.euler_load_n() {
+        text.push_str(&format!(
+            "  Euler load between the anchors   {:.4e} N (K = {})\n",
+            pe, d.bars.section.buckling_length_factor
         ));
     }
     text.push_str(&format!(

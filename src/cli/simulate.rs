@@ -195,7 +195,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )?;
     }
     super::table::report(
-        out,
+        &mut *out,
         json,
         &result,
         || {
@@ -214,5 +214,9 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         },
         result.carbody_first_bending_hz,
         &result.positions,
-    )
+    )?;
+    match (&result.bars, json) {
+        (Some(b), false) => super::emit(out, &super::table::bars_text(b)),
+        _ => Ok(()),
+    }
 }

@@ -100,3 +100,43 @@ pub fn psd_plot(
         .collect();
     railride::io::plot::plot_psd_panels(path, title, &panels)
 }
+
+/// The bars' summary of a time-domain run.
+pub fn bars_text(b: &railride::sim::bars::BarResult) -> String {
+    let mut s = format!(
+        "\nbars ({} identical, each): axial force rms {:.4e} N, peak {:.4e} N (tension {:.4e}, compression {:.4e})\n",
+        b.count, b.force_rms_n, b.force_peak_n, b.tension_peak_n, b.compression_peak_n
+    );
+    if let (Some(peak), Some(rms)) = (b.stress_peak_pa, b.stress_rms_pa) {
+        s.push_str(&format!(
+            "  stress rms {:.3} MPa, peak {:.3} MPa{}\n",
+            rms / 1e6,
+            peak / 1e6,
+            b.yield_margin
+                .map(|m| format!(" (yield / peak {m:.1})"))
+                .unwrap_or_default()
+        ));
+    }
+    if let (Some(pe), Some(m)) = (b.euler_load_n, b.buckling_margin) {
+        s.push_str(&format!(
+            "  Euler load between the anchors {:.4e} N (K = {}): margin over the compressive peak {:.1}\n",
+            pe, b.buckling_length_factor, m
+        ));
+    }
+    if !b.stress_ranges.is_empty() {
+        s.push_str(&format!(
+            "  rainflow (ASTM E1049): {:.1} cycles; EN 1993-1-9 detail {} MPa: damage {:.3e} in the record, {:.3e} per hour\n",
+            b.cycles, b.detail_category_mpa, b.damage, b.damage_per_hour
+        ));
+        s.push_str("  stress range [MPa]      cycles\n");
+        for r in b.stress_ranges.iter().filter(|r| r.cycles > 0.0) {
+            s.push_str(&format!(
+                "  {:>8.3} – {:<8.3} {:>9.1}\n",
+                r.from_pa / 1e6,
+                r.to_pa / 1e6,
+                r.cycles
+            ));
+        }
+    }
+    s
+}

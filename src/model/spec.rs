@@ -202,6 +202,13 @@ pub struct BarsSpec {
     /// Solid bar diameter, m (sizing option 1, needs `youngs_modulus_pa`).
     #[serde(default)]
     pub diameter_m: Option<f64>,
+    /// Hollow (tube) bar: outer diameter, m (sizing option 1b, with `wall_thickness_m`).
+    #[serde(default)]
+    pub outer_diameter_m: Option<f64>,
+    /// Hollow (tube) bar: wall thickness, m (< half the outer diameter). With
+    /// `target_bending_hz` the outer diameter is sized at this wall.
+    #[serde(default)]
+    pub wall_thickness_m: Option<f64>,
     /// Axial stiffness of one bar `E·A/(x2 − x1)`, N/m (sizing option 2).
     #[serde(default)]
     pub axial_stiffness_n_m: Option<f64>,
@@ -221,6 +228,16 @@ pub struct BarsSpec {
     /// Loss factor of the bars (hysteretic), default 0.
     #[serde(default)]
     pub loss_factor: Option<f64>,
+    /// Yield strength of the bar material, Pa (reported against the peak stress).
+    #[serde(default)]
+    pub yield_strength_pa: Option<f64>,
+    /// EN 1993-1-9 fatigue detail category `Δσ_C` (stress range at 2e6 cycles), MPa (default 71).
+    #[serde(default)]
+    pub fatigue_detail_category_mpa: Option<f64>,
+    /// Effective length factor `K` of the Euler load `π²EI/(K·L)²` between the anchors
+    /// (default 1: pinned–pinned).
+    #[serde(default)]
+    pub buckling_length_factor: Option<f64>,
     /// Model each bar as a beam with its own bending modes.
     #[serde(default)]
     pub beam: Option<BarBeamSpec>,

@@ -367,6 +367,10 @@ pub enum Quantity {
     Deflection,
     /// A force element's (or suspension's) force, N.
     Force,
+    /// The axial force of each anti-bending bar, N (tension > 0).
+    BarForce,
+    /// The axial stress of each anti-bending bar, Pa.
+    BarStress,
     /// Anything else (user-built outputs).
     Other,
 }
@@ -392,6 +396,9 @@ pub enum ChannelGroup {
     SuspensionPrimary,
     /// Suspended equipment: bounce (m), pitch (rad), mount deflections (m) and forces (N).
     Equipment,
+    /// Anti-bending bars: axial force (N) and stress (Pa) of each bar, carbody rotations at the
+    /// anchors (rad).
+    Bars,
     /// EN 12299 continuous comfort `C_c(t)` per comfort position, m/s²; undefined (NaN in the
     /// trace, left out of the MCAP message, an empty CSV cell) until the first 5-s window is
     /// complete.
@@ -411,6 +418,7 @@ impl ChannelGroup {
             ChannelGroup::SuspensionSecondary => "/suspension/secondary",
             ChannelGroup::SuspensionPrimary => "/suspension/primary",
             ChannelGroup::Equipment => "/equipment",
+            ChannelGroup::Bars => "/bars/force",
             ChannelGroup::ComfortContinuous => "/comfort/continuous",
         }
     }

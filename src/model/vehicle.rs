@@ -93,7 +93,11 @@ pub fn build(p: &VehicleParams) -> Result<Parts> {
             pitch_inertia_kg_m2: *pitch_inertia_kg_m2,
         },
     };
-    let assembled = assembly::assemble(&carbody, &p.supports, &p.positions, &p.equipment)?;
+    let mut assembled = assembly::assemble(&carbody, &p.supports, &p.positions, &p.equipment)?;
+    if let Some(b) = &p.bars {
+        let bars = assembly::bars::outputs(&carbody, b, &assembled.system);
+        assembled.outputs.extend(bars);
+    }
     let modes = system_modes(&assembled.system, &assembled.classes)?;
     let first_bending_hz = modes
         .iter()
@@ -175,7 +179,11 @@ impl VehicleModel {
                 "bars.target_bending_hz",
             )?;
             if let Some(b) = p.bars.as_mut() {
-                b.effective_stiffness_n_m = design.effective_stiffness_n_m;
+                // The bars as sized: stiffness, and for a section its diameter, mass and beams.
+                *b = BarParams {
+                    target_bending_hz: Some(target),
+                    ..design.bars
+                };
             }
         }
         let parts = build(&p)?;

@@ -1,5 +1,6 @@
 //! Runs: one time-domain simulation, spectral runs, sweeps.
 
+pub mod bars;
 mod error;
 pub mod limits;
 pub mod merge;

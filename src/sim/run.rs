@@ -168,6 +168,9 @@ pub struct RunResult {
     pub stepper: Option<StepperInfo>,
     /// Results per comfort position.
     pub positions: Vec<PositionResult>,
+    /// The bars' forces, stresses, buckling margin and fatigue (vehicles with elastic bars).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bars: Option<crate::sim::bars::BarResult>,
 }
 
 /// A vehicle prepared for runs at one sample rate: the state-space model and its exact
@@ -399,6 +402,24 @@ impl<'a> Simulator<'a> {
                 track.source_text().to_string(),
             )),
         };
+        // The bars' summary, beside the run's own sinks.
+        let mut monitor = self
+            .vehicle
+            .bars()
+            .filter(|_| {
+                self.outputs
+                    .iter()
+                    .any(|o| o.quantity == crate::model::system::Quantity::BarForce)
+            })
+            .map(|b| crate::sim::bars::BarMonitor::new(b, n_record));
+        let mut tee;
+        let sink: &mut dyn TraceSink = match monitor.as_mut() {
+            Some(m) => {
+                tee = crate::sim::trace::Tee::new(vec![sink, m]);
+                &mut tee
+            }
+            None => sink,
+        };
         sink.begin(&info, &layout)?;
 
         let positions = self.vehicle.positions();
@@ -449,6 +470,7 @@ impl<'a> Simulator<'a> {
             });
         }
         sink.finish(&RunSummary { spectra })?;
+        let bars = monitor.and_then(|m| m.result());
         Ok(RunResult {
             vehicle: info.vehicle,
             variant: info.variant,
@@ -462,6 +484,7 @@ impl<'a> Simulator<'a> {
             carbody_first_bending_hz: self.vehicle.carbody_first_bending_hz(),
             stepper: self.stepper().cloned(),
             positions: results,
+            bars,
         })
     }
 

@@ -14,6 +14,7 @@
 //! has the viscous ratio `η_i/2` at its own frequency (exact for one mode; the off-diagonal modal
 //! terms of `K_h` are dropped).
 
+pub mod bars;
 mod bogies;
 mod carbody;
 mod equipment;

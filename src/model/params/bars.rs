@@ -1,7 +1,7 @@
 //! The bar system's parameters.
 
 use super::check::Check;
-use super::{BarBeam, BarParams, DEFAULT_BAR_ELEMENTS, STEEL_YOUNGS_MODULUS_PA};
+use super::{BarParams, BarSection, DEFAULT_BAR_ELEMENTS, STEEL_YOUNGS_MODULUS_PA};
 use crate::error::Result;
 use crate::model::anchorage::{AnchorageGeometry, compliance};
 use crate::model::spec::BarsSpec;
@@ -90,36 +90,91 @@ pub(super) fn bar_params(
             )
             .into());
     }
+    let outer = check.opt_positive(&f("outer_diameter_m"), b.outer_diameter_m)?;
+    let wall = match b.wall_thickness_m {
+        Some(t) => Some(check.positive(&f("wall_thickness_m"), t)?),
+        None => None,
+    };
+    if let (Some(_), Some(_)) = (diameter, outer) {
+        return Err(check
+            .err(
+                &f("outer_diameter_m"),
+                outer.unwrap_or(0.0),
+                "give diameter_m (solid) or outer_diameter_m with wall_thickness_m (tube), not both",
+            )
+            .into());
+    }
+    if outer.is_some() && wall.is_none() {
+        return Err(check
+            .err(
+                &f("wall_thickness_m"),
+                "missing",
+                "needed with outer_diameter_m",
+            )
+            .into());
+    }
+    if let (Some(t), None, None) = (wall, outer, target) {
+        return Err(check
+            .err(
+                &f("wall_thickness_m"),
+                t,
+                "needs outer_diameter_m (or target_bending_hz to size the outer diameter)",
+            )
+            .into());
+    }
+    if let (Some(d), Some(t)) = (outer, wall)
+        && 2.0 * t >= d
+    {
+        return Err(check
+            .err(
+                &f("wall_thickness_m"),
+                t,
+                &format!(
+                    "must be less than the radius outer_diameter_m/2 = {}",
+                    d / 2.0
+                ),
+            )
+            .into());
+    }
+    if wall.is_some() && diameter.is_some() {
+        return Err(check
+            .err(
+                &f("wall_thickness_m"),
+                wall.unwrap_or(0.0),
+                "a tube is given by outer_diameter_m, not diameter_m",
+            )
+            .into());
+    }
+    let diameter = diameter.or(outer);
     if diameter.is_some() && youngs.is_none() {
         return Err(check
             .err(&f("youngs_modulus_pa"), "missing", "needed with diameter_m")
             .into());
     }
-    let area = diameter.map(|d| std::f64::consts::PI * d * d / 4.0);
-    let k_bar = match (axial, area, youngs) {
-        (Some(k), _, _) => Some(k),
-        (None, Some(a), Some(e)) => Some(e * a / span),
-        _ => None,
-    };
-    if k_bar.is_none() && target.is_none() {
+    if diameter.is_some() && axial.is_some() {
+        return Err(check
+            .err(
+                &f("axial_stiffness_n_m"),
+                axial.unwrap_or(0.0),
+                "give the section (diameter_m) or axial_stiffness_n_m, not both",
+            )
+            .into());
+    }
+    if diameter.is_none() && axial.is_none() && target.is_none() {
         return Err(check.err(prefix, "[bars]", "size the bars: give diameter_m (with youngs_modulus_pa), axial_stiffness_n_m or target_bending_hz").into());
     }
-    let bar_mass = match (area, density) {
-        (Some(a), Some(rho)) => f64::from(b.count) * rho * a * span,
-        _ => 0.0,
-    };
-    let beam = match &b.beam {
+    let beam_elements = match &b.beam {
         None => None,
         Some(bs) => {
-            let (Some(a), Some(e), Some(rho), Some(d)) = (area, youngs, density, diameter) else {
+            if density.is_none() || youngs.is_none() || !(diameter.is_some() || target.is_some()) {
                 return Err(check
                     .err(
                         &f("beam"),
                         "[beam]",
-                        "a bar beam needs diameter_m, youngs_modulus_pa and density_kg_m3",
+                        "a bar beam needs diameter_m (or target_bending_hz), youngs_modulus_pa and density_kg_m3",
                     )
                     .into());
-            };
+            }
             let elements = bs.elements.unwrap_or(DEFAULT_BAR_ELEMENTS);
             check.count(
                 &f("beam.elements"),
@@ -127,17 +182,37 @@ pub(super) fn bar_params(
                 2,
                 super::check::MAX_BAR_ELEMENTS,
             )?;
-            let i = std::f64::consts::PI * d.powi(4) / 64.0;
-            Some(BarBeam {
-                elements,
-                bending_stiffness_n_m2: f64::from(b.count) * e * i,
-                mass_per_length_kg_m: f64::from(b.count) * rho * a,
-            })
+            Some(elements)
         }
     };
-    // Mass lumped at each anchor section: the supports (system mass less the bars) and, unless
-    // the bars are beams carrying their own distributed mass, half the bars' mass.
-    let anchor_mass = match system_mass {
+    let yield_strength = check.opt_positive(&f("yield_strength_pa"), b.yield_strength_pa)?;
+    let category = check.positive(
+        &f("fatigue_detail_category_mpa"),
+        b.fatigue_detail_category_mpa
+            .unwrap_or(super::DEFAULT_DETAIL_CATEGORY_MPA),
+    )?;
+    let length_factor = check.positive(
+        &f("buckling_length_factor"),
+        b.buckling_length_factor.unwrap_or(1.0),
+    )?;
+    let section = BarSection {
+        diameter_m: diameter,
+        wall_thickness_m: wall,
+        density_kg_m3: density,
+        supports_mass_kg: 0.0,
+        beam_elements,
+        yield_strength_pa: yield_strength,
+        fatigue_detail_category_mpa: category,
+        buckling_length_factor: length_factor,
+    };
+    let own_mass = |d: Option<f64>| match (d, density) {
+        (Some(d), Some(rho)) => f64::from(b.count) * rho * section.area_at(d) * span,
+        _ => 0.0,
+    };
+    let bar_mass = own_mass(diameter);
+    // The supports' mass: the system mass less the bars (when the bars are still to be sized,
+    // the system mass is the supports').
+    let supports_mass = match system_mass {
         Some(total) => {
             if total < bar_mass {
                 return Err(check
@@ -148,35 +223,35 @@ pub(super) fn bar_params(
                     )
                     .into());
             }
-            if beam.is_some() {
-                (total - bar_mass) / 2.0
-            } else {
-                total / 2.0
-            }
+            total - bar_mass
         }
-        None => {
-            if beam.is_some() {
-                0.0
-            } else {
-                bar_mass / 2.0
-            }
-        }
+        None => 0.0,
     };
-    Ok(BarParams {
+    let mut bp = BarParams {
         count: b.count,
         x1_m: x1,
         x2_m: x2,
         offset_m: offset,
-        effective_stiffness_n_m: k_bar
+        effective_stiffness_n_m: axial
             .map(|k| BarParams::series(k, anchor))
             .unwrap_or(f64::NAN),
         target_bending_hz: target,
         anchor_stiffness_n_m: anchor,
         anchorage,
         youngs_modulus_pa: youngs.unwrap_or(STEEL_YOUNGS_MODULUS_PA),
-        bar_mass_kg: bar_mass,
-        anchor_mass_kg: anchor_mass,
+        bar_mass_kg: 0.0,
+        anchor_mass_kg: supports_mass / 2.0,
         loss_factor,
-        beam,
-    })
+        beam: None,
+        section: BarSection {
+            supports_mass_kg: supports_mass,
+            ..section
+        },
+    };
+    if let Some(d) = diameter
+        && target.is_none()
+    {
+        bp = bp.sized(d);
+    }
+    Ok(bp)
 }

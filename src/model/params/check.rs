@@ -45,10 +45,12 @@ pub(crate) const SENSIBLE: &[(&str, f64, f64, &str)] = &[
     ("_n_m2", 1e-3, 1e13, "bending stiffness"),
     ("_n_m", 1e-3, 1e12, "stiffness"),
     ("_n", 1.0, 1e13, "shear stiffness"),
+    ("_mpa", 1.0, 1e4, "fatigue detail category"),
     ("_pa", 1e5, 1e13, "Young's modulus"),
     ("_hz", 1e-2, 1e4, "frequency"),
     ("_m", 1e-4, 1e3, "length"),
     ("loss_factor", 0.0, 2.0, "loss factor"),
+    ("length_factor", 0.1, 10.0, "effective length factor"),
 ];
 
 /// The sensible range of a field, from its key's unit suffix.

@@ -181,6 +181,73 @@ pub struct BarParams {
     /// The bars as beams: `(elements, EI of all bars together N·m², mass per length of all bars
     /// together kg/m)`.
     pub beam: Option<BarBeam>,
+    /// The bar's section and material, when the bars are given (or sized) as a section.
+    pub section: BarSection,
+}
+
+/// The bar's cross-section and material: what the sizing varies (the diameter) and what the
+/// stress, buckling and fatigue checks need.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BarSection {
+    /// Solid (or tube outer) diameter, m; `None` when the bars are given by their axial
+    /// stiffness, or not yet sized.
+    pub diameter_m: Option<f64>,
+    /// Tube wall thickness, m (`None`: solid).
+    pub wall_thickness_m: Option<f64>,
+    /// Material density, kg/m³ (`None`: massless bars).
+    pub density_kg_m3: Option<f64>,
+    /// Mass of the supports (the bar system's mass less the bars), all anchors together, kg.
+    pub supports_mass_kg: f64,
+    /// Elements along a bar when the bars are beams.
+    pub beam_elements: Option<usize>,
+    /// Yield strength, Pa.
+    pub yield_strength_pa: Option<f64>,
+    /// EN 1993-1-9 detail category `Δσ_C`, MPa.
+    pub fatigue_detail_category_mpa: f64,
+    /// Effective length factor `K` of the Euler load (1: pinned–pinned).
+    pub buckling_length_factor: f64,
+}
+
+/// Default EN 1993-1-9 detail category, MPa.
+pub const DEFAULT_DETAIL_CATEGORY_MPA: f64 = 71.0;
+
+impl BarSection {
+    /// Cross-section area (m²) at diameter `d` (m): `π·d²/4` solid, `π·t·(d − t)` for a tube of
+    /// wall `t` (`d ≥ 2t`; at `d = 2t` both are the solid bar).
+    pub fn area_at(&self, d: f64) -> f64 {
+        match self.wall_thickness_m {
+            Some(t) if d > 2.0 * t => std::f64::consts::PI * t * (d - t),
+            _ => std::f64::consts::PI * d * d / 4.0,
+        }
+    }
+
+    /// Second moment of area (m⁴) at diameter `d`: `π·(d⁴ − d_i⁴)/64`, `d_i = max(d − 2t, 0)`.
+    pub fn second_moment_at(&self, d: f64) -> f64 {
+        let di = self
+            .wall_thickness_m
+            .map_or(0.0, |t| (d - 2.0 * t).max(0.0));
+        std::f64::consts::PI * (d.powi(4) - di.powi(4)) / 64.0
+    }
+
+    /// The diameter (m) with cross-section area `a` (m²), the inverse of [`area_at`](Self::area_at).
+    pub fn diameter_for_area(&self, a: f64) -> f64 {
+        let solid = (4.0 * a / std::f64::consts::PI).sqrt();
+        match self.wall_thickness_m {
+            Some(t) if solid > 2.0 * t => a / (std::f64::consts::PI * t) + t,
+            _ => solid,
+        }
+    }
+
+    /// The smallest diameter of the section's family (m): `2t` for a tube (the solid bar of that
+    /// diameter), 0 for a solid bar (no bar).
+    pub fn min_diameter_m(&self) -> f64 {
+        self.wall_thickness_m.map_or(0.0, |t| 2.0 * t)
+    }
+
+    /// Current cross-section area, m².
+    pub fn area_m2(&self) -> Option<f64> {
+        self.diameter_m.map(|d| self.area_at(d))
+    }
 }
 
 /// The bars as beams (all `count` bars together, moving in phase).
@@ -208,10 +275,65 @@ impl BarParams {
         (c > 0.0).then(|| 1.0 / c)
     }
 
-    /// Solid diameter (m) of a bar of axial stiffness `k_bar` (N/m): `k_bar = E·π·d²/4 / (x2 − x1)`.
+    /// Diameter (m) of a bar of axial stiffness `k_bar` (N/m): `k_bar = E·A(d)/(x2 − x1)`, with
+    /// the section's family (solid, or a tube of the given wall).
     pub fn diameter_for(&self, k_bar: f64) -> f64 {
-        (4.0 * k_bar * (self.x2_m - self.x1_m) / (std::f64::consts::PI * self.youngs_modulus_pa))
-            .sqrt()
+        self.section
+            .diameter_for_area(k_bar * (self.x2_m - self.x1_m) / self.youngs_modulus_pa)
+    }
+
+    /// The bars resized to diameter `d` (m): axial stiffness `E·A/L` in series with the anchors,
+    /// mass `count·ρ·A·L` (lumped half at each anchor, or distributed on the bar beams), bending
+    /// `count·E·I` of the beams — everything that follows the section, in one place (the file's
+    /// sizing and every step of `design-bars` call it).
+    pub fn sized(&self, d: f64) -> BarParams {
+        let mut b = self.clone();
+        let s = &mut b.section;
+        s.diameter_m = Some(d);
+        let (area, inertia) = (s.area_at(d), s.second_moment_at(d));
+        let span = self.x2_m - self.x1_m;
+        let count = f64::from(self.count);
+        b.effective_stiffness_n_m = if area > 0.0 {
+            BarParams::series(
+                self.youngs_modulus_pa * area / span,
+                self.anchor_stiffness_n_m,
+            )
+        } else {
+            0.0
+        };
+        b.target_bending_hz = None;
+        b.bar_mass_kg = s.density_kg_m3.map_or(0.0, |rho| count * rho * area * span);
+        b.beam = match (s.beam_elements, s.density_kg_m3) {
+            (Some(elements), Some(rho)) if area > 0.0 => Some(BarBeam {
+                elements,
+                bending_stiffness_n_m2: count * self.youngs_modulus_pa * inertia,
+                mass_per_length_kg_m: count * rho * area,
+            }),
+            _ => None,
+        };
+        b.anchor_mass_kg = if b.beam.is_some() {
+            s.supports_mass_kg / 2.0
+        } else {
+            (s.supports_mass_kg + b.bar_mass_kg) / 2.0
+        };
+        b
+    }
+
+    /// Cross-section area of one bar, m², when the section is known.
+    pub fn area_m2(&self) -> Option<f64> {
+        self.section.area_m2()
+    }
+
+    /// Euler buckling load of one bar between its anchors, N: `π²·E·I/(K·(x2 − x1))²`.
+    pub fn euler_load_n(&self) -> Option<f64> {
+        let d = self.section.diameter_m?;
+        let kl = self.section.buckling_length_factor * (self.x2_m - self.x1_m);
+        Some(
+            std::f64::consts::PI.powi(2)
+                * self.youngs_modulus_pa
+                * self.section.second_moment_at(d)
+                / (kl * kl),
+        )
     }
 
     /// Highest effective stiffness reachable with infinitely stiff bars on these anchorages, N/m.

@@ -213,13 +213,23 @@ fn apply_variant(
                 .into());
         };
         if let Some(d) = v.bars_diameter_m {
-            b.diameter_m = Some(check.positive(&format!("{prefix}.bars_diameter_m"), d)?);
+            let d = Some(check.positive(&format!("{prefix}.bars_diameter_m"), d)?);
+            // A tube keeps its wall and takes the new outer diameter.
+            if b.wall_thickness_m.is_some() {
+                b.outer_diameter_m = d;
+            } else {
+                b.diameter_m = d;
+            }
             b.axial_stiffness_n_m = None;
             b.target_bending_hz = None;
         }
         if let Some(k) = v.bars_axial_stiffness_n_m {
             b.axial_stiffness_n_m =
                 Some(check.positive(&format!("{prefix}.bars_axial_stiffness_n_m"), k)?);
+            // Given by its stiffness alone, the bar has no section (nor mass of its own).
+            b.diameter_m = None;
+            b.outer_diameter_m = None;
+            b.wall_thickness_m = None;
             b.target_bending_hz = None;
         }
         if let Some(f) = v.bars_target_bending_hz {

@@ -1,12 +1,23 @@
-//! Bar design: the effective axial stiffness per bar (and the solid bar diameter) that puts the
+//! Bar design: the effective axial stiffness per bar (and the bar's section) that puts the
 //! first symmetric bending frequency of the coupled system at a target, by bisection on the
-//! model. The frequency rises monotonically with the bar stiffness toward the limit of rigid
-//! bars at the given geometry (rigid anchors: `θ(x1) = θ(x2)`; elastic anchors: `k_eff = k_a/2`).
+//! model.
+//!
+//! - Massless bars (no `density_kg_m3`): the frequency depends on the effective stiffness
+//!   alone and rises monotonically with it toward the limit of rigid bars at the given geometry
+//!   (rigid anchors: `θ(x1) = θ(x2)`; elastic anchors: `k_eff = k_a/2`); the bisection runs on
+//!   the stiffness and the diameter is reported.
+//! - Bars of a material (`density_kg_m3`): the *section* is sized ([`section`]): the diameter is
+//!   the variable, and the axial stiffness `E·A/L` (in series with the anchorages), the mass
+//!   `ρ·A·L` and the bending `E·I` of bar beams all follow it in every evaluation of the model.
 
 use std::path::Path;
 
+mod section;
+
+pub use section::{SectionReach, section_reach};
+
 use super::ModelError;
-use super::params::{self, CarbodyParams, VehicleParams};
+use super::params::{self, BarParams, CarbodyParams, VehicleParams};
 use super::vehicle::{build, read_spec};
 use crate::error::{Invalid, Result};
 
@@ -14,7 +25,7 @@ use crate::error::{Invalid, Result};
 pub const FREQUENCY_TOLERANCE: f64 = 1e-4;
 
 /// The result of a bar design.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct BarDesign {
     /// Target first bending frequency, Hz.
     pub target_hz: f64,
@@ -36,6 +47,19 @@ pub struct BarDesign {
     pub evaluations: usize,
     /// The anchorage's compliance terms, when computed from the support's geometry.
     pub anchorage: Option<crate::model::anchorage::AnchorageTerms>,
+    /// The bars as sized (section, mass, stiffness).
+    pub bars: BarParams,
+    /// Mass of one bar, kg (0 for massless bars).
+    pub bar_mass_per_bar_kg: f64,
+    /// Mass of all bars, kg.
+    pub bar_mass_total_kg: f64,
+    /// Mass of the carbody without the bar system, kg.
+    pub carbody_mass_kg: f64,
+    /// First bending frequency at the same effective stiffness with the bars' own mass (and the
+    /// bar beams) left out, Hz.
+    pub massless_hz: f64,
+    /// Whether the section (with its mass) was sized, rather than a massless stiffness.
+    pub mass_consistent: bool,
 }
 
 /// First symmetric bending frequency (Hz) with an effective stiffness `k` per bar (N/m).
@@ -72,7 +96,39 @@ impl Bracket {
 /// Checks that `target_hz` can be reached by sizing the bars of `p` (between the first bending
 /// frequency with bars of zero stiffness and with rigid bars); two model builds, no bisection.
 pub fn check_reachable(p: &VehicleParams, target_hz: f64, source: &str, field: &str) -> Result<()> {
+    if has_mass(p) {
+        return section::bracket(p, target_hz, source, field).map(|_| ());
+    }
     bracket(p, target_hz, source, field).map(|_| ())
+}
+
+/// Whether the bars of `p` are a section of a material (sized with their mass).
+fn has_mass(p: &VehicleParams) -> bool {
+    p.bars
+        .as_ref()
+        .is_some_and(|b| b.section.density_kg_m3.is_some())
+}
+
+/// Mass of the carbody without the bar system, kg.
+pub fn carbody_mass_kg(p: &VehicleParams) -> Result<f64> {
+    let mut q = p.clone();
+    q.bars = None;
+    Ok(match build(&q)?.carbody {
+        super::assembly::CarbodyRep::Modal(m) => m.mass_kg,
+        super::assembly::CarbodyRep::Imported(m) => m.mass_kg,
+        super::assembly::CarbodyRep::Rigid { mass_kg, .. } => mass_kg,
+    })
+}
+
+/// First bending frequency (Hz) of `p` as given, bars' mass and bar beams left out.
+fn massless_at(p: &VehicleParams, k: f64) -> Result<f64> {
+    let mut q = p.clone();
+    if let Some(b) = q.bars.as_mut() {
+        b.bar_mass_kg = 0.0;
+        b.beam = None;
+        b.anchor_mass_kg = b.section.supports_mass_kg / 2.0;
+    }
+    first_bending_at(&q, k)
 }
 
 fn bracket(p: &VehicleParams, target_hz: f64, source: &str, field: &str) -> Result<Bracket> {
@@ -165,6 +221,9 @@ pub fn size_bars(
     source: &str,
     field: &str,
 ) -> Result<BarDesign> {
+    if has_mass(p) {
+        return section::size_section(p, target_hz, source, field);
+    }
     let br = bracket(p, target_hz, source, field)?;
     let (u_max, f_lo, f_hi) = (br.u_max, br.f_lo, br.f_hi);
     let k_of = |u: f64| br.k_of(u);
@@ -187,6 +246,12 @@ pub fn size_bars(
     }
     let k_eff = k_of(u);
     let axial = bars.bar_stiffness_for(k_eff);
+    let mut sized = bars.clone();
+    sized.effective_stiffness_n_m = k_eff;
+    sized.target_bending_hz = None;
+    sized.section.diameter_m = axial
+        .filter(|k| k.is_finite())
+        .map(|k| bars.diameter_for(k));
     Ok(BarDesign {
         target_hz,
         achieved_hz: f,
@@ -200,16 +265,23 @@ pub fn size_bars(
         limit_hz: f_hi,
         evaluations,
         anchorage: bars.anchorage,
+        bar_mass_per_bar_kg: 0.0,
+        bar_mass_total_kg: 0.0,
+        carbody_mass_kg: carbody_mass_kg(p)?,
+        massless_hz: f,
+        mass_consistent: false,
+        bars: sized,
     })
 }
 
 /// `railride design-bars`: sizes the bars of `variant` (default: the first variant with bars,
-/// else the base vehicle) of the file at `path` for `target_hz`.
+/// else the base vehicle) of the file at `path` for `target_hz`; returns the variant's name, its
+/// parameters (bars unsized) and the design.
 pub fn design_bars(
     path: &Path,
     variant: Option<&str>,
     target_hz: f64,
-) -> Result<(String, BarDesign)> {
+) -> Result<(String, VehicleParams, BarDesign)> {
     let (_, spec) = read_spec(path)?;
     let source = path.display().to_string();
     let chosen = match variant {
@@ -233,8 +305,6 @@ pub fn design_bars(
     if let Some(b) = p.bars.as_mut() {
         b.target_bending_hz = None;
     }
-    Ok((
-        chosen,
-        size_bars(&p, target_hz, "options", "target_bending_hz")?,
-    ))
+    let d = size_bars(&p, target_hz, "options", "target_bending_hz")?;
+    Ok((chosen, p, d))
 }

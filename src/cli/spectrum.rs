@@ -70,7 +70,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )?;
     }
     super::table::report(
-        out,
+        &mut *out,
         json,
         &result,
         || {
@@ -87,5 +87,12 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         },
         result.carbody_first_bending_hz,
         &result.positions,
-    )
+    )?;
+    match (result.bar_force_rms_n, json) {
+        (Some(f), false) => super::emit(
+            out,
+            &format!("\nbars: axial force rms {f:.4e} N each (transfer function)\n"),
+        ),
+        _ => Ok(()),
+    }
 }

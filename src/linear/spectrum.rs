@@ -91,8 +91,25 @@ pub fn acceleration_psd(
     speed_m_s: f64,
     frequency_hz: &[f64],
 ) -> Result<Vec<Vec<f64>>> {
-    let np = vehicle.positions().len();
-    let outputs = vehicle.position_accelerations();
+    output_psd(
+        vehicle,
+        track,
+        speed_m_s,
+        frequency_hz,
+        &vehicle.position_accelerations(),
+    )
+}
+
+/// One-sided PSDs of `outputs` (unit²/Hz) on the grid `frequency_hz`, for `track` at
+/// `speed_m_s`: `|H(f)|²·G_track(f)` with `H` the output's exact frequency response.
+pub fn output_psd(
+    vehicle: &VehicleModel,
+    track: &TrackModel,
+    speed_m_s: f64,
+    frequency_hz: &[f64],
+    outputs: &[crate::model::system::OutputDef],
+) -> Result<Vec<Vec<f64>>> {
+    let np = outputs.len();
     let sys = vehicle.system();
     let mut psd = vec![Vec::with_capacity(frequency_hz.len()); np];
     for &f in frequency_hz {
@@ -104,7 +121,7 @@ pub fn acceleration_psd(
                 "the spectral method needs a track given by a PSD",
             )
         })?;
-        let h = track_response(sys, &outputs, f, speed_m_s);
+        let h = track_response(sys, outputs, f, speed_m_s);
         for (p, hp) in psd.iter_mut().zip(&h) {
             p.push(hp.norm_sqr() * g);
         }

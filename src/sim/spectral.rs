@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use crate::comfort;
 use crate::error::Result;
-use crate::linear::spectrum::{SpectralGrid, acceleration_psd};
+use crate::linear::spectrum::{SpectralGrid, output_psd};
 use crate::model::VehicleModel;
 use crate::sim::run::{PositionResult, check_speed};
 use crate::sim::trace::PositionSpectrum;
@@ -33,6 +33,10 @@ pub struct SpectralResult {
     pub carbody_first_bending_hz: Option<f64>,
     /// Results per comfort position (`a_P95` taken as the rms: flagged in each).
     pub positions: Vec<PositionResult>,
+    /// rms axial force of each bar, N, from its transfer function: `√∫ |H_F(f)|²·G(f) df` over
+    /// the grid (trapezoidal rule; vehicles with elastic bars).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bar_force_rms_n: Option<f64>,
     /// The PSDs per position (not in the JSON; `--psd-csv` writes them).
     #[serde(skip)]
     pub spectra: Vec<PositionSpectrum>,
@@ -56,7 +60,26 @@ pub fn spectral_run(
         .fold(0.0, f64::max);
     let (lambda_min, lambda_max) = track.band_m();
     let freq = grid.frequencies(v, max_offset, (v / lambda_max, v / lambda_min))?;
-    let psd = acceleration_psd(vehicle, track, v, &freq)?;
+    let force: Vec<_> = vehicle
+        .outputs()
+        .into_iter()
+        .filter(|o| o.quantity == crate::model::system::Quantity::BarForce)
+        .collect();
+    // One frequency response for the accelerations and the bar force.
+    let mut outputs = vehicle.position_accelerations();
+    let np = outputs.len();
+    outputs.extend(force.iter().take(1).cloned());
+    let mut psd = output_psd(vehicle, track, v, &freq, &outputs)?;
+    let bar_psd = psd.split_off(np);
+    let bar_force_rms_n = if bar_psd.is_empty() {
+        None
+    } else {
+        let g = &bar_psd[0];
+        let var: f64 = (1..freq.len())
+            .map(|i| 0.5 * (g[i] + g[i - 1]) * (freq[i] - freq[i - 1]))
+            .sum();
+        Some(var.sqrt())
+    };
     let mut positions = Vec::new();
     let mut spectra = Vec::new();
     for (p, g) in vehicle.positions().iter().zip(psd) {
@@ -88,6 +111,7 @@ pub fn spectral_run(
         frequency_points: freq.len(),
         carbody_first_bending_hz: vehicle.carbody_first_bending_hz(),
         positions,
+        bar_force_rms_n,
         spectra,
     })
 }

@@ -17,18 +17,69 @@ pub struct Args {
     /// Variant whose bar geometry is sized (default: the first variant with bars).
     #[arg(long)]
     pub variant: Option<String>,
-    /// Target first bending frequency, Hz.
+    /// Target first bending frequency, Hz (or `--minimise`).
     #[arg(long, allow_negative_numbers = true)]
-    pub target_frequency: f64,
+    pub target_frequency: Option<f64>,
+    /// Design over a speed range instead: the comfort index minimised (n_mvz, wz, a_w_iso).
+    #[arg(long)]
+    pub minimise: Option<String>,
+    /// Comfort position of the index (default centre).
+    #[arg(long, default_value = "centre")]
+    pub position: String,
+    /// Speeds A:B:STEP, km/h.
+    #[arg(long, default_value = "160:300:10")]
+    pub speeds: String,
+    /// Track file (default: tracks/ore-b176-low.toml).
+    #[arg(long)]
+    pub track: Option<PathBuf>,
+    /// Cap on the bars' total mass, kg.
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_added_mass_kg: Option<f64>,
+    /// Bar diameters A:B:STEP, m (default 0.005 to 0.300 in 5 mm steps; from 2·wall for a tube).
+    #[arg(long)]
+    pub diameters: Option<String>,
+    /// Tube wall thickness, m: size a tube of this wall instead of the file's section.
+    #[arg(long, allow_negative_numbers = true)]
+    pub wall_thickness: Option<f64>,
+    /// mean (equal weights over the speeds) or max.
+    #[arg(long, default_value = "mean")]
+    pub objective: String,
+    /// Worker threads (default: all cores).
+    #[arg(long, allow_negative_numbers = true, value_parser = super::whole_number::<usize>)]
+    pub jobs: Option<usize>,
+    /// Folder for the SVG plots (objective against diameter, Pareto front).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Recorded duration of each time-domain confirmation run, s.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 120.0)]
+    pub confirm_duration: f64,
+    /// Seed of the confirmation runs' track.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
 }
 
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
-    let (variant, p, d) = design_bars(
-        &args.vehicle,
-        args.variant.as_deref(),
-        args.target_frequency,
-    )?;
+    if args.minimise.is_some() {
+        if let Some(f) = args.target_frequency {
+            return Err(railride::Invalid::option(
+                "--target-frequency",
+                f,
+                "give --target-frequency or --minimise, not both",
+            )
+            .into());
+        }
+        return super::design_search::run(args, json, out);
+    }
+    let Some(target) = args.target_frequency else {
+        return Err(railride::Invalid::option(
+            "--target-frequency",
+            "missing",
+            "give --target-frequency HZ (or --minimise INDEX --speeds A:B:STEP)",
+        )
+        .into());
+    };
+    let (variant, p, d) = design_bars(&args.vehicle, args.variant.as_deref(), target)?;
     let reach = if d.mass_consistent {
         Some(section_reach(&p)?)
     } else {

@@ -3,6 +3,7 @@
 
 mod comfort;
 mod design_bars;
+mod design_search;
 mod frf;
 mod modes;
 mod simulate;
@@ -131,6 +132,12 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("shard", "--shard"),
     ("jobs", "--jobs"),
     ("target_bending_hz", "--target-frequency"),
+    ("minimise", "--minimise"),
+    ("objective", "--objective"),
+    ("diameters_m", "--diameters"),
+    ("max_added_mass_kg", "--max-added-mass-kg"),
+    ("wall_thickness_m", "--wall-thickness"),
+    ("position", "--position"),
     ("mcap_rate_hz", "--mcap-rate"),
     ("check", "--check"),
     ("spacing_m", "--spacing"),

@@ -235,7 +235,7 @@ pub const MAX_JOBS_PER_CORE: usize = 8;
 
 /// `--jobs`: 0 (default) lets the pool use every core; more than
 /// [`MAX_JOBS_PER_CORE`] × cores is refused.
-fn check_jobs(jobs: Option<usize>) -> Result<usize> {
+pub(super) fn check_jobs(jobs: Option<usize>) -> Result<usize> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     match jobs {
         None => Ok(0),

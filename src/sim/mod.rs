@@ -1,6 +1,7 @@
 //! Runs: one time-domain simulation, spectral runs, sweeps.
 
 pub mod bars;
+pub mod design;
 mod error;
 pub mod limits;
 pub mod merge;

@@ -124,6 +124,11 @@ pub(crate) fn log_range(values: impl Iterator<Item = f64>) -> Option<Range<f64>>
 /// Comfort index against speed: one panel per position (in a grid of up to 3 columns), one
 /// line (with point markers) per variant. `path` is written atomically.
 pub fn plot_comfort_vs_speed(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
+    plot_panels(path, title, "speed (km/h)", panels)
+}
+
+/// Line panels (as [`plot_comfort_vs_speed`]) against any abscissa, named `x_label`.
+pub fn plot_panels(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
     if panels.is_empty() {
         return Err(nothing(path, "no panels"));
     }
@@ -140,7 +145,7 @@ pub fn plot_comfort_vs_speed(path: &Path, title: &str, panels: &[Panel]) -> Resu
             .map_err(&err)?;
         let areas = root.split_evenly((rows, cols));
         for (panel, area) in panels.iter().zip(&areas) {
-            draw_comfort_panel(area, panel).map_err(&err)?;
+            draw_comfort_panel(area, panel, x_label).map_err(&err)?;
         }
         root.present().map_err(&err)?;
     }
@@ -150,6 +155,7 @@ pub fn plot_comfort_vs_speed(path: &Path, title: &str, panels: &[Panel]) -> Resu
 fn draw_comfort_panel(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
     panel: &Panel,
+    x_label: &str,
 ) -> std::result::Result<(), DrawingAreaErrorKind<std::io::Error>> {
     let points = || panel.series.iter().flat_map(|s| s.points.iter());
     let x = linear_range(points().map(|p| p.0), false).unwrap_or(0.0..1.0);
@@ -162,7 +168,7 @@ fn draw_comfort_panel(
         .build_cartesian_2d(x, y)?;
     chart
         .configure_mesh()
-        .x_desc("speed (km/h)")
+        .x_desc(x_label)
         .y_desc(&panel.y_label)
         .x_label_formatter(&|v| format!("{v:.0}"))
         .label_style(("sans-serif", 13))

@@ -282,7 +282,18 @@ pub fn design_bars(
     variant: Option<&str>,
     target_hz: f64,
 ) -> Result<(String, VehicleParams, BarDesign)> {
-    let (_, spec) = read_spec(path)?;
+    let (chosen, _, p) = design_params(path, variant)?;
+    let d = size_bars(&p, target_hz, "options", "target_bending_hz")?;
+    Ok((chosen, p, d))
+}
+
+/// The variant whose bars are designed (`variant`, else the first variant with bars, else the
+/// base vehicle), the file's text and the variant's parameters with the bars unsized.
+pub fn design_params(
+    path: &Path,
+    variant: Option<&str>,
+) -> Result<(String, String, VehicleParams)> {
+    let (text, spec) = read_spec(path)?;
     let source = path.display().to_string();
     let chosen = match variant {
         Some(v) => v.to_string(),
@@ -305,6 +316,5 @@ pub fn design_bars(
     if let Some(b) = p.bars.as_mut() {
         b.target_bending_hz = None;
     }
-    let d = size_bars(&p, target_hz, "options", "target_bending_hz")?;
-    Ok((chosen, p, d))
+    Ok((chosen, text, p))
 }

@@ -1,0 +1,435 @@
+//! Bar design over a speed range: the bar diameter that minimises a comfort index at one
+//! position, averaged over the speeds (equal weights) or at its worst speed, under a cap on
+//! the bars' added mass.
+//!
+//! - Each candidate is the vehicle with its bars resized by [`BarParams::sized`] (stiffness,
+//!   mass and bar beams follow the diameter), evaluated by the spectral method at every speed.
+//! - Search: the diameters of the grid `A:B:STEP` (rayon, one model per diameter, results in
+//!   grid order: bit-identical for any thread count), then a golden-section refinement between
+//!   the neighbours of the best grid point (the objective is smooth and unimodal there); the
+//!   refined diameter is kept only if it improves on the grid's best.
+//! - Confirmation: the chosen design and the base vehicle are run in the time domain at every
+//!   speed. The spectral method takes `a_P95` as the rms of the Wb-weighted acceleration, so the
+//!   like-for-like check of the spectral objective is the time-domain objective with the same
+//!   definition (`N_MV^Z = 6·rms_Wb`, …); the EN 12299 value of the record (95th percentile of
+//!   5-s rms values) is reported beside it.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::comfort::PositionComfort;
+use crate::error::{Invalid, Result};
+use crate::linear::spectrum::SpectralGrid;
+use crate::model::VehicleModel;
+use crate::model::params::{BarParams, VehicleParams};
+use crate::sim::run::{RunOptions, Simulator};
+use crate::sim::spectral::spectral_run;
+use crate::track::TrackModel;
+
+/// The index minimised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Index {
+    /// EN 12299 `N_MV^Z`.
+    NMvz,
+    /// Sperling `Wz`.
+    Wz,
+    /// ISO 2631 `a_w`, m/s².
+    AwIso,
+}
+
+impl Index {
+    /// Parses `n_mvz`, `wz` or `a_w_iso`.
+    pub fn parse(text: &str) -> Result<Index> {
+        match text {
+            "n_mvz" => Ok(Index::NMvz),
+            "wz" => Ok(Index::Wz),
+            "a_w_iso" => Ok(Index::AwIso),
+            _ => Err(Invalid::option("minimise", text, "must be n_mvz, wz or a_w_iso").into()),
+        }
+    }
+
+    /// The index of a comfort result.
+    pub fn of(self, c: &PositionComfort) -> f64 {
+        match self {
+            Index::NMvz => c.n_mvz,
+            Index::Wz => c.wz,
+            Index::AwIso => c.a_w_iso,
+        }
+    }
+}
+
+/// How the speeds combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// Mean over the speeds (equal weights).
+    Mean,
+    /// Worst speed.
+    Max,
+}
+
+impl Objective {
+    /// Parses `mean` or `max`.
+    pub fn parse(text: &str) -> Result<Objective> {
+        match text {
+            "mean" => Ok(Objective::Mean),
+            "max" => Ok(Objective::Max),
+            _ => Err(Invalid::option("objective", text, "must be mean or max").into()),
+        }
+    }
+
+    /// The objective of per-speed values.
+    pub fn of(self, values: &[f64]) -> f64 {
+        match self {
+            Objective::Mean => values.iter().sum::<f64>() / values.len() as f64,
+            Objective::Max => values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+}
+
+/// The design problem.
+#[derive(Debug, Clone)]
+pub struct DesignProblem {
+    /// The vehicle (variant) whose bars are resized, unsized parameters.
+    pub params: VehicleParams,
+    /// The vehicle's name, variant, file and text (to build the candidates).
+    pub name: String,
+    /// Variant name.
+    pub variant: String,
+    /// Vehicle file.
+    pub path: std::path::PathBuf,
+    /// Vehicle file text.
+    pub text: String,
+    /// The base vehicle without bars (the reference).
+    pub base: VehicleModel,
+    /// Comfort position (index into the positions).
+    pub position: usize,
+    /// Index minimised.
+    pub index: Index,
+    /// Combination over the speeds.
+    pub objective: Objective,
+    /// Speeds, km/h.
+    pub speeds_kmh: Vec<f64>,
+    /// Diameters of the grid, m.
+    pub diameters_m: Vec<f64>,
+    /// Cap on the bars' total mass, kg.
+    pub max_added_mass_kg: Option<f64>,
+    /// Time-domain confirmation: duration of each run, s.
+    pub confirm_duration_s: f64,
+    /// Seed of the confirmation runs.
+    pub seed: u64,
+}
+
+/// One evaluated design.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Candidate {
+    /// Bar diameter, m.
+    pub diameter_m: f64,
+    /// Bars' total mass, kg.
+    pub added_mass_kg: f64,
+    /// First bending frequency, Hz.
+    pub first_bending_hz: Option<f64>,
+    /// Index per speed (spectral).
+    pub per_speed: Vec<f64>,
+    /// Objective.
+    pub objective: f64,
+}
+
+/// The time-domain confirmation of a design at one speed.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Confirmation {
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Spectral index of the design.
+    pub spectral: f64,
+    /// Time-domain index with the spectral method's definition (`a_P95` = rms).
+    pub time_domain_rms_based: f64,
+    /// Time-domain index per EN 12299 (95th percentile of 5-s rms values) or as the standard
+    /// defines it.
+    pub time_domain: f64,
+    /// The base vehicle's spectral index.
+    pub base_spectral: f64,
+    /// The base vehicle's time-domain index.
+    pub base_time_domain: f64,
+    /// Bars' rms force (time domain), N.
+    pub bar_force_rms_n: Option<f64>,
+    /// Euler margin over the compressive peak (time domain).
+    pub buckling_margin: Option<f64>,
+    /// Peak stress, Pa.
+    pub stress_peak_pa: Option<f64>,
+    /// Fatigue damage per hour.
+    pub damage_per_hour: Option<f64>,
+}
+
+/// The result of the design search.
+#[derive(Debug, Clone, Serialize)]
+pub struct DesignResult {
+    /// Every grid candidate, in grid order.
+    pub grid: Vec<Candidate>,
+    /// The chosen design (grid best, or its refinement).
+    pub best: Candidate,
+    /// The base vehicle (no bars) per speed (spectral) and its objective.
+    pub base: Candidate,
+    /// Pareto front of objective against added mass (grid candidates none of which is both
+    /// lighter and better), by mass.
+    pub pareto: Vec<Candidate>,
+    /// Time-domain confirmation per speed.
+    pub confirmation: Vec<Confirmation>,
+    /// Time-domain objective (spectral definition) of the chosen design.
+    pub confirmed_objective: f64,
+    /// Model evaluations (candidates × speeds) of the spectral search.
+    pub evaluations: usize,
+}
+
+impl DesignProblem {
+    fn bars(&self) -> Result<&BarParams> {
+        self.params.bars.as_ref().ok_or_else(|| {
+            Invalid::new(
+                self.path.display().to_string(),
+                "bars",
+                "none",
+                "the vehicle (variant) has no bars to design",
+            )
+            .into()
+        })
+    }
+
+    /// The candidate vehicle with bars of diameter `d`.
+    pub fn vehicle(&self, d: f64) -> Result<VehicleModel> {
+        let mut p = self.params.clone();
+        p.bars = Some(self.bars()?.sized(d));
+        VehicleModel::from_params(
+            p,
+            self.name.clone(),
+            &self.variant,
+            &self.path,
+            self.text.clone(),
+        )
+    }
+
+    fn indices(&self, v: &VehicleModel, track: &TrackModel) -> Result<Vec<f64>> {
+        self.speeds_kmh
+            .iter()
+            .map(|&s| {
+                let r = spectral_run(v, track, s, &SpectralGrid::default())?;
+                Ok(self.index.of(&r.positions[self.position].comfort))
+            })
+            .collect()
+    }
+
+    /// Evaluates the design of diameter `d` by the spectral method.
+    pub fn evaluate(&self, d: f64, track: &TrackModel) -> Result<Candidate> {
+        let v = self.vehicle(d)?;
+        let per_speed = self.indices(&v, track)?;
+        Ok(Candidate {
+            diameter_m: d,
+            added_mass_kg: v.bars().map_or(0.0, |b| b.bar_mass_kg),
+            first_bending_hz: v.carbody_first_bending_hz(),
+            objective: self.objective.of(&per_speed),
+            per_speed,
+        })
+    }
+
+    fn feasible(&self, c: &Candidate) -> bool {
+        self.max_added_mass_kg.is_none_or(|m| c.added_mass_kg <= m)
+    }
+
+    /// Runs the search and the confirmation (on the current rayon pool).
+    pub fn solve(&self, track: &TrackModel) -> Result<DesignResult> {
+        let bars = self.bars()?;
+        if let Some(cap) = self.max_added_mass_kg {
+            let lightest = bars.sized(self.diameters_m[0]).bar_mass_kg;
+            if lightest > cap {
+                return Err(Invalid::option(
+                    "max_added_mass_kg",
+                    cap,
+                    format!(
+                        "no design meets it: the thinnest bars of the grid ({:.1} mm) weigh {lightest:.1} kg",
+                        self.diameters_m[0] * 1e3
+                    ),
+                )
+                .into());
+            }
+        }
+        let grid: Vec<Candidate> = self
+            .diameters_m
+            .par_iter()
+            .map(|&d| self.evaluate(d, track))
+            .collect::<Result<_>>()?;
+        let mut evaluations = grid.len() * self.speeds_kmh.len();
+        let best_i = (0..grid.len())
+            .filter(|&i| self.feasible(&grid[i]))
+            .fold(None, |b: Option<usize>, i| match b {
+                Some(j) if grid[j].objective <= grid[i].objective => Some(j),
+                _ => Some(i),
+            })
+            .ok_or_else(|| {
+                Invalid::option(
+                    "max_added_mass_kg",
+                    self.max_added_mass_kg.unwrap_or(0.0),
+                    "no design of the grid meets it",
+                )
+            })?;
+        let mut best = grid[best_i].clone();
+        // Golden-section refinement between the neighbours (within the mass cap).
+        let lo = if best_i > 0 {
+            grid[best_i - 1].diameter_m
+        } else {
+            best.diameter_m
+        };
+        let mut hi = if best_i + 1 < grid.len() {
+            grid[best_i + 1].diameter_m
+        } else {
+            best.diameter_m
+        };
+        if let Some(cap) = self.max_added_mass_kg
+            && bars.sized(hi).bar_mass_kg > cap
+        {
+            // The cap binds between the best grid point and the next: search up to the
+            // diameter whose bars weigh exactly the cap.
+            let rho = bars.section.density_kg_m3.unwrap_or(0.0);
+            let area = cap / (f64::from(bars.count) * rho * (bars.x2_m - bars.x1_m));
+            hi = bars
+                .section
+                .diameter_for_area(area)
+                .clamp(best.diameter_m, hi);
+        }
+        if hi > lo {
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            let tol = 1e-3 * (hi - lo);
+            let (mut a, mut b) = (lo, hi);
+            let mut c = self.evaluate(b - g * (b - a), track)?;
+            let mut e = self.evaluate(a + g * (b - a), track)?;
+            evaluations += 2 * self.speeds_kmh.len();
+            while b - a > tol {
+                if c.objective <= e.objective {
+                    b = e.diameter_m;
+                    e = c;
+                    c = self.evaluate(b - g * (b - a), track)?;
+                } else {
+                    a = c.diameter_m;
+                    c = e;
+                    e = self.evaluate(a + g * (b - a), track)?;
+                }
+                evaluations += self.speeds_kmh.len();
+            }
+            let r = if c.objective <= e.objective { c } else { e };
+            if r.objective < best.objective {
+                best = r;
+            }
+        }
+        let base_per = self.indices(&self.base, track)?;
+        let base = Candidate {
+            diameter_m: 0.0,
+            added_mass_kg: 0.0,
+            first_bending_hz: self.base.carbody_first_bending_hz(),
+            objective: self.objective.of(&base_per),
+            per_speed: base_per,
+        };
+        let mut by_mass: Vec<&Candidate> = grid.iter().collect();
+        by_mass.sort_by(|x, y| x.added_mass_kg.total_cmp(&y.added_mass_kg));
+        let mut pareto: Vec<Candidate> = Vec::new();
+        for c in by_mass {
+            if pareto.last().is_none_or(|p| c.objective < p.objective) {
+                pareto.push(c.clone());
+            }
+        }
+        let (confirmation, confirmed_objective) = self.confirm(&best, &base, track)?;
+        Ok(DesignResult {
+            grid,
+            best,
+            base,
+            pareto,
+            confirmation,
+            confirmed_objective,
+            evaluations,
+        })
+    }
+
+    /// Time-domain runs of the chosen design and the base vehicle at every speed (in parallel,
+    /// results in speed order).
+    fn confirm(
+        &self,
+        best: &Candidate,
+        base: &Candidate,
+        track: &TrackModel,
+    ) -> Result<(Vec<Confirmation>, f64)> {
+        let design = self.vehicle(best.diameter_m)?;
+        let run = |v: &VehicleModel, speed: f64| -> Result<crate::sim::run::RunResult> {
+            let fs = crate::sim::run::required_sample_rate(v).max(1000.0);
+            let sim = Simulator::new(v, fs, crate::integrate::IntegratorKind::Exact)?;
+            let options = RunOptions {
+                speed_kmh: speed,
+                duration_s: self.confirm_duration_s,
+                sample_rate_hz: fs,
+                seed: self.seed,
+                ..RunOptions::default()
+            };
+            sim.run(track, &options, &mut crate::sim::sweep::NullSink)
+        };
+        let rms_based = |c: &PositionComfort| -> f64 {
+            match self.index {
+                // N_MV^Z = 6·a_P95(Wb) with a_P95 taken as the rms (the spectral method's).
+                Index::NMvz => 6.0 * c.rms_wb_m_s2,
+                Index::Wz | Index::AwIso => self.index.of(c),
+            }
+        };
+        let rows: Vec<Confirmation> = self
+            .speeds_kmh
+            .par_iter()
+            .enumerate()
+            .map(|(i, &speed)| {
+                let d = run(&design, speed)?;
+                let b = run(&self.base, speed)?;
+                let cd = &d.positions[self.position].comfort;
+                let cb = &b.positions[self.position].comfort;
+                Ok(Confirmation {
+                    speed_kmh: speed,
+                    spectral: best.per_speed[i],
+                    time_domain_rms_based: rms_based(cd),
+                    time_domain: self.index.of(cd),
+                    base_spectral: base.per_speed[i],
+                    base_time_domain: self.index.of(cb),
+                    bar_force_rms_n: d.bars.as_ref().map(|r| r.force_rms_n),
+                    buckling_margin: d.bars.as_ref().and_then(|r| r.buckling_margin),
+                    stress_peak_pa: d.bars.as_ref().and_then(|r| r.stress_peak_pa),
+                    damage_per_hour: d.bars.as_ref().map(|r| r.damage_per_hour),
+                })
+            })
+            .collect::<Result<_>>()?;
+        let td: Vec<f64> = rows.iter().map(|r| r.time_domain_rms_based).collect();
+        Ok((rows, self.objective.of(&td)))
+    }
+}
+
+/// Parses a diameter grid `A:B:STEP` (m): `A ≥ 0`, `B ≥ A`, `STEP > 0`, at most 1000 points.
+pub fn parse_diameters(text: &str) -> Result<Vec<f64>> {
+    let bad = |rule: &str| Invalid::option("diameters_m", text, rule.to_string());
+    let nums: Vec<f64> = text
+        .split(':')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| bad("must be A:B:STEP (diameters in m)"))?;
+    let [a, b, step] = nums.as_slice() else {
+        return Err(bad("must be A:B:STEP (diameters in m)").into());
+    };
+    let (a, b, step) = (*a, *b, *step);
+    if !(a.is_finite() && b.is_finite() && step.is_finite()) {
+        return Err(bad("must be finite numbers").into());
+    }
+    if a < 0.0 || step <= 0.0 {
+        return Err(bad("A must be ≥ 0 m and STEP > 0 m").into());
+    }
+    if b < a {
+        return Err(bad("empty range: B must be ≥ A").into());
+    }
+    if b > 10.0 {
+        return Err(bad("diameters must not exceed 10 m").into());
+    }
+    let count = ((b - a) / step + 1e-9).floor() + 1.0;
+    if count > 1000.0 {
+        return Err(bad("more than 1000 diameters: use a larger STEP").into());
+    }
+    Ok((0..count as usize).map(|i| a + step * i as f64).collect())
+}

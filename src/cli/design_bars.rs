@@ -189,10 +189,17 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             pe, d.bars.section.buckling_length_factor
         ));
     }
-    text.push_str(&format!(
-        "  range at this geometry           {:.4} Hz (zero stiffness) to {:.4} Hz (rigid bars)\n",
-        d.zero_stiffness_hz, d.limit_hz
-    ));
+    if d.mass_consistent {
+        text.push_str(&format!(
+            "  range at this geometry           {:.4} Hz (no bars) to the highest above; {:.4} Hz with massless rigid bars\n",
+            d.zero_stiffness_hz, d.limit_hz
+        ));
+    } else {
+        text.push_str(&format!(
+            "  range at this geometry           {:.4} Hz (zero stiffness) to {:.4} Hz (rigid bars)\n",
+            d.zero_stiffness_hz, d.limit_hz
+        ));
+    }
     if let Some(t) = d.anchorage {
         text.push_str(&format!(
             "  anchorage per bar end, m/N       leg bending {:.3e}, leg shear {:.3e}, sole bending {:.3e}, plate under the sole {:.3e}: k_anchor {:.4e} N/m\n",

@@ -278,8 +278,14 @@ impl BarParams {
     /// Diameter (m) of a bar of axial stiffness `k_bar` (N/m): `k_bar = E·A(d)/(x2 − x1)`, with
     /// the section's family (solid, or a tube of the given wall).
     pub fn diameter_for(&self, k_bar: f64) -> f64 {
-        self.section
-            .diameter_for_area(k_bar * (self.x2_m - self.x1_m) / self.youngs_modulus_pa)
+        let span = self.x2_m - self.x1_m;
+        match self.section.wall_thickness_m {
+            // Solid: `d = √(4·k_bar·L/(π·E))`, in this order (the report's historic rounding).
+            None => (4.0 * k_bar * span / (std::f64::consts::PI * self.youngs_modulus_pa)).sqrt(),
+            Some(_) => self
+                .section
+                .diameter_for_area(k_bar * span / self.youngs_modulus_pa),
+        }
     }
 
     /// The bars resized to diameter `d` (m): axial stiffness `E·A/L` in series with the anchors,

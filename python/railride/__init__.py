@@ -59,6 +59,8 @@ class Simulation:
         channels: dict of numpy arrays by trace column name (``centre_az_m_s2``, ...).
         positions: dict by position name of the JSON index fields (``rms_m_s2``,
             ``rms_wb_m_s2``, ``n_mvz``, ``wz``, ``a_w_iso``, ...).
+        bars: the bars' summary (``force_rms_n``, ``stress_peak_pa``, ``buckling_margin``,
+            ``stress_ranges``, ``damage_per_hour``, ...), or None without elastic bars.
     """
 
     def __init__(self, result: Dict[str, Any], t: np.ndarray, channels: Dict[str, np.ndarray]):
@@ -66,6 +68,7 @@ class Simulation:
         self.t = t
         self.channels = channels
         self.positions = _by_name(result["positions"])
+        self.bars = result.get("bars")
 
     def __getitem__(self, channel: str) -> np.ndarray:
         return self.channels[channel]
@@ -92,12 +95,15 @@ class Spectrum:
         positions: dict by position name of the index fields.
         spectra: dict by position name of ``{"frequency_hz", "psd", "psd_wb"}`` numpy arrays
             (one-sided acceleration PSDs, (m/s²)²/Hz; ``psd_wb`` EN 12299 Wb-weighted).
+        bar_force_rms_n: rms axial force of each bar from its transfer function, N (None
+            without elastic bars).
     """
 
     def __init__(self, result: Dict[str, Any], spectra: Dict[str, Dict[str, np.ndarray]]):
         self.result = result
         self.spectra = spectra
         self.positions = _by_name(result["positions"])
+        self.bar_force_rms_n = result.get("bar_force_rms_n")
 
     def to_pandas(self):
         """The PSDs as a long DataFrame (position, frequency_hz, psd, psd_wb)."""

@@ -14,6 +14,7 @@ class Simulation:
     t: Array
     channels: Dict[str, Array]
     positions: Dict[str, Dict[str, Any]]
+    bars: Optional[Dict[str, Any]]
     def __getitem__(self, channel: str) -> Array: ...
     def to_pandas(self) -> Any: ...
 
@@ -21,6 +22,7 @@ class Spectrum:
     result: Dict[str, Any]
     spectra: Dict[str, Dict[str, Array]]
     positions: Dict[str, Dict[str, Any]]
+    bar_force_rms_n: Optional[float]
     def to_pandas(self) -> Any: ...
 
 class SweepResult:

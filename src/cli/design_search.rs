@@ -225,7 +225,13 @@ fn plots(dir: &std::path::Path, p: &DesignProblem, r: &DesignResult) -> Result<(
         ),
         "bar diameter (mm)",
         &[Panel {
-            title: format!("{:?} over {} speeds", p.objective, p.speeds_kmh.len()),
+            title: format!(
+                "{} ({}), {:?} over {} speeds",
+                p.name,
+                p.variant,
+                p.objective,
+                p.speeds_kmh.len()
+            ),
             y_label: l.to_string(),
             series: vec![
                 series(
@@ -253,7 +259,7 @@ fn plots(dir: &std::path::Path, p: &DesignProblem, r: &DesignResult) -> Result<(
         ),
         "bars' mass (kg)",
         &[Panel {
-            title: "designs none lighter and better".to_string(),
+            title: format!("{} ({}): no design lighter and better", p.name, p.variant),
             y_label: l.to_string(),
             series: vec![
                 series(

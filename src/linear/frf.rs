@@ -163,26 +163,12 @@ pub fn peaks(freqs: &[f64], mags: &[f64], magnitude: impl Fn(f64) -> f64) -> Vec
     let mut out = Vec::new();
     for i in 1..freqs.len().saturating_sub(1) {
         if mags[i] > mags[i - 1] && mags[i] >= mags[i + 1] {
-            let (mut a, mut b) = (freqs[i - 1], freqs[i + 1]);
-            let g = (5f64.sqrt() - 1.0) / 2.0;
-            let mut c = b - g * (b - a);
-            let mut d = a + g * (b - a);
-            let (mut fc, mut fd) = (magnitude(c), magnitude(d));
-            while (b - a) > 1e-7 * b {
-                if fc > fd {
-                    b = d;
-                    d = c;
-                    fd = fc;
-                    c = b - g * (b - a);
-                    fc = magnitude(c);
-                } else {
-                    a = c;
-                    c = d;
-                    fc = fd;
-                    d = a + g * (b - a);
-                    fd = magnitude(d);
-                }
-            }
+            let Ok(super::golden::Golden { a, b, .. }) = super::golden::golden_max(
+                |f| Ok::<f64, std::convert::Infallible>(magnitude(f)),
+                freqs[i - 1],
+                freqs[i + 1],
+                1e-7,
+            );
             let f = 0.5 * (a + b);
             let m = magnitude(f).max(mags[i]);
             let f = if m > mags[i] { f } else { freqs[i] };

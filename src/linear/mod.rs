@@ -2,5 +2,6 @@
 
 pub mod eigen;
 pub mod frf;
+pub mod golden;
 pub mod modes;
 pub mod spectrum;

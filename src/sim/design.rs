@@ -296,27 +296,24 @@ impl DesignProblem {
                 .clamp(best.diameter_m, hi);
         }
         if hi > lo {
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            let tol = 1e-3 * (hi - lo);
-            let (mut a, mut b) = (lo, hi);
-            let mut c = self.evaluate(b - g * (b - a), track)?;
-            let mut e = self.evaluate(a + g * (b - a), track)?;
-            evaluations += 2 * self.speeds_kmh.len();
-            while b - a > tol {
-                if c.objective <= e.objective {
-                    b = e.diameter_m;
-                    e = c;
-                    c = self.evaluate(b - g * (b - a), track)?;
-                } else {
-                    a = c.diameter_m;
-                    c = e;
-                    e = self.evaluate(a + g * (b - a), track)?;
+            // Maximise −objective; every candidate evaluated is kept, the best one wins.
+            let mut seen: Vec<Candidate> = Vec::new();
+            crate::linear::golden::golden_max(
+                |d| {
+                    let c = self.evaluate(d, track)?;
+                    let o = -c.objective;
+                    seen.push(c);
+                    Ok::<f64, crate::Error>(o)
+                },
+                lo,
+                hi,
+                1e-3 * (hi - lo) / hi,
+            )?;
+            evaluations += seen.len() * self.speeds_kmh.len();
+            for c in seen {
+                if c.objective < best.objective {
+                    best = c;
                 }
-                evaluations += self.speeds_kmh.len();
-            }
-            let r = if c.objective <= e.objective { c } else { e };
-            if r.objective < best.objective {
-                best = r;
             }
         }
         let base_per = self.indices(&self.base, track)?;

@@ -86,7 +86,8 @@ pub fn section_reach(p: &VehicleParams) -> Result<SectionReach> {
         (ds[best], fs[best])
     } else {
         let lo = if best == 0 { d_min } else { ds[best - 1] };
-        golden_max(|d| frequency_at(p, bars, d), lo, ds[best + 1])?
+        crate::linear::golden::golden_max(|d| frequency_at(p, bars, d), lo, ds[best + 1], 1e-7)?
+            .best
     };
     let (peak_diameter_m, peak_hz) = if fs[best] > peak_hz {
         (ds[best], fs[best])
@@ -101,30 +102,6 @@ pub fn section_reach(p: &VehicleParams) -> Result<SectionReach> {
         peak_bar_mass_kg: bars.sized(peak_diameter_m).bar_mass_kg / f64::from(bars.count),
         at_bound,
     })
-}
-
-/// Golden-section search for the maximum of a unimodal `f` on `[a, b]` (relative 1e-7 in `x`).
-fn golden_max(f: impl Fn(f64) -> Result<f64>, mut a: f64, mut b: f64) -> Result<(f64, f64)> {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    while (b - a) > 1e-7 * b {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = f(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = f(d)?;
-        }
-    }
-    Ok(if fc > fd { (c, fc) } else { (d, fd) })
 }
 
 /// The bracket `[d_lo, d_hi]` crossing `target_hz` on the rising branch (with its frequencies),

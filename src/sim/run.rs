@@ -19,7 +19,9 @@ use crate::integrate::modal::{FormChoice, StepperInfo, block_form};
 use crate::integrate::newmark::NewmarkIntegrator;
 use crate::integrate::state_space::StateSpace;
 use crate::model::VehicleModel;
+use crate::model::system::Quantity;
 use crate::model::system::{ChannelGroup, OutputDef};
+use crate::sim::bars::BarMonitor;
 use crate::sim::stepping::{Loop, Stepper};
 use crate::sim::trace::{Channel, PositionSpectrum, RunInfo, RunSummary, TraceLayout, TraceSink};
 use crate::track::TrackModel;
@@ -402,24 +404,20 @@ impl<'a> Simulator<'a> {
                 track.source_text().to_string(),
             )),
         };
-        // The bars' summary, beside the run's own sinks.
+        // The bars' summary: the force (and stress) outputs fed to a monitor by the loop.
+        let bar_rows: Vec<usize> = [Quantity::BarForce, Quantity::BarStress]
+            .iter()
+            .filter_map(|q| self.outputs.iter().position(|o| &o.quantity == q))
+            .collect();
         let mut monitor = self
             .vehicle
             .bars()
             .filter(|_| {
-                self.outputs
-                    .iter()
-                    .any(|o| o.quantity == crate::model::system::Quantity::BarForce)
+                bar_rows
+                    .first()
+                    .is_some_and(|&i| self.outputs[i].quantity == Quantity::BarForce)
             })
-            .map(|b| crate::sim::bars::BarMonitor::new(b, n_record));
-        let mut tee;
-        let sink: &mut dyn TraceSink = match monitor.as_mut() {
-            Some(m) => {
-                tee = crate::sim::trace::Tee::new(vec![sink, m]);
-                &mut tee
-            }
-            None => sink,
-        };
+            .map(|b| BarMonitor::new(b, n_record, n_record as f64 * dt, bar_rows.len() > 1));
         sink.begin(&info, &layout)?;
 
         let positions = self.vehicle.positions();
@@ -449,6 +447,7 @@ impl<'a> Simulator<'a> {
             (n_out, &accelerations),
             &layout,
             sink,
+            monitor.as_mut().map(|m| (m, &bar_rows[..])),
         )?;
 
         let mut results = Vec::with_capacity(np);

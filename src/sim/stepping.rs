@@ -11,6 +11,7 @@ use crate::error::Result;
 use crate::integrate::Integrator;
 use crate::integrate::block::{BLOCK_STEPS as L, BlockForm, BlockWorkspace};
 use crate::sim::SimError;
+use crate::sim::bars::BarMonitor;
 use crate::sim::trace::{TraceLayout, TraceSink};
 use crate::track::stream::ProfileStream;
 
@@ -156,6 +157,7 @@ impl Loop<'_> {
     /// sent to `comfort` (one accumulator per comfort position; `outputs.1[i]` is position i's
     /// acceleration among the `outputs.0` outputs) and, when it records, to `sink` in
     /// `layout`'s channel order. Without a recording sink only the accelerations are computed.
+    #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
         profile: &mut ProfileStream,
@@ -164,18 +166,30 @@ impl Loop<'_> {
         (n_out, accelerations): (usize, &[usize]),
         layout: &TraceLayout,
         sink: &mut dyn TraceSink,
+        bars: Option<(&mut BarMonitor, &[usize])>,
     ) -> Result<()> {
         let nw = self.offsets.len();
         let np = comfort.len();
         let records = sink.records();
         let all: Vec<usize> = (0..n_out).collect();
-        let rows: &[usize] = if records { &all } else { accelerations };
+        // Without a recording sink: the accelerations, then the bar channels if any.
+        let mut needed = accelerations.to_vec();
+        needed.extend(bars.as_ref().map_or(&[][..], |b| b.1));
+        let rows: &[usize] = if records { &all } else { &needed };
         // Slot of position i's acceleration among the rows computed.
         let acc_slot: Vec<usize> = if records {
             accelerations.to_vec()
         } else {
             (0..np).collect()
         };
+        let mut bars = bars.map(|(monitor, outputs)| BarFeed {
+            monitor,
+            slots: if records {
+                outputs.to_vec()
+            } else {
+                (np..np + outputs.len()).collect()
+            },
+        });
         let mut buf = Buffers {
             eta: vec![0.0; nw * L],
             etad: vec![0.0; nw * L],
@@ -198,7 +212,7 @@ impl Loop<'_> {
             }
             stepper.observe(&buf.eta, &buf.etad, rows);
             self.record(
-                stepper, comfort, &acc_slot, n_out, 0, 1, &mut buf, layout, sink,
+                stepper, comfort, &acc_slot, n_out, 0, 1, &mut buf, layout, sink, &mut bars,
             )?;
         }
         let mut k0 = 0; // the current state is step k0
@@ -241,6 +255,7 @@ impl Loop<'_> {
                 &mut buf,
                 layout,
                 sink,
+                &mut bars,
             )?;
         }
         Ok(())
@@ -260,6 +275,7 @@ impl Loop<'_> {
         buf: &mut Buffers,
         layout: &TraceLayout,
         sink: &mut dyn TraceSink,
+        bars: &mut Option<BarFeed<'_>>,
     ) -> Result<()> {
         let nw = self.offsets.len();
         let np = comfort.len();
@@ -289,6 +305,11 @@ impl Loop<'_> {
                 }
                 .into());
             }
+            if let Some(f) = bars.as_mut() {
+                let force = stepper.output(f.slots[0])[b];
+                let stress = f.slots.get(1).map(|&o| stepper.output(o)[b]);
+                f.monitor.push(force, stress);
+            }
             if !records {
                 continue;
             }
@@ -316,6 +337,12 @@ impl Loop<'_> {
         }
         Ok(())
     }
+}
+
+/// The bars' monitor and the slots of its channels (force, then stress) among the rows computed.
+pub(crate) struct BarFeed<'m> {
+    monitor: &'m mut BarMonitor,
+    slots: Vec<usize>,
 }
 
 /// The loop's buffers, sized once: the block's inputs (wheelset-major), Wb-weighted samples and

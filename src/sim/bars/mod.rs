@@ -1,8 +1,9 @@
 //! The bars' run summary: axial force and stress statistics, the compressive peak against the
 //! Euler load, and fatigue from the rainflow-counted stress history.
 //!
-//! Every time-domain run of a vehicle with (elastic) bars keeps a [`BarMonitor`] beside its
-//! sinks, fed the `/bars/force` channels sample by sample (buffers sized once before the loop).
+//! Every time-domain run of a vehicle with (elastic) bars keeps a [`BarMonitor`], fed the
+//! `/bars/force` channels sample by sample by the run's loop (which computes those outputs
+//! even without a recording sink; buffers sized once before the loop).
 //! - rms and peak |F|, the peak tension and compression, the peak |σ| (`σ = F/A`);
 //! - the Euler load of a bar between its anchors `P_E = π²·E·I/(K·L)²`, `L = x2 − x1`, `K` the
 //!   effective length factor (`buckling_length_factor`, default 1: pinned–pinned ends); the
@@ -19,11 +20,7 @@ pub mod rainflow;
 
 use serde::Serialize;
 
-use crate::error::Result;
-use crate::model::assembly::bars::{FORCE_FIELD, STRESS_FIELD};
 use crate::model::params::BarParams;
-use crate::model::system::ChannelGroup;
-use crate::sim::trace::{RunInfo, RunSummary, TraceLayout, TraceSink};
 
 /// Bins of the stress-range histogram.
 pub const HISTOGRAM_BINS: usize = 20;
@@ -76,11 +73,10 @@ pub struct BarResult {
     pub damage_per_hour: f64,
 }
 
-/// Collects the bar channels of a run (a [`TraceSink`] beside the run's own).
+/// Collects the bar channels of a run.
 pub struct BarMonitor {
     bars: BarParams,
-    force: Option<usize>,
-    stress: Option<usize>,
+    stress: bool,
     n: usize,
     sum_sq: f64,
     sum_sq_stress: f64,
@@ -92,12 +88,12 @@ pub struct BarMonitor {
 }
 
 impl BarMonitor {
-    /// A monitor for `bars`, for up to `samples` recorded samples.
-    pub fn new(bars: &BarParams, samples: usize) -> Self {
+    /// A monitor for `bars` over a record of `samples` samples lasting `duration_s`; `stress`:
+    /// whether the stress is recorded too.
+    pub fn new(bars: &BarParams, samples: usize, duration_s: f64, stress: bool) -> Self {
         BarMonitor {
             bars: bars.clone(),
-            force: None,
-            stress: None,
+            stress,
             n: 0,
             sum_sq: 0.0,
             sum_sq_stress: 0.0,
@@ -105,13 +101,27 @@ impl BarMonitor {
             min: f64::INFINITY,
             max_abs_stress: 0.0,
             rainflow: rainflow::Rainflow::with_capacity(samples),
-            duration_s: 0.0,
+            duration_s,
         }
     }
 
-    /// The results (`None` when the run recorded no bar force: rigid bars, or no samples).
+    /// One sample: the force (N) and, when recorded, the stress (Pa).
+    pub fn push(&mut self, f: f64, stress: Option<f64>) {
+        self.n += 1;
+        self.sum_sq += f * f;
+        self.max = self.max.max(f);
+        self.min = self.min.min(f);
+        if let Some(s) = stress {
+            self.sum_sq_stress += s * s;
+            self.max_abs_stress = self.max_abs_stress.max(s.abs());
+            self.rainflow.push(s);
+        } else {
+            self.rainflow.push(f);
+        }
+    }
+
+    /// The results (`None` without samples).
     pub fn result(self) -> Option<BarResult> {
-        self.force?;
         if self.n == 0 {
             return None;
         }
@@ -119,7 +129,7 @@ impl BarMonitor {
         let compression = (-self.min).max(0.0);
         let euler = self.bars.euler_load_n();
         let category = self.bars.section.fatigue_detail_category_mpa;
-        let has_stress = self.stress.is_some();
+        let has_stress = self.stress;
         let counted = self.rainflow.finish();
         let (ranges, cycles, damage) = if has_stress {
             let curve = fatigue::SnCurve::en1993(category);
@@ -176,44 +186,5 @@ impl BarMonitor {
                 0.0
             },
         })
-    }
-}
-
-impl TraceSink for BarMonitor {
-    fn begin(&mut self, info: &RunInfo, layout: &TraceLayout) -> Result<()> {
-        let find = |field: &str| {
-            layout
-                .channels
-                .iter()
-                .position(|c| c.group == ChannelGroup::Bars && c.field == field)
-        };
-        self.force = find(FORCE_FIELD);
-        self.stress = find(STRESS_FIELD);
-        self.duration_s = info.duration_s;
-        Ok(())
-    }
-
-    fn sample(&mut self, _t_s: f64, values: &[f64]) -> Result<()> {
-        let Some(i) = self.force else {
-            return Ok(());
-        };
-        let f = values[i];
-        self.n += 1;
-        self.sum_sq += f * f;
-        self.max = self.max.max(f);
-        self.min = self.min.min(f);
-        if let Some(j) = self.stress {
-            let s = values[j];
-            self.sum_sq_stress += s * s;
-            self.max_abs_stress = self.max_abs_stress.max(s.abs());
-            self.rainflow.push(s);
-        } else {
-            self.rainflow.push(f);
-        }
-        Ok(())
-    }
-
-    fn finish(&mut self, _summary: &RunSummary) -> Result<()> {
-        Ok(())
     }
 }

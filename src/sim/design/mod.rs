@@ -14,8 +14,11 @@
 //!   definition (`N_MV^Z = 6·rms_Wb`, …); the EN 12299 value of the record (95th percentile of
 //!   5-s rms values) is reported beside it.
 
+mod types;
+
 use rayon::prelude::*;
-use serde::Serialize;
+
+pub use types::{Candidate, Confirmation, DesignResult, Index, Objective, parse_diameters};
 
 use crate::comfort::PositionComfort;
 use crate::error::{Invalid, Result};
@@ -25,68 +28,6 @@ use crate::model::params::{BarParams, VehicleParams};
 use crate::sim::run::{RunOptions, Simulator};
 use crate::sim::spectral::spectral_run;
 use crate::track::TrackModel;
-
-/// The index minimised.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Index {
-    /// EN 12299 `N_MV^Z`.
-    NMvz,
-    /// Sperling `Wz`.
-    Wz,
-    /// ISO 2631 `a_w`, m/s².
-    AwIso,
-}
-
-impl Index {
-    /// Parses `n_mvz`, `wz` or `a_w_iso`.
-    pub fn parse(text: &str) -> Result<Index> {
-        match text {
-            "n_mvz" => Ok(Index::NMvz),
-            "wz" => Ok(Index::Wz),
-            "a_w_iso" => Ok(Index::AwIso),
-            _ => Err(Invalid::option("minimise", text, "must be n_mvz, wz or a_w_iso").into()),
-        }
-    }
-
-    /// The index of a comfort result.
-    pub fn of(self, c: &PositionComfort) -> f64 {
-        match self {
-            Index::NMvz => c.n_mvz,
-            Index::Wz => c.wz,
-            Index::AwIso => c.a_w_iso,
-        }
-    }
-}
-
-/// How the speeds combine.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Objective {
-    /// Mean over the speeds (equal weights).
-    Mean,
-    /// Worst speed.
-    Max,
-}
-
-impl Objective {
-    /// Parses `mean` or `max`.
-    pub fn parse(text: &str) -> Result<Objective> {
-        match text {
-            "mean" => Ok(Objective::Mean),
-            "max" => Ok(Objective::Max),
-            _ => Err(Invalid::option("objective", text, "must be mean or max").into()),
-        }
-    }
-
-    /// The objective of per-speed values.
-    pub fn of(self, values: &[f64]) -> f64 {
-        match self {
-            Objective::Mean => values.iter().sum::<f64>() / values.len() as f64,
-            Objective::Max => values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        }
-    }
-}
 
 /// The design problem.
 #[derive(Debug, Clone)]
@@ -119,67 +60,6 @@ pub struct DesignProblem {
     pub confirm_duration_s: f64,
     /// Seed of the confirmation runs.
     pub seed: u64,
-}
-
-/// One evaluated design.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct Candidate {
-    /// Bar diameter, m.
-    pub diameter_m: f64,
-    /// Bars' total mass, kg.
-    pub added_mass_kg: f64,
-    /// First bending frequency, Hz.
-    pub first_bending_hz: Option<f64>,
-    /// Index per speed (spectral).
-    pub per_speed: Vec<f64>,
-    /// Objective.
-    pub objective: f64,
-}
-
-/// The time-domain confirmation of a design at one speed.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct Confirmation {
-    /// Speed, km/h.
-    pub speed_kmh: f64,
-    /// Spectral index of the design.
-    pub spectral: f64,
-    /// Time-domain index with the spectral method's definition (`a_P95` = rms).
-    pub time_domain_rms_based: f64,
-    /// Time-domain index per EN 12299 (95th percentile of 5-s rms values) or as the standard
-    /// defines it.
-    pub time_domain: f64,
-    /// The base vehicle's spectral index.
-    pub base_spectral: f64,
-    /// The base vehicle's time-domain index.
-    pub base_time_domain: f64,
-    /// Bars' rms force (time domain), N.
-    pub bar_force_rms_n: Option<f64>,
-    /// Euler margin over the compressive peak (time domain).
-    pub buckling_margin: Option<f64>,
-    /// Peak stress, Pa.
-    pub stress_peak_pa: Option<f64>,
-    /// Fatigue damage per hour.
-    pub damage_per_hour: Option<f64>,
-}
-
-/// The result of the design search.
-#[derive(Debug, Clone, Serialize)]
-pub struct DesignResult {
-    /// Every grid candidate, in grid order.
-    pub grid: Vec<Candidate>,
-    /// The chosen design (grid best, or its refinement).
-    pub best: Candidate,
-    /// The base vehicle (no bars) per speed (spectral) and its objective.
-    pub base: Candidate,
-    /// Pareto front of objective against added mass (grid candidates none of which is both
-    /// lighter and better), by mass.
-    pub pareto: Vec<Candidate>,
-    /// Time-domain confirmation per speed.
-    pub confirmation: Vec<Confirmation>,
-    /// Time-domain objective (spectral definition) of the chosen design.
-    pub confirmed_objective: f64,
-    /// Model evaluations (candidates × speeds) of the spectral search.
-    pub evaluations: usize,
 }
 
 impl DesignProblem {
@@ -398,35 +278,4 @@ impl DesignProblem {
         let td: Vec<f64> = rows.iter().map(|r| r.time_domain_rms_based).collect();
         Ok((rows, self.objective.of(&td)))
     }
-}
-
-/// Parses a diameter grid `A:B:STEP` (m): `A ≥ 0`, `B ≥ A`, `STEP > 0`, at most 1000 points.
-pub fn parse_diameters(text: &str) -> Result<Vec<f64>> {
-    let bad = |rule: &str| Invalid::option("diameters_m", text, rule.to_string());
-    let nums: Vec<f64> = text
-        .split(':')
-        .map(|p| p.trim().parse::<f64>())
-        .collect::<std::result::Result<_, _>>()
-        .map_err(|_| bad("must be A:B:STEP (diameters in m)"))?;
-    let [a, b, step] = nums.as_slice() else {
-        return Err(bad("must be A:B:STEP (diameters in m)").into());
-    };
-    let (a, b, step) = (*a, *b, *step);
-    if !(a.is_finite() && b.is_finite() && step.is_finite()) {
-        return Err(bad("must be finite numbers").into());
-    }
-    if a < 0.0 || step <= 0.0 {
-        return Err(bad("A must be ≥ 0 m and STEP > 0 m").into());
-    }
-    if b < a {
-        return Err(bad("empty range: B must be ≥ A").into());
-    }
-    if b > 10.0 {
-        return Err(bad("diameters must not exceed 10 m").into());
-    }
-    let count = ((b - a) / step + 1e-9).floor() + 1.0;
-    if count > 1000.0 {
-        return Err(bad("more than 1000 diameters: use a larger STEP").into());
-    }
-    Ok((0..count as usize).map(|i| a + step * i as f64).collect())
 }

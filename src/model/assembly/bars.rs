@@ -5,7 +5,8 @@
 //! carbody's bending by `e·(θ(x2) − θ(x1))` (a fibre at `z = −e` moves axially by `u = e·w'`,
 //! `θ = w'`); with the bar and its two anchorages in series (`1/k_eff = 1/k_bar + 2/k_anchor`,
 //! the model's coupling `½·count·k_eff·e²·(θ(x2) − θ(x1))²`) each bar carries the axial force
-//! `F = k_eff·e·(θ(x2) − θ(x1))` (tension > 0), and the stress `σ = F/A`. The `count` bars of
+//! `F = k_eff·e·(θ(x2) − θ(x1))` (tension > 0), and the stress `σ = F/A` (on an imported carbody
+//! with a residual flexibility in series, the force of that series coupling; see below). The `count` bars of
 //! the planar model are identical and in phase: one channel stands for each of them.
 //! Rigid bars (`k_eff = ∞`) carry a constraint force the modal model does not resolve; they get
 //! the rotation channels only.
@@ -66,8 +67,20 @@ pub fn outputs(carbody: &CarbodyRep, bars: &BarParams, system: &LinearSystem) ->
         out.push(o);
     };
     let k = bars.effective_stiffness_n_m;
+    // Force per unit of anchor rotation difference: `k_eff·e`; on an imported carbody with a
+    // residual flexibility `d_r` of the modes not kept (in series with the bars' rotational
+    // stiffness `K_θ = count·k_eff·e²`, as `fe::imported` couples them) the moment is
+    // `Δθ_kept/(1/K_θ + d_r)`, shared by the `count` bars at the lever `e`.
+    let per_rad = match carbody {
+        CarbodyRep::Imported(m) if m.residual_flexibility_rad_n_m > 0.0 => {
+            let count = f64::from(bars.count);
+            let k_theta = count * k * bars.offset_m * bars.offset_m;
+            1.0 / (1.0 / k_theta + m.residual_flexibility_rad_n_m) / (count * bars.offset_m)
+        }
+        _ => k * bars.offset_m,
+    };
     if k.is_finite() {
-        let force = (&q2 - &q1) * (k * bars.offset_m);
+        let force = (&q2 - &q1) * per_rad;
         if let Some(a) = bars.area_m2().filter(|&a| a > 0.0) {
             push(STRESS_FIELD, "Pa", Quantity::BarStress, &force / a);
         }

@@ -19,7 +19,9 @@ use crate::integrate::modal::{FormChoice, StepperInfo, block_form};
 use crate::integrate::newmark::NewmarkIntegrator;
 use crate::integrate::state_space::StateSpace;
 use crate::model::VehicleModel;
+use crate::model::system::Quantity;
 use crate::model::system::{ChannelGroup, OutputDef};
+use crate::sim::bars::BarMonitor;
 use crate::sim::stepping::{Loop, Stepper};
 use crate::sim::trace::{Channel, PositionSpectrum, RunInfo, RunSummary, TraceLayout, TraceSink};
 use crate::track::TrackModel;
@@ -168,6 +170,9 @@ pub struct RunResult {
     pub stepper: Option<StepperInfo>,
     /// Results per comfort position.
     pub positions: Vec<PositionResult>,
+    /// The bars' forces, stresses, buckling margin and fatigue (vehicles with elastic bars).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bars: Option<crate::sim::bars::BarResult>,
 }
 
 /// A vehicle prepared for runs at one sample rate: the state-space model and its exact
@@ -399,6 +404,20 @@ impl<'a> Simulator<'a> {
                 track.source_text().to_string(),
             )),
         };
+        // The bars' summary: the force (and stress) outputs fed to a monitor by the loop.
+        let bar_rows: Vec<usize> = [Quantity::BarForce, Quantity::BarStress]
+            .iter()
+            .filter_map(|q| self.outputs.iter().position(|o| &o.quantity == q))
+            .collect();
+        let mut monitor = self
+            .vehicle
+            .bars()
+            .filter(|_| {
+                bar_rows
+                    .first()
+                    .is_some_and(|&i| self.outputs[i].quantity == Quantity::BarForce)
+            })
+            .map(|b| BarMonitor::new(b, n_record, n_record as f64 * dt, bar_rows.len() > 1));
         sink.begin(&info, &layout)?;
 
         let positions = self.vehicle.positions();
@@ -428,6 +447,7 @@ impl<'a> Simulator<'a> {
             (n_out, &accelerations),
             &layout,
             sink,
+            monitor.as_mut().map(|m| (m, &bar_rows[..])),
         )?;
 
         let mut results = Vec::with_capacity(np);
@@ -449,6 +469,7 @@ impl<'a> Simulator<'a> {
             });
         }
         sink.finish(&RunSummary { spectra })?;
+        let bars = monitor.and_then(|m| m.result());
         Ok(RunResult {
             vehicle: info.vehicle,
             variant: info.variant,
@@ -462,6 +483,7 @@ impl<'a> Simulator<'a> {
             carbody_first_bending_hz: self.vehicle.carbody_first_bending_hz(),
             stepper: self.stepper().cloned(),
             positions: results,
+            bars,
         })
     }
 

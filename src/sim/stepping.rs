@@ -11,6 +11,7 @@ use crate::error::Result;
 use crate::integrate::Integrator;
 use crate::integrate::block::{BLOCK_STEPS as L, BlockForm, BlockWorkspace};
 use crate::sim::SimError;
+use crate::sim::bars::BarMonitor;
 use crate::sim::trace::{TraceLayout, TraceSink};
 use crate::track::stream::ProfileStream;
 
@@ -172,6 +173,7 @@ impl Loop<'_> {
     /// sent to `comfort` (one accumulator per comfort position; `outputs.1[i]` is position i's
     /// acceleration among the `outputs.0` outputs) and, when it records, to `sink` in
     /// `layout`'s channel order. Without a recording sink only the accelerations are computed.
+    #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
         profile: &mut ProfileStream,
@@ -180,18 +182,30 @@ impl Loop<'_> {
         (n_out, accelerations): (usize, &[usize]),
         layout: &TraceLayout,
         sink: &mut dyn TraceSink,
+        bars: Option<(&mut BarMonitor, &[usize])>,
     ) -> Result<()> {
         let nw = self.offsets.len();
         let np = comfort.len();
         let records = sink.records();
         let all: Vec<usize> = (0..n_out).collect();
-        let rows: &[usize] = if records { &all } else { accelerations };
+        // Without a recording sink: the accelerations, then the bar channels if any.
+        let mut needed = accelerations.to_vec();
+        needed.extend(bars.as_ref().map_or(&[][..], |b| b.1));
+        let rows: &[usize] = if records { &all } else { &needed };
         // Slot of position i's acceleration among the rows computed.
         let acc_slot: Vec<usize> = if records {
             accelerations.to_vec()
         } else {
             (0..np).collect()
         };
+        let mut bars = bars.map(|(monitor, outputs)| BarFeed {
+            monitor,
+            slots: if records {
+                outputs.to_vec()
+            } else {
+                (np..np + outputs.len()).collect()
+            },
+        });
         let mut buf = Buffers {
             eta: vec![0.0; nw * L],
             etad: vec![0.0; nw * L],
@@ -216,6 +230,7 @@ impl Loop<'_> {
             &mut buf,
             layout,
             sink,
+            &mut bars,
         );
         group.finish(comfort);
         ran
@@ -232,6 +247,7 @@ impl Loop<'_> {
         buf: &mut Buffers,
         layout: &TraceLayout,
         sink: &mut dyn TraceSink,
+        bars: &mut Option<BarFeed<'_>>,
     ) -> Result<()> {
         let nw = self.offsets.len();
         let last = self.n_settle + self.n_record - 1;
@@ -244,7 +260,7 @@ impl Loop<'_> {
             }
             stepper.observe(&buf.eta, &buf.etad, rows);
             self.record(
-                stepper, comfort, group, acc_slot, n_out, 0, 1, buf, layout, sink,
+                stepper, comfort, group, acc_slot, n_out, 0, 1, buf, layout, sink, bars,
             )?;
         }
         let mut k0 = 0; // the current state is step k0
@@ -282,6 +298,7 @@ impl Loop<'_> {
                 buf,
                 layout,
                 sink,
+                bars,
             )?;
         }
         Ok(())
@@ -302,6 +319,7 @@ impl Loop<'_> {
         buf: &mut Buffers,
         layout: &TraceLayout,
         sink: &mut dyn TraceSink,
+        bars: &mut Option<BarFeed<'_>>,
     ) -> Result<()> {
         let nw = self.offsets.len();
         let np = comfort.len();
@@ -326,6 +344,11 @@ impl Loop<'_> {
                     quantity: layout.channels[channel].name.clone(),
                 }
                 .into());
+            }
+            if let Some(f) = bars.as_mut() {
+                let force = stepper.output(f.slots[0])[b];
+                let stress = f.slots.get(1).map(|&o| stepper.output(o)[b]);
+                f.monitor.push(force, stress);
             }
             if !records {
                 continue;
@@ -354,6 +377,12 @@ impl Loop<'_> {
         }
         Ok(())
     }
+}
+
+/// The bars' monitor and the slots of its channels (force, then stress) among the rows computed.
+pub(crate) struct BarFeed<'m> {
+    monitor: &'m mut BarMonitor,
+    slots: Vec<usize>,
 }
 
 /// The loop's buffers, sized once: the block's inputs (wheelset-major), Wb-weighted samples and

@@ -17,6 +17,7 @@ pub mod block;
 pub mod exact;
 pub mod modal;
 pub mod newmark;
+pub mod nonlinear;
 pub mod state_space;
 
 use crate::error::Result;

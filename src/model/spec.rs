@@ -293,16 +293,33 @@ pub struct BogiesSpec {
     #[serde(default)]
     pub secondary_air_spring: Option<AirSpringSpec>,
     /// Secondary vertical damping per bogie (both sides together), N·s/m (a damper in parallel
-    /// with the spring; may be 0).
-    pub secondary_damping_n_s_m: f64,
+    /// with the spring; may be 0); or `secondary_damper_curve`, not both.
+    #[serde(default)]
+    pub secondary_damping_n_s_m: Option<f64>,
+    /// Secondary dampers' force–velocity curve per bogie (both sides together), replacing
+    /// `secondary_damping_n_s_m`.
+    #[serde(default)]
+    pub secondary_damper_curve: Option<DamperCurveSpec>,
+    /// Secondary bump stops per bogie (both sides together).
+    #[serde(default)]
+    pub secondary_bump_stop: Option<BumpStopSpec>,
     /// Stiffness of the secondary dampers' end bushes in series with them, per bogie, N/m
     /// (absent: rigid bushes).
     #[serde(default)]
     pub secondary_damper_series_stiffness_n_m: Option<f64>,
     /// Primary vertical stiffness per wheelset (both sides together), N/m.
     pub primary_stiffness_n_m: f64,
-    /// Primary vertical damping per wheelset (both sides together), N·s/m.
-    pub primary_damping_n_s_m: f64,
+    /// Primary vertical damping per wheelset (both sides together), N·s/m; or
+    /// `primary_damper_curve`, not both.
+    #[serde(default)]
+    pub primary_damping_n_s_m: Option<f64>,
+    /// Primary dampers' force–velocity curve per wheelset (both sides together), replacing
+    /// `primary_damping_n_s_m`.
+    #[serde(default)]
+    pub primary_damper_curve: Option<DamperCurveSpec>,
+    /// Primary bump stops per wheelset (both sides together).
+    #[serde(default)]
+    pub primary_bump_stop: Option<BumpStopSpec>,
     /// Stiffness of the primary dampers' end bushes in series with them, per wheelset, N/m
     /// (absent: rigid bushes).
     #[serde(default)]
@@ -327,6 +344,37 @@ pub struct AirSpringSpec {
     pub orifice_damping_n_s_m: f64,
 }
 
+/// A bump stop (`[bogies.secondary_bump_stop]`, `[bogies.primary_bump_stop]`), both sides of
+/// the stage together; see [`crate::model::elements::BumpStop`].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BumpStopSpec {
+    /// Clearance in compression from the static equilibrium, m.
+    pub clearance_m: f64,
+    /// Contact stiffness, N/m.
+    pub stiffness_n_m: f64,
+    /// Progressive (cubic) stiffness, N/m³ (default 0).
+    #[serde(default)]
+    pub progressive_n_m3: Option<f64>,
+    /// Damping while in contact, N·s/m (default 0).
+    #[serde(default)]
+    pub damping_n_s_m: Option<f64>,
+    /// Clearance in rebound, m (absent: no rebound stop).
+    #[serde(default)]
+    pub rebound_clearance_m: Option<f64>,
+}
+
+/// A damper's force–velocity curve, piecewise linear; see
+/// [`crate::model::elements::DamperCurve`].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DamperCurveSpec {
+    /// Stroke velocities, m/s, positive in extension (only ≥ 0: odd-symmetric curve).
+    pub velocity_m_s: Vec<f64>,
+    /// Forces at those velocities, N.
+    pub force_n: Vec<f64>,
+}
+
 /// A variant's overrides of `[bogies]`: any subset of its keys.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -343,14 +391,22 @@ pub struct BogiesOverrideSpec {
     pub secondary_stiffness_n_m: Option<f64>,
     /// Override of `bogies.secondary_air_spring` (replaces the coil spring).
     pub secondary_air_spring: Option<AirSpringSpec>,
-    /// Override of `bogies.secondary_damping_n_s_m`.
+    /// Override of `bogies.secondary_damping_n_s_m` (removes a damper curve).
     pub secondary_damping_n_s_m: Option<f64>,
+    /// Override of `bogies.secondary_damper_curve` (replaces the linear damping).
+    pub secondary_damper_curve: Option<DamperCurveSpec>,
+    /// Override of `bogies.secondary_bump_stop`.
+    pub secondary_bump_stop: Option<BumpStopSpec>,
     /// Override of `bogies.secondary_damper_series_stiffness_n_m`.
     pub secondary_damper_series_stiffness_n_m: Option<f64>,
     /// Override of `bogies.primary_stiffness_n_m`.
     pub primary_stiffness_n_m: Option<f64>,
-    /// Override of `bogies.primary_damping_n_s_m`.
+    /// Override of `bogies.primary_damping_n_s_m` (removes a damper curve).
     pub primary_damping_n_s_m: Option<f64>,
+    /// Override of `bogies.primary_damper_curve` (replaces the linear damping).
+    pub primary_damper_curve: Option<DamperCurveSpec>,
+    /// Override of `bogies.primary_bump_stop`.
+    pub primary_bump_stop: Option<BumpStopSpec>,
     /// Override of `bogies.primary_damper_series_stiffness_n_m`.
     pub primary_damper_series_stiffness_n_m: Option<f64>,
     /// Override of `bogies.wheelset_mass_kg`.
@@ -373,15 +429,46 @@ impl BogiesOverrideSpec {
             wheelbase_m,
             frame_mass_kg,
             frame_pitch_inertia_kg_m2,
-            secondary_damping_n_s_m,
-            primary_stiffness_n_m,
-            primary_damping_n_s_m
+            primary_stiffness_n_m
         );
         set_opt!(
+            secondary_bump_stop,
+            primary_bump_stop,
             secondary_damper_series_stiffness_n_m,
             primary_damper_series_stiffness_n_m,
             wheelset_mass_kg,
             contact_stiffness_n_m
+        );
+        // A damping or a curve given replaces the other kind (both given: kept, so that
+        // validation reports the conflict).
+        let damping = |c: Option<f64>,
+                       curve: &Option<DamperCurveSpec>,
+                       base_c: &mut Option<f64>,
+                       base_curve: &mut Option<DamperCurveSpec>| {
+            if c.is_some() {
+                *base_c = c;
+                if curve.is_none() {
+                    *base_curve = None;
+                }
+            }
+            if curve.is_some() {
+                *base_curve = curve.clone();
+                if c.is_none() {
+                    *base_c = None;
+                }
+            }
+        };
+        damping(
+            self.secondary_damping_n_s_m,
+            &self.secondary_damper_curve,
+            &mut base.secondary_damping_n_s_m,
+            &mut base.secondary_damper_curve,
+        );
+        damping(
+            self.primary_damping_n_s_m,
+            &self.primary_damper_curve,
+            &mut base.primary_damping_n_s_m,
+            &mut base.primary_damper_curve,
         );
         match (&self.secondary_stiffness_n_m, &self.secondary_air_spring) {
             (Some(_), Some(_)) => {

@@ -390,6 +390,9 @@ pub enum ChannelGroup {
     SuspensionSecondary,
     /// Primary suspension deflections (m) and forces (N).
     SuspensionPrimary,
+    /// Non-linear elements (bump stops, damper curves): force (N), deflection (m) and flag
+    /// (1: a stop closed, a curve past its knee) per element.
+    SuspensionNonlinear,
     /// Suspended equipment: bounce (m), pitch (rad), mount deflections (m) and forces (N).
     Equipment,
     /// EN 12299 continuous comfort `C_c(t)` per comfort position, m/s²; undefined (NaN in the
@@ -410,6 +413,7 @@ impl ChannelGroup {
             ChannelGroup::Wheelset => "/wheelset",
             ChannelGroup::SuspensionSecondary => "/suspension/secondary",
             ChannelGroup::SuspensionPrimary => "/suspension/primary",
+            ChannelGroup::SuspensionNonlinear => "/suspension/nonlinear",
             ChannelGroup::Equipment => "/equipment",
             ChannelGroup::ComfortContinuous => "/comfort/continuous",
         }

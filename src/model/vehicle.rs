@@ -278,6 +278,12 @@ impl VehicleModel {
         self.parts.first_bending_hz
     }
 
+    /// The non-linear force elements (bump stops, damper curves); empty for a linear vehicle.
+    /// The linear system holds their linear part (stops open, curves' slope at zero).
+    pub fn nonlinear(&self) -> &[crate::model::assembly::NonlinearPlaced] {
+        &self.parts.assembled.nonlinear
+    }
+
     /// Highest undamped natural frequency of the assembled system, Hz.
     pub fn max_frequency_hz(&self) -> f64 {
         self.parts.assembled.max_frequency_hz

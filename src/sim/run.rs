@@ -17,6 +17,7 @@ use crate::integrate::block::BlockForm;
 use crate::integrate::exact::Discretisation;
 use crate::integrate::modal::{FormChoice, StepperInfo, block_form};
 use crate::integrate::newmark::NewmarkIntegrator;
+use crate::integrate::nonlinear::{NonlinearForm, NonlinearStats};
 use crate::integrate::state_space::StateSpace;
 use crate::model::VehicleModel;
 use crate::model::system::{ChannelGroup, OutputDef};
@@ -168,6 +169,9 @@ pub struct RunResult {
     pub stepper: Option<StepperInfo>,
     /// Results per comfort position.
     pub positions: Vec<PositionResult>,
+    /// What the non-linear elements did (absent for a linear vehicle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nonlinear: Option<NonlinearStats>,
 }
 
 /// A vehicle prepared for runs at one sample rate: the state-space model and its exact
@@ -177,6 +181,8 @@ pub struct Simulator<'a> {
     outputs: Vec<OutputDef>,
     ss: StateSpace,
     form: Option<BlockForm>,
+    /// The stepping form with non-linear force inputs (a vehicle with bump stops or curves).
+    nonlinear: Option<(NonlinearForm, StepperInfo)>,
     integrator: IntegratorKind,
     sample_rate_hz: f64,
     slowest_decay_s: f64,
@@ -217,7 +223,32 @@ impl<'a> Simulator<'a> {
         let outputs = vehicle.outputs();
         let ss = StateSpace::new(vehicle.system(), &outputs)?;
         let dt = 1.0 / sample_rate_hz;
+        let nonlinear = if vehicle.nonlinear().is_empty() {
+            None
+        } else {
+            if integrator != IntegratorKind::Exact {
+                return Err(Invalid::option(
+                    "integrator",
+                    integrator.name(),
+                    "a vehicle with non-linear elements (bump stops, damper curves) runs with the exact integrator",
+                )
+                .into());
+            }
+            let form =
+                NonlinearForm::new(vehicle.system(), &ss, &outputs, vehicle.nonlinear(), dt)?;
+            let info = StepperInfo {
+                form: "nonlinear",
+                states: ss.state_size(),
+                condition: None,
+                reason: Some(format!(
+                    "{} non-linear elements: dense exact step of the linear part, Newton on the element forces",
+                    form.elements()
+                )),
+            };
+            Some((form, info))
+        };
         let form = match integrator {
+            _ if nonlinear.is_some() => None,
             IntegratorKind::Exact => Some(block_form(
                 &ss,
                 &Discretisation::first_order_hold(&ss.a, &ss.b, dt),
@@ -231,6 +262,7 @@ impl<'a> Simulator<'a> {
             outputs,
             ss,
             form,
+            nonlinear,
             integrator,
             sample_rate_hz,
             slowest_decay_s,
@@ -239,7 +271,10 @@ impl<'a> Simulator<'a> {
 
     /// The exact integrator's stepping form (`None` for HHT-α).
     pub fn stepper(&self) -> Option<&StepperInfo> {
-        self.form.as_ref().map(|f| f.info())
+        match &self.nonlinear {
+            Some((_, info)) => Some(info),
+            None => self.form.as_ref().map(|f| f.info()),
+        }
     }
 
     /// The vehicle.
@@ -265,6 +300,25 @@ impl<'a> Simulator<'a> {
                 unit: o.unit,
             })
             .collect();
+        if let Some((form, _)) = &self.nonlinear {
+            // Right after the linear outputs: the stepper computes them as its further rows.
+            for name in form.names() {
+                let slug = name.replace(' ', "-");
+                for (field, unit) in [("force_n", "N"), ("deflection_m", "m"), ("closed", "1")] {
+                    let field = if field == "closed" && slug.ends_with("curve") {
+                        "beyond_knee"
+                    } else {
+                        field
+                    };
+                    channels.push(Channel {
+                        name: format!("{slug}_{field}"),
+                        group: ChannelGroup::SuspensionNonlinear,
+                        field: format!("{slug}_{field}"),
+                        unit,
+                    });
+                }
+            }
+        }
         for j in 0..self.ss.wheelsets() {
             channels.push(Channel {
                 name: format!("ws{}_eta_m", j + 1),
@@ -347,8 +401,20 @@ impl<'a> Simulator<'a> {
         lp.input_at(&mut profile, 0, &mut eta0, &mut etad0);
         let q0 = self.static_equilibrium(&eta0);
         let n = q0.len();
-        let n_out = self.outputs.len();
+        let n_out = match &self.nonlinear {
+            Some((form, _)) => form.rows(),
+            None => self.outputs.len(),
+        };
+        let mut u0 = eta0.clone();
+        u0.extend_from_slice(&etad0);
         let mut stepper = match (&self.form, self.integrator) {
+            _ if self.nonlinear.is_some() => {
+                let (form, _) = self.nonlinear.as_ref().expect("checked");
+                let x0 = self.ss.state_from(q0.as_slice(), &vec![0.0; n], &u0);
+                let mut ws = Box::new(form.workspace());
+                form.set_state(&mut ws, x0.as_slice(), &u0);
+                Stepper::Nonlinear { form, ws }
+            }
             (Some(form), _) => {
                 // x = [q; q̇ − M⁻¹E_v η] at rest on the initial elevations.
                 let mut u0 = eta0.clone();
@@ -448,6 +514,10 @@ impl<'a> Simulator<'a> {
                 comfort: c,
             });
         }
+        let nonlinear = match &stepper {
+            Stepper::Nonlinear { ws, .. } => Some(ws.stats()),
+            _ => None,
+        };
         sink.finish(&RunSummary { spectra })?;
         Ok(RunResult {
             vehicle: info.vehicle,
@@ -462,6 +532,7 @@ impl<'a> Simulator<'a> {
             carbody_first_bending_hz: self.vehicle.carbody_first_bending_hz(),
             stepper: self.stepper().cloned(),
             positions: results,
+            nonlinear,
         })
     }
 

@@ -10,6 +10,7 @@ use crate::comfort::ComfortAccumulator;
 use crate::error::Result;
 use crate::integrate::Integrator;
 use crate::integrate::block::{BLOCK_STEPS as L, BlockForm, BlockWorkspace};
+use crate::integrate::nonlinear::{NonlinearForm, NonlinearWorkspace};
 use crate::sim::SimError;
 use crate::sim::trace::{TraceLayout, TraceSink};
 use crate::track::stream::ProfileStream;
@@ -20,6 +21,11 @@ pub(crate) enum Stepper<'f> {
     Block {
         form: &'f BlockForm,
         ws: Box<BlockWorkspace>,
+    },
+    /// Exact linear part with non-linear force inputs (Newton per step).
+    Nonlinear {
+        form: &'f NonlinearForm,
+        ws: Box<NonlinearWorkspace>,
     },
     /// Any [`Integrator`], one sample at a time.
     Sample {
@@ -47,6 +53,7 @@ impl Stepper<'_> {
     fn advance(&mut self, eta: &[f64], etad: &[f64], count: usize, rows: &[usize]) {
         match self {
             Stepper::Block { form, ws } => form.advance(ws, eta, etad, count, rows, None),
+            Stepper::Nonlinear { form, ws } => form.advance(ws, eta, etad, count, rows),
             Stepper::Sample {
                 integ,
                 y,
@@ -77,6 +84,7 @@ impl Stepper<'_> {
     fn observe(&mut self, eta: &[f64], etad: &[f64], rows: &[usize]) {
         match self {
             Stepper::Block { form, ws } => form.observe(ws, eta, etad, rows),
+            Stepper::Nonlinear { form, ws } => form.observe(ws, rows),
             Stepper::Sample {
                 integ,
                 y,
@@ -96,13 +104,22 @@ impl Stepper<'_> {
     fn output(&self, o: usize) -> &[f64] {
         match self {
             Stepper::Block { ws, .. } => ws.output(o),
+            Stepper::Nonlinear { ws, .. } => ws.output(o),
             Stepper::Sample { y, count, .. } => &y[o * L..o * L + count],
+        }
+    }
+
+    /// The record starts: statistics count from here.
+    fn start_record(&mut self) {
+        if let Stepper::Nonlinear { ws, .. } = self {
+            ws.reset_stats();
         }
     }
 
     fn is_finite(&self) -> bool {
         match self {
             Stepper::Block { ws, .. } => ws.is_finite(),
+            Stepper::Nonlinear { ws, .. } => ws.is_finite(),
             Stepper::Sample { integ, .. } => integ.is_finite(),
         }
     }
@@ -189,6 +206,9 @@ impl Loop<'_> {
             return Ok(());
         }
         let last = self.n_settle + self.n_record - 1;
+        if self.n_settle <= 1 {
+            stepper.start_record();
+        }
         if self.n_settle == 0 {
             // The initial state is the record's first sample.
             self.input_at(profile, 0, &mut buf.one_eta, &mut buf.one_etad);
@@ -207,6 +227,9 @@ impl Loop<'_> {
             let recorded = k0 + 1 >= self.n_settle;
             let end = if recorded { last } else { self.n_settle - 1 };
             let count = (end - k0).min(L);
+            if recorded && k0 + 1 == self.n_settle && self.n_settle > 1 {
+                stepper.start_record();
+            }
             for b in 0..count {
                 self.input_at(profile, k0 + 1 + b, &mut buf.one_eta, &mut buf.one_etad);
                 for j in 0..nw {

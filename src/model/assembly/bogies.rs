@@ -6,9 +6,10 @@
 
 use nalgebra::DVector;
 
+use super::NonlinearPlaced;
 use super::registry::{Registry, unit};
 use super::{Elements, Sizes};
-use crate::model::elements::{Element, Joint, Kelvin, Maxwell};
+use crate::model::elements::{BumpStop, DamperCurve, Element, Joint, Kelvin, Maxwell, Nonlinear};
 use crate::model::params::BogieParams;
 use crate::model::system::{ChannelGroup, Coordinate, ModeClass, OutputDef, Quantity};
 
@@ -102,6 +103,7 @@ pub fn add_elements(
             a0: DVector::zeros(nw),
         };
         let name = format!("secondary-{side}");
+        let nl_joint = joint.clone();
         let mut ids = Vec::new();
         match (b.air_spring, b.secondary_damper_series_stiffness_n_m) {
             (None, None) => ids.push(el.push(
@@ -137,6 +139,16 @@ pub fn add_elements(
                 }
             }
         }
+        let damper_id = *ids.last().expect("a suspension has an element");
+        add_nonlinear(
+            el,
+            &name,
+            nl_joint,
+            b.secondary_bump_stop,
+            b.secondary_damper_curve.as_ref(),
+            b.c_secondary,
+            damper_id,
+        );
         secondary.push(ids);
     }
     let mut primary = Vec::new();
@@ -174,9 +186,10 @@ pub fn add_elements(
         };
         let joint = Joint { a, a0 };
         let name = format!("primary-{}", j + 1);
+        let nl_joint = joint.clone();
         let ids = match b.primary_damper_series_stiffness_n_m {
             None => vec![el.push(
-                name,
+                name.clone(),
                 Element::Kelvin(Kelvin {
                     stiffness_n_m: b.k_primary,
                     damping_n_s_m: b.c_primary,
@@ -201,9 +214,58 @@ pub fn add_elements(
                 ),
             ],
         };
+        let damper_id = *ids.last().expect("a suspension has an element");
+        add_nonlinear(
+            el,
+            &name,
+            nl_joint,
+            b.primary_bump_stop,
+            b.primary_damper_curve.as_ref(),
+            b.c_primary,
+            damper_id,
+        );
         primary.push(ids);
     }
     Suspensions { secondary, primary }
+}
+
+/// A suspension's non-linear elements on its `joint`: the bump stop, and the damper curve in
+/// place of the linear damper `damper` (element index; its damping is the curve's slope `c0`).
+fn add_nonlinear(
+    el: &mut Elements,
+    suspension: &str,
+    joint: Joint,
+    stop: Option<BumpStop>,
+    curve: Option<&DamperCurve>,
+    c0: f64,
+    damper: usize,
+) {
+    let force_output = format!("{suspension}_force_n");
+    if let Some(curve) = curve {
+        let p = &el.placed[damper];
+        let series = match &p.element {
+            Element::Maxwell(m) => Some((p.z0, m.series_stiffness_n_m)),
+            _ => None,
+        };
+        el.nonlinear.push(NonlinearPlaced {
+            name: format!("{suspension} damper curve"),
+            law: Nonlinear::DamperCurve {
+                curve: curve.clone(),
+                c0,
+                series,
+            },
+            joint: joint.clone(),
+            force_output: series.is_none().then(|| force_output.clone()),
+        });
+    }
+    if let Some(stop) = stop {
+        el.nonlinear.push(NonlinearPlaced {
+            name: format!("{suspension} bump stop"),
+            law: Nonlinear::BumpStop(stop),
+            joint,
+            force_output: Some(force_output),
+        });
+    }
 }
 
 /// The running gear's outputs: bogie bounce and pitch, wheelset bounce, suspension deflections

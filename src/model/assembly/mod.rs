@@ -24,7 +24,7 @@ use nalgebra::{DMatrix, DVector};
 pub use carbody::CarbodyRep;
 pub use registry::Registry;
 
-use super::elements::{Element, ForceElement, Joint, Stamp};
+use super::elements::{Element, ForceElement, Joint, Nonlinear, Stamp};
 use super::params::{EquipmentParams, Supports};
 use super::system::{ChannelGroup, InternalStates, LinearSystem, ModeClass, OutputDef, Quantity};
 use super::{ModelError, Position};
@@ -43,6 +43,8 @@ pub struct Assembled {
     pub outputs: Vec<OutputDef>,
     /// Highest undamped natural frequency, Hz.
     pub max_frequency_hz: f64,
+    /// The non-linear elements (empty for a linear vehicle).
+    pub nonlinear: Vec<NonlinearPlaced>,
 }
 
 /// A force element placed in the system: what it is, where it acts, its first internal state.
@@ -58,6 +60,21 @@ pub struct Placed {
     pub z0: usize,
 }
 
+/// A non-linear force element placed in the system (its linear part, if any, is a [`Placed`]).
+#[derive(Debug, Clone)]
+pub struct NonlinearPlaced {
+    /// Name, e.g. `secondary-front bump stop`.
+    pub name: String,
+    /// Its law.
+    pub law: Nonlinear,
+    /// Its deflection.
+    pub joint: Joint,
+    /// The suspension force output (by name) its force input adds to: a stop's force and a
+    /// rigidly mounted damper curve's correction add to the suspension's force; on bushes the
+    /// correction acts through the stroke, already in the bush force.
+    pub force_output: Option<String>,
+}
+
 /// The force elements of the system, with the numbering of their internal states.
 #[derive(Debug, Clone, Default)]
 pub struct Elements {
@@ -65,6 +82,8 @@ pub struct Elements {
     pub placed: Vec<Placed>,
     /// Internal states numbered so far.
     pub internal: usize,
+    /// The non-linear elements, in the order they were added.
+    pub nonlinear: Vec<NonlinearPlaced>,
 }
 
 impl Elements {
@@ -265,6 +284,7 @@ pub fn assemble(
         labels,
         outputs,
         max_frequency_hz,
+        nonlinear: elements.nonlinear,
     })
 }
 

@@ -18,6 +18,8 @@
 //! in that enum (plus the spec keys that create it).
 
 pub mod air_spring;
+pub mod bump_stop;
+pub mod damper_curve;
 pub mod kelvin;
 pub mod maxwell;
 
@@ -26,6 +28,8 @@ use nalgebra::{Complex, DVector};
 use super::system::OutputDef;
 
 pub use air_spring::AirSpring;
+pub use bump_stop::{BumpStop, StopForce};
+pub use damper_curve::DamperCurve;
 pub use kelvin::Kelvin;
 pub use maxwell::Maxwell;
 
@@ -193,6 +197,28 @@ impl ForceElement for Element {
     fn add_force(&self, joint: &Joint, z0: usize, out: &mut OutputDef) {
         self.inner().add_force(joint, z0, out)
     }
+}
+
+/// The non-linear force laws (bump stops, damper curves). Their linear part (an open stop:
+/// nothing; a curve: its slope at zero, as the damper in [`Element`]) is in the linear system;
+/// the law gives the rest, as a force input of the time integration
+/// ([`crate::integrate::nonlinear`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Nonlinear {
+    /// A one-sided stop on the joint's deflection.
+    BumpStop(BumpStop),
+    /// A damper curve `F(v)` in place of a linear damper of damping `c₀` (its slope at zero):
+    /// the force input is `g(v) = F(v) − c₀·v`. `series`: the Maxwell damper's stroke state
+    /// (index among the internal states) and bush stiffness, when the damper is on bushes (then
+    /// `v` is the stroke rate `ṡ` and `g` acts on the stroke equation).
+    DamperCurve {
+        /// The curve.
+        curve: DamperCurve,
+        /// Linear part's damping `c₀`, N·s/m.
+        c0: f64,
+        /// `(internal state, bush stiffness N/m)` of a damper on bushes.
+        series: Option<(usize, f64)>,
+    },
 }
 
 /// Adds `scale·δ` (the deflection of `joint`) to an output's displacement coefficients.

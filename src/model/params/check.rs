@@ -42,6 +42,7 @@ pub(crate) const SENSIBLE: &[(&str, f64, f64, &str)] = &[
     ("_kg_m", 1e-3, 1e6, "mass per length"),
     ("_kg", 1e-3, 1e7, "mass"),
     ("_n_s_m", 1e-3, 1e9, "damping"),
+    ("_n_m3", 1e-3, 1e18, "progressive stiffness"),
     ("_n_m2", 1e-3, 1e13, "bending stiffness"),
     ("_n_m", 1e-3, 1e12, "stiffness"),
     ("_n", 1.0, 1e13, "shear stiffness"),

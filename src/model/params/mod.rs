@@ -230,7 +230,7 @@ pub enum Supports {
 }
 
 /// Bogies, suspensions and wheelsets.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct BogieParams {
     /// Half pivot distance `a_c`, m.
     pub half_pivot_m: f64,
@@ -256,6 +256,14 @@ pub struct BogieParams {
     pub c_primary: f64,
     /// Elastic wheelsets: `(mass kg, contact stiffness N/m)`; `None`: rigid on the track.
     pub elastic_wheelset: Option<(f64, f64)>,
+    /// Secondary dampers' curve per bogie (`c_secondary` is then its slope at zero).
+    pub secondary_damper_curve: Option<crate::model::elements::DamperCurve>,
+    /// Primary dampers' curve per wheelset (`c_primary` is then its slope at zero).
+    pub primary_damper_curve: Option<crate::model::elements::DamperCurve>,
+    /// Secondary bump stops per bogie.
+    pub secondary_bump_stop: Option<crate::model::elements::BumpStop>,
+    /// Primary bump stops per wheelset.
+    pub primary_bump_stop: Option<crate::model::elements::BumpStop>,
 }
 
 /// A spring to the ground.

@@ -3,8 +3,8 @@
 use super::check::Check;
 use super::{BogieParams, GroundSpring, Supports};
 use crate::error::Result;
-use crate::model::elements::AirSpring;
-use crate::model::spec::{BogiesSpec, VehicleSpec};
+use crate::model::elements::{AirSpring, BumpStop, DamperCurve};
+use crate::model::spec::{BogiesSpec, BumpStopSpec, DamperCurveSpec, VehicleSpec};
 
 /// The supports of `spec` with `bogies` (the file's `[bogies]` with a variant's overrides
 /// applied); `bogies_field` names the block in errors (`bogies` or `variant[i].bogies`).
@@ -129,9 +129,22 @@ fn bogies(b: &BogiesSpec, prefix: &str, length: f64, check: &Check<'_>) -> Resul
                 .into());
         }
     };
-    let c_secondary =
-        check.non_negative(&f("secondary_damping_n_s_m"), b.secondary_damping_n_s_m)?;
-    let c_primary = check.non_negative(&f("primary_damping_n_s_m"), b.primary_damping_n_s_m)?;
+    let (c_secondary, secondary_damper_curve) = damping(
+        "secondary",
+        b.secondary_damping_n_s_m,
+        &b.secondary_damper_curve,
+        &f,
+        check,
+    )?;
+    let (c_primary, primary_damper_curve) = damping(
+        "primary",
+        b.primary_damping_n_s_m,
+        &b.primary_damper_curve,
+        &f,
+        check,
+    )?;
+    let secondary_bump_stop = bump_stop("secondary_bump_stop", &b.secondary_bump_stop, &f, check)?;
+    let primary_bump_stop = bump_stop("primary_bump_stop", &b.primary_bump_stop, &f, check)?;
     let series = |name: &str, v: Option<f64>, c: f64| -> Result<Option<f64>> {
         let Some(k) = v else { return Ok(None) };
         let k = check.positive(&f(name), k)?;
@@ -168,7 +181,88 @@ fn bogies(b: &BogiesSpec, prefix: &str, length: f64, check: &Check<'_>) -> Resul
         )?,
         c_primary,
         elastic_wheelset: elastic,
+        secondary_damper_curve,
+        primary_damper_curve,
+        secondary_bump_stop,
+        primary_bump_stop,
     })
+}
+
+/// A stage's damping: the linear `<stage>_damping_n_s_m` or the `<stage>_damper_curve` (then
+/// the linear damping is the curve's slope at zero velocity), not both.
+fn damping(
+    stage: &str,
+    linear: Option<f64>,
+    curve: &Option<DamperCurveSpec>,
+    f: &dyn Fn(&str) -> String,
+    check: &Check<'_>,
+) -> Result<(f64, Option<DamperCurve>)> {
+    let key = format!("{stage}_damping_n_s_m");
+    match (linear, curve) {
+        (Some(c), None) => Ok((check.non_negative(&f(&key), c)?, None)),
+        (None, Some(spec)) => {
+            let curve_key = format!("{stage}_damper_curve");
+            for (i, v) in spec.velocity_m_s.iter().enumerate() {
+                check.finite(&f(&format!("{curve_key}.velocity_m_s[{i}]")), *v)?;
+            }
+            for (i, v) in spec.force_n.iter().enumerate() {
+                check.finite(&f(&format!("{curve_key}.force_n[{i}]")), *v)?;
+            }
+            let curve = DamperCurve::from_table(&spec.velocity_m_s, &spec.force_n).map_err(
+                |(field, rule)| {
+                    let value = if field == "force_n" {
+                        format!("{:?}", spec.force_n)
+                    } else {
+                        format!("{:?}", spec.velocity_m_s)
+                    };
+                    check.err(&f(&format!("{curve_key}.{field}")), value, &rule)
+                },
+            )?;
+            let c0 = check.positive(&f(&format!("{curve_key}.slope_at_zero_n_s_m")), curve.slope_at_zero())?;
+            Ok((c0, Some(curve)))
+        }
+        (Some(c), Some(_)) => Err(check
+            .err(
+                &f(&key),
+                c,
+                &format!(
+                    "give {key} or [bogies.{stage}_damper_curve], not both (the curve replaces the linear damping)"
+                ),
+            )
+            .into()),
+        (None, None) => Err(check
+            .err(
+                &f(&key),
+                "missing",
+                &format!("missing field: give {key} or [bogies.{stage}_damper_curve]"),
+            )
+            .into()),
+    }
+}
+
+/// A stage's bump stop, checked: clearances ≥ 0, stiffness > 0, the rest ≥ 0.
+fn bump_stop(
+    key: &str,
+    spec: &Option<BumpStopSpec>,
+    f: &dyn Fn(&str) -> String,
+    check: &Check<'_>,
+) -> Result<Option<BumpStop>> {
+    let Some(s) = spec else { return Ok(None) };
+    let field = |name: &str| f(&format!("{key}.{name}"));
+    Ok(Some(BumpStop {
+        clearance_m: check.non_negative(&field("clearance_m"), s.clearance_m)?,
+        stiffness_n_m: check.positive(&field("stiffness_n_m"), s.stiffness_n_m)?,
+        progressive_n_m3: check.non_negative(
+            &field("progressive_n_m3"),
+            s.progressive_n_m3.unwrap_or(0.0),
+        )?,
+        damping_n_s_m: check
+            .non_negative(&field("damping_n_s_m"), s.damping_n_s_m.unwrap_or(0.0))?,
+        rebound_clearance_m: match s.rebound_clearance_m {
+            Some(c) => Some(check.non_negative(&field("rebound_clearance_m"), c)?),
+            None => None,
+        },
+    }))
 }
 
 pub(super) fn positions(

@@ -140,7 +140,10 @@ fn mass_dropped_on_bump_stop() {
         crossings[0], dur, x[1]
     );
     assert!((crossings[0] - closes).abs() < 1e-6 * closes);
-    assert!((dur - t_contact).abs() < 1e-6 * t_contact, "contact time {dur}");
+    assert!(
+        (dur - t_contact).abs() < 1e-6 * t_contact,
+        "contact time {dur}"
+    );
     assert!((x[1] - v0).abs() < 1e-6 * v0, "rebound speed {}", x[1]);
     assert!(worst_energy < 1e-6, "energy error {worst_energy:e}");
     assert_eq!(s.ws.stats().elements[0].contacts, 1);
@@ -262,10 +265,15 @@ fn blow_off_damper_on_bushes_follows_the_table() {
         worst = worst.max((bush - curve.force(sdot).0).abs() / fmax);
         worst_bush = worst_bush.max((bush - rows[i].0).abs() / fmax);
     }
-    println!("bushes: largest force {fmax:.1} N, off the table by {worst:.2e}, bush vs dashpot {worst_bush:.2e}");
+    println!(
+        "bushes: largest force {fmax:.1} N, off the table by {worst:.2e}, bush vs dashpot {worst_bush:.2e}"
+    );
     assert!(fmax > 5000.0, "past the knee");
     assert!(worst < 1e-4, "off the table by {worst:e}");
-    assert!(worst_bush < 1e-9, "bush force differs from the dashpot's: {worst_bush:e}");
+    assert!(
+        worst_bush < 1e-9,
+        "bush force differs from the dashpot's: {worst_bush:e}"
+    );
 }
 
 /// Order of convergence in Δt: the state at t = 0.4 s for Δt … Δt/8 against Δt/128 (least-
@@ -300,7 +308,8 @@ fn second_order_in_dt() {
         (
             "farknee",
             vec![Nonlinear::DamperCurve {
-                curve: DamperCurve::from_table(&[0.0, 10.0, 50.0], &[0.0, 400000.0, 800000.0]).unwrap(),
+                curve: DamperCurve::from_table(&[0.0, 10.0, 50.0], &[0.0, 400000.0, 800000.0])
+                    .unwrap(),
                 c0: 40_000.0,
                 series: None,
             }],
@@ -378,4 +387,3 @@ fn second_order_in_dt() {
         assert!((1.8..2.6).contains(&p), "{name}: order {p}");
     }
 }
-

@@ -1,0 +1,172 @@
+//! The coach with non-linear elements: the limits where the elements stay linear equal the
+//! linear runs to 1e-9 (stops that never close; a one-slope damper curve, rigid and on bushes),
+//! and on ORE high with a 30 mm dip at 300 km/h the contacts reported match the secondary
+//! deflection trace.
+
+use std::path::{Path, PathBuf};
+
+use railride::integrate::IntegratorKind;
+use railride::model::VehicleModel;
+use railride::sim::run::{RunOptions, Simulator};
+use railride::sim::trace::MemorySink;
+use railride::track::TrackModel;
+
+fn data(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+/// The coach file with `tail` added to `[bogies]` (and the linear damping keys removed when
+/// curves replace them).
+fn coach_with(tail: &str, drop: &[&str]) -> String {
+    let mut text = std::fs::read_to_string(data("vehicles/coach.toml")).unwrap();
+    for key in drop {
+        let at = text.find(&format!("{key} = ")).unwrap();
+        let end = at + text[at..].find('\n').unwrap() + 1;
+        text.replace_range(at..end, "");
+    }
+    let at = text.find("[[variant]]").unwrap();
+    format!("{}{tail}\n{}", &text[..at], &text[at..])
+}
+
+fn run(vehicle: &VehicleModel, track: &TrackModel, speed: f64, duration: f64) -> MemorySink {
+    let sim = Simulator::new(vehicle, 1000.0, IntegratorKind::Exact).unwrap();
+    let mut sink = MemorySink::default();
+    sim.run(
+        track,
+        &RunOptions {
+            speed_kmh: speed,
+            duration_s: duration,
+            seed: 3,
+            ..RunOptions::default()
+        },
+        &mut sink,
+    )
+    .unwrap();
+    sink
+}
+
+/// Largest difference over every channel of `linear`, relative to that channel's rms.
+fn worst_difference(linear: &MemorySink, other: &MemorySink) -> f64 {
+    let layout = linear.layout.as_ref().unwrap();
+    let mut worst: f64 = 0.0;
+    for (c, ch) in layout.channels.iter().enumerate() {
+        let a = &linear.values[c];
+        let b = other.channel(&ch.name).unwrap();
+        let finite: Vec<(f64, f64)> = a
+            .iter()
+            .zip(b)
+            .filter(|(x, _)| x.is_finite())
+            .map(|(x, y)| (*x, *y))
+            .collect();
+        let rms = (finite.iter().map(|(x, _)| x * x).sum::<f64>() / finite.len() as f64).sqrt();
+        if rms == 0.0 {
+            continue;
+        }
+        for (x, y) in finite {
+            worst = worst.max((x - y).abs() / rms);
+        }
+    }
+    worst
+}
+
+/// Stops with a 1 m clearance (the largest deflection is a few cm) and one-slope curves equal
+/// to the linear dampers: every channel equals the linear run's to 1e-9 of its rms (the
+/// non-linear path steps the dense exact form, the linear path the modal form: the two agree
+/// to rounding, ~1e-12). Also on bushes (the `damper-bushes` variant: the curve as the
+/// dashpot's law).
+#[test]
+fn limits_equal_the_linear_run() {
+    let track = TrackModel::load(&data("tracks/ore-b176-high.toml")).unwrap();
+    let stops = "[bogies.secondary_bump_stop]\nclearance_m = 1.0\nstiffness_n_m = 3.0e6\nprogressive_n_m3 = 5.0e9\ndamping_n_s_m = 2.0e3\nrebound_clearance_m = 1.0\n\
+                 [bogies.primary_bump_stop]\nclearance_m = 1.0\nstiffness_n_m = 5.0e6\n";
+    let curves = "[bogies.secondary_damper_curve]\nvelocity_m_s = [0.0, 1.0]\nforce_n = [0.0, 40.0e3]\n\
+                  [bogies.primary_damper_curve]\nvelocity_m_s = [-2.0, 0.0, 2.0]\nforce_n = [-52.0e3, 0.0, 52.0e3]\n";
+    let cases = [
+        ("stops", coach_with(stops, &[])),
+        (
+            "curves",
+            coach_with(
+                curves,
+                &["secondary_damping_n_s_m", "primary_damping_n_s_m"],
+            ),
+        ),
+    ];
+    for variant in [None, Some("damper-bushes")] {
+        let base = VehicleModel::load(&data("vehicles/coach.toml"), variant).unwrap();
+        let linear = run(&base, &track, 250.0, 10.0);
+        for (name, text) in &cases {
+            let v = VehicleModel::from_text(text.clone(), &data("vehicles/coach.toml"), variant)
+                .unwrap();
+            assert!(!v.nonlinear().is_empty());
+            let other = run(&v, &track, 250.0, 10.0);
+            let worst = worst_difference(&linear, &other);
+            println!("{name} {variant:?}: worst difference {worst:.2e} of the channel rms");
+            assert!(worst < 1e-9, "{name} {variant:?}: {worst:e}");
+        }
+    }
+}
+
+/// Coach `stops-and-curves` on ORE high with the 30 mm dip at 300 km/h: the stops close (on the
+/// dip and on the roughness); the contacts and the share of time closed reported equal those
+/// counted from the secondary deflection trace (closed while the compression exceeds the 25 mm
+/// clearance, the elastomer's damping able to unload it only at the very edge), and the force
+/// channel is zero while open.
+#[test]
+fn contacts_match_the_deflection_trace() {
+    let track = TrackModel::load(&data("tracks/ore-b176-high-dip30.toml")).unwrap();
+    let v = VehicleModel::load(&data("vehicles/coach.toml"), Some("stops-and-curves")).unwrap();
+    let sim = Simulator::new(&v, 1000.0, IntegratorKind::Exact).unwrap();
+    let mut sink = MemorySink::default();
+    let result = sim
+        .run(
+            &track,
+            &RunOptions {
+                speed_kmh: 300.0,
+                duration_s: 20.0,
+                seed: 1,
+                ..RunOptions::default()
+            },
+            &mut sink,
+        )
+        .unwrap();
+    let stats = result.nonlinear.expect("non-linear statistics");
+    assert_eq!(stats.unconverged_steps, 0);
+    let clearance = 0.025;
+    let mut total = 0;
+    for side in ["front", "rear"] {
+        let d = sink
+            .channel(&format!("secondary-{side}_deflection_m"))
+            .unwrap();
+        let f = sink
+            .channel(&format!("secondary-{side}-bump-stop_force_n"))
+            .unwrap();
+        let flag = sink
+            .channel(&format!("secondary-{side}-bump-stop_closed"))
+            .unwrap();
+        let closed: Vec<bool> = d.iter().map(|x| -x > clearance).collect();
+        let mut contacts = 0;
+        for i in 1..closed.len() {
+            contacts += usize::from(closed[i] && !closed[i - 1]);
+        }
+        let share = closed.iter().filter(|c| **c).count() as f64 / closed.len() as f64;
+        let e = stats
+            .elements
+            .iter()
+            .find(|e| e.name == format!("secondary-{side} bump stop"))
+            .unwrap();
+        println!(
+            "{side}: contacts {} (trace {contacts}), closed {:.4} (trace {share:.4}), largest force {:.0} N",
+            e.contacts, e.active_share, e.max_force_n
+        );
+        assert_eq!(e.contacts as usize, contacts, "{side}");
+        assert!((e.active_share - share).abs() <= 2.0 / closed.len() as f64 * contacts as f64);
+        for i in 0..d.len() {
+            if !closed[i] {
+                assert_eq!(f[i], 0.0, "{side}: force while open at sample {i}");
+                assert_eq!(flag[i], 0.0);
+            }
+        }
+        total += contacts;
+    }
+    assert!(total >= 2, "the stops act on this track: {total}");
+}

@@ -170,3 +170,95 @@ fn contacts_match_the_deflection_trace() {
     }
     assert!(total >= 2, "the stops act on this track: {total}");
 }
+
+/// Coach `stops-and-curves` on ORE high with the 30 mm dip at 300 km/h, 60 s: the time-domain
+/// rms away from the dip (the samples from 0.5 s before the leading wheelset reaches the dip to
+/// 3 s after the last one leaves it are left out, the bounce mode's decay) against
+/// `spectrum --linearise` (statistical linearisation at the response rms), within 10 % for the
+/// raw and the Wb-weighted carbody acceleration at every position and for the secondary
+/// deflections; the linearisation converges and its probability of being past the knee matches
+/// the time domain's share to 0.05.
+#[test]
+fn time_domain_against_statistical_linearisation() {
+    use railride::linear::spectrum::SpectralGrid;
+    use railride::sim::spectral::spectral_run_with;
+    let track = TrackModel::load(&data("tracks/ore-b176-high-dip30.toml")).unwrap();
+    let v = VehicleModel::load(&data("vehicles/coach.toml"), Some("stops-and-curves")).unwrap();
+    let sim = Simulator::new(&v, 1000.0, IntegratorKind::Exact).unwrap();
+    let mut sink = MemorySink::default();
+    let speed = 300.0;
+    let result = sim
+        .run(
+            &track,
+            &RunOptions {
+                speed_kmh: speed,
+                duration_s: 60.0,
+                seed: 1,
+                ..RunOptions::default()
+            },
+            &mut sink,
+        )
+        .unwrap();
+    let vms = speed / 3.6;
+    let t_dip = (1500.0 - 10.0) / vms - result.settle_s;
+    let t_end = (1500.0 + 10.0 + 21.56) / vms - result.settle_s + 3.0;
+    let keep: Vec<bool> = sink
+        .time_s
+        .iter()
+        .map(|&t| t < t_dip - 0.5 || t > t_end)
+        .collect();
+    assert!(keep.iter().any(|k| !k), "the dip is in the record");
+    let rms = |name: &str| {
+        let x = sink.channel(name).unwrap();
+        let (s, n) = x
+            .iter()
+            .zip(&keep)
+            .filter(|(v, k)| **k && v.is_finite())
+            .fold((0.0, 0usize), |(s, n), (v, _)| (s + v * v, n + 1));
+        (s / n as f64).sqrt()
+    };
+    let spec = spectral_run_with(&v, &track, speed, &SpectralGrid::default(), true).unwrap();
+    let lin = spec.linearisation.as_ref().unwrap();
+    assert!(lin.converged, "{lin:?}");
+    let mut worst: f64 = 0.0;
+    for p in &spec.positions {
+        for (channel, spectral) in [
+            (format!("{}_az_m_s2", p.name), p.comfort.rms_m_s2),
+            (format!("{}_az_wb_m_s2", p.name), p.comfort.rms_wb_m_s2),
+        ] {
+            let time = rms(&channel);
+            let ratio = time / spectral;
+            println!("{channel}: time {time:.4}, linearised {spectral:.4}, ratio {ratio:.3}");
+            worst = worst.max((ratio - 1.0).abs());
+        }
+    }
+    for side in ["front", "rear"] {
+        let time = rms(&format!("secondary-{side}_deflection_m"));
+        let e = lin
+            .elements
+            .iter()
+            .find(|e| e.name == format!("secondary-{side} damper curve"))
+            .unwrap();
+        let ratio = time / e.deflection_rms_m;
+        println!(
+            "secondary-{side} deflection: time {time:.5} m, linearised {:.5} m, ratio {ratio:.3}",
+            e.deflection_rms_m
+        );
+        worst = worst.max((ratio - 1.0).abs());
+        let share = result
+            .nonlinear
+            .as_ref()
+            .unwrap()
+            .elements
+            .iter()
+            .find(|s| s.name == e.name)
+            .unwrap()
+            .active_share;
+        println!(
+            "  past the knee: time {share:.3}, linearised {:.3}",
+            e.probability
+        );
+        assert!((share - e.probability).abs() < 0.05);
+    }
+    assert!(worst < 0.10, "worst {worst}");
+}

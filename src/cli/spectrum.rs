@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use railride::Result;
 use railride::linear::spectrum::SpectralGrid;
 use railride::model::VehicleModel;
-use railride::sim::spectral::spectral_run;
+use railride::sim::spectral::spectral_run_with;
 use railride::track::TrackModel;
 
 use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, output_option, resolve_data_file};
@@ -29,6 +29,11 @@ pub struct Args {
     /// Plot the raw and Wb-weighted acceleration PSD per position to this SVG file.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Non-linear elements (bump stops, damper curves) by statistical linearisation at the
+    /// response rms, iterated to convergence (default: their linear part, stops open, curves at
+    /// their slope at zero).
+    #[arg(long)]
+    pub linearise: bool,
 }
 
 /// Runs the command.
@@ -55,7 +60,13 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )?);
     }
     let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
-    let result = spectral_run(&vehicle, &track, args.speed, &SpectralGrid::default())?;
+    let result = spectral_run_with(
+        &vehicle,
+        &track,
+        args.speed,
+        &SpectralGrid::default(),
+        args.linearise,
+    )?;
     if let Some(file) = psd_csv {
         railride::io::psd_csv::write_psd_csv(file, &result.spectra)?;
     }
@@ -75,7 +86,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         &result,
         || {
             format!(
-                "{} ({}) on {} at {} km/h: spectral method, {} points over {:.2}–{:.2} Hz (a_P95 taken as the rms)\n",
+                "{} ({}) on {} at {} km/h: spectral method, {} points over {:.2}–{:.2} Hz (a_P95 taken as the rms){}\n",
                 result.vehicle,
                 result.variant,
                 result.track,
@@ -83,9 +94,32 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 result.frequency_points,
                 result.frequency_range_hz.0,
                 result.frequency_range_hz.1,
+                linearisation_text(&result),
             )
         },
         result.carbody_first_bending_hz,
         &result.positions,
     )
+}
+
+/// The note on non-linear elements and the equivalents found, for the text output.
+fn linearisation_text(result: &railride::sim::spectral::SpectralResult) -> String {
+    let mut s = String::new();
+    if let Some(note) = &result.nonlinear_note {
+        s.push_str(&format!("\nnon-linear elements: {note}"));
+    }
+    if let Some(l) = &result.linearisation {
+        for e in &l.elements {
+            s.push_str(&format!(
+                "\n  {:32} rms deflection {:.2} mm, rate {:.3} m/s: k_eq {:.0} N/m, c_eq {:.0} N·s/m, P {:.4}",
+                e.name,
+                e.deflection_rms_m * 1e3,
+                e.rate_rms_m_s,
+                e.stiffness_n_m,
+                e.damping_n_s_m,
+                e.probability
+            ));
+        }
+    }
+    s
 }

@@ -2,5 +2,6 @@
 
 pub mod eigen;
 pub mod frf;
+pub mod linearise;
 pub mod modes;
 pub mod spectrum;

@@ -91,9 +91,20 @@ pub fn acceleration_psd(
     speed_m_s: f64,
     frequency_hz: &[f64],
 ) -> Result<Vec<Vec<f64>>> {
+    acceleration_psd_of(vehicle.system(), vehicle, track, speed_m_s, frequency_hz)
+}
+
+/// As [`acceleration_psd`] for the system `sys` in place of the vehicle's own (e.g. its
+/// statistically linearised equivalent, [`crate::linear::linearise`]).
+pub fn acceleration_psd_of(
+    sys: &crate::model::system::LinearSystem,
+    vehicle: &VehicleModel,
+    track: &TrackModel,
+    speed_m_s: f64,
+    frequency_hz: &[f64],
+) -> Result<Vec<Vec<f64>>> {
     let np = vehicle.positions().len();
     let outputs = vehicle.position_accelerations();
-    let sys = vehicle.system();
     let mut psd = vec![Vec::with_capacity(frequency_hz.len()); np];
     for &f in frequency_hz {
         let g = track.psd_time(f, speed_m_s).ok_or_else(|| {

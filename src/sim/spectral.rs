@@ -5,7 +5,8 @@ use serde::Serialize;
 
 use crate::comfort;
 use crate::error::Result;
-use crate::linear::spectrum::{SpectralGrid, acceleration_psd};
+use crate::linear::linearise::{Linearisation, linearise};
+use crate::linear::spectrum::{SpectralGrid, acceleration_psd_of};
 use crate::model::VehicleModel;
 use crate::sim::run::{PositionResult, check_speed};
 use crate::sim::trace::PositionSpectrum;
@@ -31,6 +32,13 @@ pub struct SpectralResult {
     pub frequency_points: usize,
     /// First symmetric bending frequency of the carbody in the coupled vehicle, Hz.
     pub carbody_first_bending_hz: Option<f64>,
+    /// For a vehicle with non-linear elements: what the frequency domain used (the linear part,
+    /// or the statistical linearisation).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nonlinear_note: Option<String>,
+    /// The statistical linearisation (`--linearise`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linearisation: Option<Linearisation>,
     /// Results per comfort position (`a_P95` taken as the rms: flagged in each).
     pub positions: Vec<PositionResult>,
     /// The PSDs per position (not in the JSON; `--psd-csv` writes them).
@@ -45,6 +53,29 @@ pub fn spectral_run(
     speed_kmh: f64,
     grid: &SpectralGrid,
 ) -> Result<SpectralResult> {
+    spectral_run_with(vehicle, track, speed_kmh, grid, false)
+}
+
+/// The note the frequency domain gives for a vehicle with non-linear elements, using its linear
+/// part; `None` for a linear vehicle.
+pub fn linear_part_note(vehicle: &VehicleModel) -> Option<String> {
+    (!vehicle.nonlinear().is_empty()).then(|| {
+        format!(
+            "linear part of {} non-linear elements: bump stops open, damper curves at their slope at zero velocity",
+            vehicle.nonlinear().len()
+        )
+    })
+}
+
+/// As [`spectral_run`]; with `linearised`, the non-linear elements by statistical linearisation
+/// at the response rms ([`crate::linear::linearise`]) instead of their linear part.
+pub fn spectral_run_with(
+    vehicle: &VehicleModel,
+    track: &TrackModel,
+    speed_kmh: f64,
+    grid: &SpectralGrid,
+    linearised: bool,
+) -> Result<SpectralResult> {
     check_speed(speed_kmh)?;
     crate::sim::run::check_track_input(vehicle)?;
     let v = speed_kmh / 3.6;
@@ -56,7 +87,23 @@ pub fn spectral_run(
         .fold(0.0, f64::max);
     let (lambda_min, lambda_max) = track.band_m();
     let freq = grid.frequencies(v, max_offset, (v / lambda_max, v / lambda_min))?;
-    let psd = acceleration_psd(vehicle, track, v, &freq)?;
+    let (sys, linearisation) = if linearised && !vehicle.nonlinear().is_empty() {
+        let (sys, l) = linearise(vehicle, track, v, &freq)?;
+        (std::borrow::Cow::Owned(sys), Some(l))
+    } else {
+        (std::borrow::Cow::Borrowed(vehicle.system()), None)
+    };
+    let nonlinear_note = match &linearisation {
+        Some(l) => Some(format!(
+            "statistical linearisation of {} non-linear elements at the response rms ({} iterations, {}converged to {:e})",
+            l.elements.len(),
+            l.iterations,
+            if l.converged { "" } else { "NOT " },
+            l.tolerance
+        )),
+        None => linear_part_note(vehicle),
+    };
+    let psd = acceleration_psd_of(&sys, vehicle, track, v, &freq)?;
     let mut positions = Vec::new();
     let mut spectra = Vec::new();
     for (p, g) in vehicle.positions().iter().zip(psd) {
@@ -83,7 +130,13 @@ pub fn spectral_run(
         variant: vehicle.variant().to_string(),
         track: track.name().to_string(),
         speed_kmh,
-        method: "spectral",
+        method: if linearisation.is_some() {
+            "spectral-linearised"
+        } else {
+            "spectral"
+        },
+        nonlinear_note,
+        linearisation,
         frequency_range_hz: (freq[0], freq[freq.len() - 1]),
         frequency_points: freq.len(),
         carbody_first_bending_hz: vehicle.carbody_first_bending_hz(),

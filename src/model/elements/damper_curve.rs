@@ -107,7 +107,8 @@ impl DamperCurve {
                 format!("must be 0 at zero velocity (a passive damper), is {f0} N"),
             ));
         }
-        if !(curve.slope_at_zero() > 0.0) {
+        let c0 = curve.slope_at_zero();
+        if c0.is_nan() || c0 <= 0.0 {
             return Err((
                 "force_n",
                 "must rise through zero velocity (slope > 0 there: the linear part's damping)"

@@ -222,6 +222,9 @@ impl BarParams {
 
 /// What carries the carbody.
 #[derive(Debug, Clone)]
+// Built once per model and never in a loop: the size difference (the bogies' curves and stops)
+// costs nothing worth a box.
+#[allow(clippy::large_enum_variant)]
 pub enum Supports {
     /// Two bogies with suspensions, wheelsets on the track.
     Bogies(BogieParams),

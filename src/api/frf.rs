@@ -131,6 +131,10 @@ pub struct FrfResult {
     pub magnitude: Vec<f64>,
     /// Phases, degrees.
     pub phase_deg: Vec<f64>,
+    /// For a vehicle with non-linear elements: the FRF is its linear part's (stops open, damper
+    /// curves at their slope at zero velocity).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nonlinear_note: Option<String>,
 }
 
 /// The frequency response of `vehicle` for `options`.
@@ -194,5 +198,6 @@ pub fn frf(vehicle: &Vehicle, options: &FrfOptions) -> Result<FrfResult> {
         frequency_hz: freqs,
         magnitude: mags,
         phase_deg: phases,
+        nonlinear_note: crate::sim::spectral::linear_part_note(model),
     })
 }

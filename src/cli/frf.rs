@@ -126,6 +126,9 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         "vehicle {} (variant {}): {what}, response at x = {} m, {}-{} Hz, {} points, unit {unit}\n",
         r.vehicle, r.variant, args.response_at, args.fmin, args.fmax, args.points
     );
+    if let Some(note) = &r.nonlinear_note {
+        text.push_str(&format!("non-linear elements: {note}\n"));
+    }
     text.push_str(&format!(
         "{:>4}  {:>12}  {:>14}\n",
         "peak", "frequency_Hz", "magnitude"

@@ -115,17 +115,18 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             .iter()
             .map(|m| json!({"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio, "label": m.label}))
             .collect();
-        return emit_json(
-            out,
-            &json!({
-                "vehicle": model.name(),
-                "variant": model.variant(),
-                "modes": modes,
-                "carbody_first_bending_hz": first,
-                "bars": bars_json(model),
-                "fe_import": fe_json(model),
-            }),
-        );
+        let mut doc = json!({
+            "vehicle": model.name(),
+            "variant": model.variant(),
+            "modes": modes,
+            "carbody_first_bending_hz": first,
+            "bars": bars_json(model),
+            "fe_import": fe_json(model),
+        });
+        if let Some(note) = railride::sim::spectral::linear_part_note(model) {
+            doc["nonlinear_note"] = note.into();
+        }
+        return emit_json(out, &doc);
     }
     let mut text = format!(
         "vehicle {} (variant {}): {} system modes\n",
@@ -150,6 +151,9 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     match first {
         Some(f) => text.push_str(&format!("carbody first bending (symmetric): {f:.4} Hz\n")),
         None => text.push_str("carbody first bending (symmetric): none (rigid carbody)\n"),
+    }
+    if let Some(note) = railride::sim::spectral::linear_part_note(model) {
+        text.push_str(&format!("non-linear elements: {note}\n"));
     }
     emit(out, &text)
 }

@@ -210,9 +210,40 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 result.settle_s,
                 result.integrator,
                 result.seed,
-            )
+            ) + &result
+                .nonlinear
+                .as_ref()
+                .map(nonlinear_text)
+                .unwrap_or_default()
         },
         result.carbody_first_bending_hz,
         &result.positions,
     )
+}
+
+/// The non-linear elements' record for the text output.
+fn nonlinear_text(s: &railride::integrate::nonlinear::NonlinearStats) -> String {
+    let mut t = format!(
+        "non-linear elements: {:.3} Newton iterations per step (at most {}, {} steps unconverged), a bump stop closed in {:.2} % of the steps\n",
+        s.mean_iterations,
+        s.max_iterations,
+        s.unconverged_steps,
+        100.0 * s.closed_share
+    );
+    t.push_str("  element                          contacts  in contact  largest force\n");
+    for e in &s.elements {
+        let what = if e.kind == "bump_stop" {
+            "in contact"
+        } else {
+            "past knee"
+        };
+        t.push_str(&format!(
+            "  {:32} {:8}  {:8.2} %  {:10.0} N  ({what})\n",
+            e.name,
+            e.contacts,
+            100.0 * e.active_share,
+            e.max_force_n
+        ));
+    }
+    t
 }

@@ -541,7 +541,9 @@ fn bad_elements_and_equipment() {
         &["equipment[1].name", "converter", "unique"],
     );
     // A variant overriding an unknown bogie key, and a variant's bad value: both name the
-    // variant (appended after the shipped seven: index 7).
+    // variant (appended after the shipped ones: its index is their count).
+    let index = coach_text().matches("[[variant]]").count();
+    let at = |field: &str| format!("variant[{index}].{field}");
     let extra = |body: &str| {
         format!(
             "{}\n[[variant]]\nname = \"extra\"\n[variant.bogies]\n{body}\n",
@@ -551,13 +553,13 @@ fn bad_elements_and_equipment() {
     bad_file(
         "unknown-bogie-key.toml",
         &extra("secondary_stifness_n_m = 1.0e6"),
-        &["variant[7].bogies", "secondary_stifness_n_m"],
+        &[at("bogies").as_str(), "secondary_stifness_n_m"],
     );
     bad_file(
         "variant-bad-series.toml",
         &extra("secondary_damper_series_stiffness_n_m = -1.0"),
         &[
-            "variant[7].bogies.secondary_damper_series_stiffness_n_m",
+            at("bogies.secondary_damper_series_stiffness_n_m").as_str(),
             "-1",
         ],
     );

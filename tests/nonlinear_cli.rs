@@ -135,3 +135,31 @@ fn bad_variant_curve() {
         ],
     );
 }
+
+/// HHT-α has no non-linear force path: a vehicle with non-linear elements and
+/// `--integrator newmark` is refused, naming the flag.
+#[test]
+fn newmark_refused_with_nonlinear_elements() {
+    let out = Command::cargo_bin("railride")
+        .unwrap()
+        .args([
+            "simulate",
+            "--speed",
+            "200",
+            "--duration",
+            "5",
+            "--variant",
+            "stops-and-curves",
+            "--integrator",
+            "newmark",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--integrator") && err.contains("exact integrator"),
+        "{err}"
+    );
+}

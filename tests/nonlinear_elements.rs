@@ -387,3 +387,59 @@ fn second_order_in_dt() {
         assert!((1.8..2.6).contains(&p), "{name}: order {p}");
     }
 }
+
+/// No chatter and no energy created at the clearance edge: a mass on a spring whose free
+/// oscillation just grazes an undamped stop (amplitude 1 µm past the clearance) for 200
+/// periods. The energy ½mv² + ½kx² + the stop's stays within 1e-6 of the start (it cannot
+/// grow), each touch is one contact (no open/closed alternation within a touch), and Newton
+/// needs at most a few iterations.
+#[test]
+fn grazing_contact_does_not_chatter() {
+    let (m, k) = (1000.0, 1.0e6);
+    let c = 0.01;
+    let amplitude = c + 1e-6;
+    let spring = Kelvin {
+        stiffness_n_m: k,
+        damping_n_s_m: 0.0,
+        loss_factor: 0.0,
+    };
+    let stop = BumpStop {
+        clearance_m: c,
+        stiffness_n_m: 5.0e6,
+        progressive_n_m3: 0.0,
+        damping_n_s_m: 0.0,
+        rebound_clearance_m: None,
+    };
+    let w = (k / m).sqrt();
+    let period = 2.0 * PI / w;
+    let dt = period / 400.0;
+    let sys = base_mass(m, &[&spring]);
+    // Start at the top of the oscillation: it reaches −amplitude half a period later.
+    let mut s = Sdof::new(&sys, vec![Nonlinear::BumpStop(stop)], dt, &[amplitude, 0.0]);
+    let e0 = 0.5 * k * amplitude * amplitude;
+    let mut worst: f64 = 0.0;
+    let periods = 200;
+    for _ in 0..periods * 400 {
+        let [_, d, _] = s.step(0.0, 0.0);
+        let x = s.state();
+        let e = 0.5 * m * x[1] * x[1] + 0.5 * k * x[0] * x[0] + stop.energy(d);
+        worst = worst.max((e - e0) / e0);
+    }
+    let st = s.ws.stats();
+    println!(
+        "grazing: {} contacts in {periods} periods, energy change {worst:.2e}, iterations ≤ {}",
+        st.elements[0].contacts, st.max_iterations
+    );
+    assert!(worst < 1e-6, "energy grew by {worst:e}");
+    assert!(
+        st.elements[0].contacts <= periods as u64,
+        "chatter: {} contacts",
+        st.elements[0].contacts
+    );
+    assert!(
+        st.elements[0].contacts >= (periods as u64) / 2,
+        "the stop is touched"
+    );
+    assert!(st.max_iterations <= 4);
+    assert_eq!(st.unconverged_steps, 0);
+}

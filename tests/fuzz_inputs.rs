@@ -158,6 +158,7 @@ fn case() -> impl Strategy<Value = Case> {
             "air-springs".to_string(),
             "damper-bushes".to_string(),
             "equipment-absorber".to_string(),
+            "stops-and-curves".to_string(),
             "bars".to_string(),
             "base".to_string(),
             "nope".to_string(),

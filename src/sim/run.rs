@@ -269,6 +269,12 @@ impl<'a> Simulator<'a> {
         })
     }
 
+    /// True when the vehicle has non-linear elements: its runs step one at a time through the
+    /// non-linear form and must not be batched with others or use linear shortcuts.
+    pub fn has_nonlinear(&self) -> bool {
+        self.nonlinear.is_some()
+    }
+
     /// The exact integrator's stepping form (`None` for HHT-α).
     pub fn stepper(&self) -> Option<&StepperInfo> {
         match &self.nonlinear {

@@ -98,7 +98,7 @@ impl Sdof {
 /// A free mass (no spring) falling at v₀ onto an undamped stop: it closes after travelling the
 /// clearance, stays in contact for half a period π·sqrt(m/k), and leaves at v₀ upwards; the
 /// energy ½mv² + ½k·p² stays at ½mv₀². Tolerances: contact instants from linear interpolation
-/// of the sampled deflection (error O(Δt²) ≈ 1e-9 s at Δt = T/1000), energy 1e-6 relative as
+/// of the sampled deflection (error O(Δt²) ≈ 1e-9 s at Δt = T/2000), energy 1e-6 relative as
 /// asked (the crossing hold keeps the impulse and its moment, so the kink costs O(Δt³)).
 #[test]
 fn mass_dropped_on_bump_stop() {
@@ -111,7 +111,7 @@ fn mass_dropped_on_bump_stop() {
         rebound_clearance_m: None,
     };
     let t_contact = PI * (m / k).sqrt();
-    let dt = t_contact / 997.0; // not a divisor of the event times
+    let dt = t_contact / 1999.0; // not a divisor of the event times
     let sys = base_mass(m, &[]);
     let mut s = Sdof::new(&sys, vec![Nonlinear::BumpStop(stop)], dt, &[0.0, -v0]);
     let e0 = 0.5 * m * v0 * v0;

@@ -443,3 +443,40 @@ fn grazing_contact_does_not_chatter() {
     assert!(st.max_iterations <= 4);
     assert_eq!(st.unconverged_steps, 0);
 }
+
+/// Order in Δt through a damped contact: a free mass dropped on a damped progressive stop; the
+/// rebound velocity after the contact for Δt … Δt/8 against Δt/128 (fitted slope). The force
+/// jumps to c_d·ṗ at the closing; the crossing hold carries that jump as a step from the
+/// crossing instant, so the order stays near 2; accepted 1.7–2.6.
+#[test]
+fn damped_contact_order_in_dt() {
+    let (m, v0) = (1000.0, 1.0);
+    let stop = BumpStop {
+        clearance_m: 0.01,
+        stiffness_n_m: 1.0e6,
+        progressive_n_m3: 1.0e9,
+        damping_n_s_m: 1.0e4,
+        rebound_clearance_m: None,
+    };
+    let sys = base_mass(m, &[]);
+    let run = |dt: f64| {
+        let mut s = Sdof::new(&sys, vec![Nonlinear::BumpStop(stop)], dt, &[0.0, -v0]);
+        let n = (0.2 / dt).round() as usize;
+        for _ in 0..n {
+            s.step(0.0, 0.0);
+        }
+        s.state()[1]
+    };
+    let dt = 1.0 / 1024.0;
+    let reference = run(dt / 128.0);
+    let hs = [1.0, 2.0, 4.0, 8.0];
+    let e: Vec<f64> = hs.iter().map(|h| (run(dt / h) - reference).abs()).collect();
+    let xs: Vec<f64> = hs.iter().map(|h: &f64| h.ln()).collect();
+    let ys: Vec<f64> = e.iter().map(|v| v.ln()).collect();
+    let (mx, my) = (xs.iter().sum::<f64>() / 4.0, ys.iter().sum::<f64>() / 4.0);
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    let p = -sxy / sxx;
+    println!("damped contact: rebound {reference:.6} m/s, errors {e:?}, fitted order {p:.2}");
+    assert!((1.7..2.6).contains(&p), "order {p}");
+}

@@ -434,7 +434,11 @@ impl NonlinearForm {
                     if std::mem::discriminant(&h) != std::mem::discriminant(&ws.hold[i]) {
                         changed = true;
                     }
-                    ws.hold[i] = h;
+                    let rho = match ws.hold[i] {
+                        Hold::Contact(_, r) => r,
+                        _ => 0.0,
+                    };
+                    ws.hold[i] = h.with_damping_share(rho);
                 }
                 if !changed {
                     break;
@@ -446,6 +450,12 @@ impl NonlinearForm {
                 ws.ev[i] = e;
                 ws.rhs[i] = -(ws.f[i] - e.f);
                 worst = worst.max(ws.rhs[i].abs());
+                // A closing's damping share, from the current iterate (frozen in the Jacobian).
+                let h = ws.hold[i].with_damping_share(e.damping_share);
+                if let (Hold::Contact(_, r0), Hold::Contact(_, r1)) = (ws.hold[i], h) {
+                    changed |= (r0 - r1).abs() > 1e-9;
+                }
+                ws.hold[i] = h;
             }
             if worst <= TOLERANCE * (1.0 + ws.f.amax()) && !changed {
                 converged = true;

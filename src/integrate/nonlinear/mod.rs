@@ -17,8 +17,9 @@
 //! the scheme is the trapezoidal rule on the force input over an exact linear step: second
 //! order. At a stop's contact or release inside a step the force's first-order hold is replaced
 //! by the one with the same impulse and first moment as the force ramp that starts (or ends) at
-//! the crossing instant located by linear interpolation of the penetration (module [`law`]):
-//! no energy is created at the edge and there is no chatter.
+//! the crossing instant located by linear interpolation of the penetration, a contact
+//! damping's jump held as a step from that instant (module `law`): no energy is created at the
+//! edge and there is no chatter.
 
 mod form;
 mod law;

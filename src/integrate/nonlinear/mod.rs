@@ -24,5 +24,8 @@
 mod form;
 mod law;
 mod solve;
+mod step;
+mod workspace;
 
-pub use form::{NonlinearForm, NonlinearStats, NonlinearWorkspace};
+pub use form::{MAX_ITERATIONS, NonlinearForm, TOLERANCE};
+pub use workspace::{ElementStats, NonlinearStats, NonlinearWorkspace};

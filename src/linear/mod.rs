@@ -3,5 +3,6 @@
 pub mod eigen;
 pub mod frf;
 pub mod golden;
+pub mod linearise;
 pub mod modes;
 pub mod spectrum;

@@ -100,6 +100,24 @@ pub fn acceleration_psd(
     )
 }
 
+/// As [`acceleration_psd`] for the system `sys` in place of the vehicle's own (e.g. its
+/// statistically linearised equivalent, [`crate::linear::linearise`]).
+pub fn acceleration_psd_of(
+    sys: &crate::model::system::LinearSystem,
+    vehicle: &VehicleModel,
+    track: &TrackModel,
+    speed_m_s: f64,
+    frequency_hz: &[f64],
+) -> Result<Vec<Vec<f64>>> {
+    output_psd_of(
+        sys,
+        track,
+        speed_m_s,
+        frequency_hz,
+        &vehicle.position_accelerations(),
+    )
+}
+
 /// One-sided PSDs of `outputs` (unit²/Hz) on the grid `frequency_hz`, for `track` at
 /// `speed_m_s`: `|H(f)|²·G_track(f)` with `H` the output's exact frequency response.
 pub fn output_psd(
@@ -109,8 +127,18 @@ pub fn output_psd(
     frequency_hz: &[f64],
     outputs: &[crate::model::system::OutputDef],
 ) -> Result<Vec<Vec<f64>>> {
+    output_psd_of(vehicle.system(), track, speed_m_s, frequency_hz, outputs)
+}
+
+/// As [`output_psd`] for the system `sys`.
+pub fn output_psd_of(
+    sys: &crate::model::system::LinearSystem,
+    track: &TrackModel,
+    speed_m_s: f64,
+    frequency_hz: &[f64],
+    outputs: &[crate::model::system::OutputDef],
+) -> Result<Vec<Vec<f64>>> {
     let np = outputs.len();
-    let sys = vehicle.system();
     let mut psd = vec![Vec::with_capacity(frequency_hz.len()); np];
     for &f in frequency_hz {
         let g = track.psd_time(f, speed_m_s).ok_or_else(|| {

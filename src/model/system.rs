@@ -401,6 +401,9 @@ pub enum ChannelGroup {
     SuspensionSecondary,
     /// Primary suspension deflections (m) and forces (N).
     SuspensionPrimary,
+    /// Non-linear elements (bump stops, damper curves): force (N), deflection (m) and flag
+    /// (1: a stop closed, a curve past its knee) per element.
+    SuspensionNonlinear,
     /// Suspended equipment: bounce (m), pitch (rad), mount deflections (m) and forces (N).
     Equipment,
     /// Anti-bending bars: axial force (N) and stress (Pa) of each bar, carbody rotations at the
@@ -424,6 +427,7 @@ impl ChannelGroup {
             ChannelGroup::Wheelset => "/wheelset",
             ChannelGroup::SuspensionSecondary => "/suspension/secondary",
             ChannelGroup::SuspensionPrimary => "/suspension/primary",
+            ChannelGroup::SuspensionNonlinear => "/suspension/nonlinear",
             ChannelGroup::Equipment => "/equipment",
             ChannelGroup::Bars => "/bars/force",
             ChannelGroup::ComfortContinuous => "/comfort/continuous",

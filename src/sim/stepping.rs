@@ -10,6 +10,7 @@ use crate::comfort::{ComfortAccumulator, ComfortGroup};
 use crate::error::Result;
 use crate::integrate::Integrator;
 use crate::integrate::block::{BLOCK_STEPS as L, BlockForm, BlockWorkspace};
+use crate::integrate::nonlinear::{NonlinearForm, NonlinearWorkspace};
 use crate::sim::SimError;
 use crate::sim::bars::BarMonitor;
 use crate::sim::trace::{TraceLayout, TraceSink};
@@ -21,6 +22,11 @@ pub(crate) enum Stepper<'f> {
     Block {
         form: &'f BlockForm,
         ws: Box<BlockWorkspace>,
+    },
+    /// Exact linear part with non-linear force inputs (Newton per step).
+    Nonlinear {
+        form: &'f NonlinearForm,
+        ws: Box<NonlinearWorkspace>,
     },
     /// Any [`Integrator`], one sample at a time.
     Sample {
@@ -48,6 +54,7 @@ impl Stepper<'_> {
     fn advance(&mut self, eta: &[f64], etad: &[f64], count: usize, rows: &[usize]) {
         match self {
             Stepper::Block { form, ws } => form.advance(ws, eta, etad, count, rows, None),
+            Stepper::Nonlinear { form, ws } => form.advance(ws, eta, etad, count, rows),
             Stepper::Sample {
                 integ,
                 y,
@@ -78,6 +85,7 @@ impl Stepper<'_> {
     fn observe(&mut self, eta: &[f64], etad: &[f64], rows: &[usize]) {
         match self {
             Stepper::Block { form, ws } => form.observe(ws, eta, etad, rows),
+            Stepper::Nonlinear { form, ws } => form.observe(ws, rows),
             Stepper::Sample {
                 integ,
                 y,
@@ -97,13 +105,22 @@ impl Stepper<'_> {
     fn output(&self, o: usize) -> &[f64] {
         match self {
             Stepper::Block { ws, .. } => ws.output(o),
+            Stepper::Nonlinear { ws, .. } => ws.output(o),
             Stepper::Sample { y, count, .. } => &y[o * L..o * L + count],
+        }
+    }
+
+    /// The record starts: statistics count from here.
+    fn start_record(&mut self) {
+        if let Stepper::Nonlinear { ws, .. } = self {
+            ws.reset_stats();
         }
     }
 
     fn is_finite(&self) -> bool {
         match self {
             Stepper::Block { ws, .. } => ws.is_finite(),
+            Stepper::Nonlinear { ws, .. } => ws.is_finite(),
             Stepper::Sample { integ, .. } => integ.is_finite(),
         }
     }
@@ -251,6 +268,9 @@ impl Loop<'_> {
     ) -> Result<()> {
         let nw = self.offsets.len();
         let last = self.n_settle + self.n_record - 1;
+        if self.n_settle <= 1 {
+            stepper.start_record();
+        }
         if self.n_settle == 0 {
             // The initial state is the record's first sample.
             self.input_at(profile, 0, &mut buf.one_eta, &mut buf.one_etad);
@@ -269,6 +289,9 @@ impl Loop<'_> {
             let recorded = k0 + 1 >= self.n_settle;
             let end = if recorded { last } else { self.n_settle - 1 };
             let count = (end - k0).min(L);
+            if recorded && k0 + 1 == self.n_settle && self.n_settle > 1 {
+                stepper.start_record();
+            }
             self.inputs_block(profile, k0 + 1, count, buf);
             stepper.advance(
                 &buf.eta,

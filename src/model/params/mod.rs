@@ -350,6 +350,9 @@ impl BarParams {
 
 /// What carries the carbody.
 #[derive(Debug, Clone)]
+// Built once per model and never in a loop: the size difference (the bogies' curves and stops)
+// costs nothing worth a box.
+#[allow(clippy::large_enum_variant)]
 pub enum Supports {
     /// Two bogies with suspensions, wheelsets on the track.
     Bogies(BogieParams),
@@ -358,7 +361,7 @@ pub enum Supports {
 }
 
 /// Bogies, suspensions and wheelsets.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct BogieParams {
     /// Half pivot distance `a_c`, m.
     pub half_pivot_m: f64,
@@ -384,6 +387,14 @@ pub struct BogieParams {
     pub c_primary: f64,
     /// Elastic wheelsets: `(mass kg, contact stiffness N/m)`; `None`: rigid on the track.
     pub elastic_wheelset: Option<(f64, f64)>,
+    /// Secondary dampers' curve per bogie (`c_secondary` is then its slope at zero).
+    pub secondary_damper_curve: Option<crate::model::elements::DamperCurve>,
+    /// Primary dampers' curve per wheelset (`c_primary` is then its slope at zero).
+    pub primary_damper_curve: Option<crate::model::elements::DamperCurve>,
+    /// Secondary bump stops per bogie.
+    pub secondary_bump_stop: Option<crate::model::elements::BumpStop>,
+    /// Primary bump stops per wheelset.
+    pub primary_bump_stop: Option<crate::model::elements::BumpStop>,
 }
 
 /// A spring to the ground.

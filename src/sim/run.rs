@@ -242,7 +242,7 @@ impl<'a> Simulator<'a> {
             let form =
                 NonlinearForm::new(vehicle.system(), &ss, &outputs, vehicle.nonlinear(), dt)?;
             let info = StepperInfo {
-                form: "nonlinear",
+                form: "nonlinear".into(),
                 states: ss.state_size(),
                 condition: None,
                 reason: Some(format!(

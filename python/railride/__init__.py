@@ -165,10 +165,11 @@ def simulate(
     return Simulation(result, t, chans)
 
 
-def spectrum(vehicle: Vehicle, track: Track, speed_kmh: float) -> Spectrum:
+def spectrum(vehicle: Vehicle, track: Track, speed_kmh: float, linearise: bool = False) -> Spectrum:
     """The comfort indices and PSDs of the spectral (frequency-domain) response, as
-    ``railride spectrum``."""
-    result, spectra = _railride._spectrum(vehicle, track, float(speed_kmh))
+    ``railride spectrum``; ``linearise``: bump stops and damper curves by statistical
+    linearisation at the response rms (``--linearise``), else their linear part."""
+    result, spectra = _railride._spectrum(vehicle, track, float(speed_kmh), bool(linearise))
     return Spectrum(result, spectra)
 
 

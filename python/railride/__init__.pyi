@@ -42,7 +42,9 @@ def simulate(
     hht_alpha: float = 0.0,
     settle_s: Optional[float] = None,
 ) -> Simulation: ...
-def spectrum(vehicle: Vehicle, track: Track, speed_kmh: float) -> Spectrum: ...
+def spectrum(
+    vehicle: Vehicle, track: Track, speed_kmh: float, linearise: bool = False
+) -> Spectrum: ...
 def sweep(
     vehicle: Vehicle,
     track: Track,

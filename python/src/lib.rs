@@ -309,14 +309,16 @@ fn _simulate(
 
 /// _spectrum(...) -> (result dict, {position: {frequency_hz, psd, psd_wb}}).
 #[pyfunction]
+#[pyo3(signature = (vehicle, track, speed_kmh, linearise = false))]
 fn _spectrum(
     py: Python<'_>,
     vehicle: &Vehicle,
     track: &Track,
     speed_kmh: f64,
+    linearise: bool,
 ) -> PyResult<(Py<PyAny>, Py<PyAny>)> {
     let r = py
-        .detach(|| api::spectrum(&vehicle.inner, &track.inner, speed_kmh))
+        .detach(|| api::spectrum_with(&vehicle.inner, &track.inner, speed_kmh, linearise))
         .map_err(py_err)?;
     let result = json_of(py, &r)?;
     let d = PyDict::new(py);

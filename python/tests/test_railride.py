@@ -111,6 +111,18 @@ def test_simulate_to_pandas(coach, track):
     assert df["centre_az_m_s2"].tolist() == run["centre_az_m_s2"].tolist()
 
 
+def test_spectrum_linearise_equals_cli(cli, coach_path):
+    """spectrum(linearise=True) on the coach with bump stops and blow-off dampers equals
+    `railride spectrum --linearise --json`, which reports a converged linearisation."""
+    dip = str(Path(coach_path).parent.parent / "tracks" / "ore-b176-high-dip30.toml")
+    v = railride.Vehicle(coach_path, "stops-and-curves")
+    s = railride.spectrum(v, railride.Track(dip), 300, linearise=True)
+    doc = cli.json("spectrum", coach_path, dip, "--speed", "300", "--variant", "stops-and-curves",
+                   "--linearise")
+    assert s.result == doc
+    assert doc["method"] == "spectral-linearised" and doc["linearisation"]["converged"]
+
+
 def test_spectrum_equals_cli(cli, coach_path, track_path, track):
     """spectrum: the result equals `railride spectrum --json`; PSD arrays per position."""
     v = railride.Vehicle(coach_path, "bars-10hz")

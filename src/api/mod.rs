@@ -17,7 +17,7 @@ use std::sync::Arc;
 pub use frf::{FREQUENCY_RANGE_HZ, FrfInput, FrfOptions, FrfResult, frf};
 pub use run::{
     Simulation, SweepOptions, TrackProfile, comfort_signal, comfort_signals, simulate, spectrum,
-    sweep, track_profile,
+    spectrum_with, sweep, track_profile,
 };
 
 use crate::error::Result;

@@ -8,7 +8,7 @@ use crate::comfort::record::{Axis, RecordComfort, RecordEvaluator};
 use crate::error::{Invalid, Result};
 use crate::linear::spectrum::SpectralGrid;
 use crate::sim::run::{RunOptions, RunResult, Simulator, check_speed};
-use crate::sim::spectral::{SpectralResult, spectral_run};
+use crate::sim::spectral::SpectralResult;
 use crate::sim::sweep::{Method, Sweep, SweepOutput};
 use crate::sim::trace::{RunInfo, RunSummary, TraceLayout, TraceSink};
 use crate::track::{Excitation, Extension};
@@ -102,11 +102,23 @@ pub fn simulate(
 
 /// The spectral method for `vehicle` on `track` at `speed_kmh` (as `railride spectrum`).
 pub fn spectrum(vehicle: &Vehicle, track: &Track, speed_kmh: f64) -> Result<SpectralResult> {
-    spectral_run(
+    spectrum_with(vehicle, track, speed_kmh, false)
+}
+
+/// As [`spectrum`]; with `linearise`, non-linear elements by statistical linearisation at the
+/// response rms (as `railride spectrum --linearise`).
+pub fn spectrum_with(
+    vehicle: &Vehicle,
+    track: &Track,
+    speed_kmh: f64,
+    linearise: bool,
+) -> Result<SpectralResult> {
+    crate::sim::spectral::spectral_run_with(
         vehicle.model(),
         track.model(),
         speed_kmh,
         &SpectralGrid::default(),
+        linearise,
     )
 }
 

@@ -38,6 +38,14 @@ pub struct Args {
     /// Bar diameters A:B:STEP, m (default 0.005 to 0.300 in 5 mm steps; from 2·wall for a tube).
     #[arg(long)]
     pub diameters: Option<String>,
+    /// Anchor half-spacings A:B:STEP (or H), m: the anchor pair at L/2 ∓ h, searched with the
+    /// diameter (default: the file's anchors).
+    #[arg(long, allow_hyphen_values = true)]
+    pub anchors: Option<String>,
+    /// Bar offsets below the neutral axis A:B:STEP (or E), m, searched with the diameter
+    /// (default: the file's offset).
+    #[arg(long, allow_hyphen_values = true)]
+    pub offset: Option<String>,
     /// Tube wall thickness, m: size a tube of this wall instead of the file's section.
     #[arg(long, allow_negative_numbers = true)]
     pub wall_thickness: Option<f64>,

@@ -4,7 +4,9 @@
 use railride::io::plot::{Panel, Series, plot_panels};
 use railride::model::VehicleModel;
 use railride::model::design::design_params;
-use railride::sim::design::{DesignProblem, DesignResult, Index, Objective, parse_diameters};
+use railride::sim::design::{
+    DesignProblem, DesignResult, Index, Layout, Objective, layouts, parse_diameters,
+};
 use railride::sim::sweep::parse_speeds;
 use railride::track::TrackModel;
 use railride::{Invalid, Result};
@@ -34,6 +36,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         bars.section.wall_thickness_m = Some(t);
     }
     let min_d = bars.section.min_diameter_m();
+    let file_bars = bars.clone();
     let diameters_m = match &args.diameters {
         Some(d) => parse_diameters(d)?,
         None => parse_diameters(&format!("{}:0.3:0.005", min_d.max(0.0) + 0.005))?,
@@ -92,6 +95,12 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )
         .into());
     }
+    let layouts = layouts(
+        &params,
+        &file_bars,
+        args.anchors.as_deref(),
+        args.offset.as_deref(),
+    )?;
     let mut bare = params.clone();
     bare.bars = None;
     let base = VehicleModel::from_params(bare, name.clone(), "base", &args.vehicle, text.clone())?;
@@ -107,6 +116,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         objective,
         speeds_kmh,
         diameters_m,
+        layouts,
         max_added_mass_kg: args.max_added_mass_kg,
         confirm_duration_s: args.confirm_duration,
         seed: args.seed,
@@ -137,6 +147,19 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         );
     }
     emit(out, &text_report(&name, &variant, &track, &problem, &r))
+}
+
+fn layout_text(l: &Option<Layout>) -> String {
+    l.map(|l| {
+        format!(
+            "anchors {:.3}–{:.3} m (bar length {:.3} m), offset {:.3} m",
+            l.x1_m,
+            l.x2_m,
+            l.x2_m - l.x1_m,
+            l.offset_m
+        )
+    })
+    .unwrap_or_default()
 }
 
 fn label(i: Index) -> &'static str {
@@ -181,6 +204,15 @@ fn text_report(
             .unwrap_or_else(|| "-".into())
     ));
     s.push_str(&format!(
+        "  layout: {}{}\n",
+        layout_text(&b.layout),
+        if p.layouts.len() > 1 {
+            format!(" (best of {} layouts)", p.layouts.len())
+        } else {
+            String::new()
+        }
+    ));
+    s.push_str(&format!(
         "  objective {:.4} (spectral), {:.4} (time domain, a_P95 as rms), base coach {:.4}\n",
         b.objective, r.confirmed_objective, r.base.objective
     ));
@@ -213,6 +245,12 @@ fn text_report(
 
 fn plots(dir: &std::path::Path, p: &DesignProblem, r: &DesignResult) -> Result<()> {
     let l = label(p.index);
+    // The objective against the diameter at the chosen layout.
+    let at_best: Vec<_> = r
+        .grid
+        .iter()
+        .filter(|c| c.layout == r.best.layout)
+        .collect();
     let series = |label: &str, pts: Vec<(f64, f64)>| Series {
         label: label.to_string(),
         points: pts,
@@ -226,24 +264,25 @@ fn plots(dir: &std::path::Path, p: &DesignProblem, r: &DesignResult) -> Result<(
         "bar diameter (mm)",
         &[Panel {
             title: format!(
-                "{} ({}), {:?} over {} speeds",
+                "{} ({}), {:?} over {} speeds, {}",
                 p.name,
                 p.variant,
                 p.objective,
-                p.speeds_kmh.len()
+                p.speeds_kmh.len(),
+                layout_text(&r.best.layout)
             ),
             y_label: l.to_string(),
             series: vec![
                 series(
                     "bars",
-                    r.grid
+                    at_best
                         .iter()
                         .map(|c| (c.diameter_m * 1e3, c.objective))
                         .collect(),
                 ),
                 series(
                     "base (no bars)",
-                    r.grid
+                    at_best
                         .iter()
                         .map(|c| (c.diameter_m * 1e3, r.base.objective))
                         .collect(),

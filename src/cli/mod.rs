@@ -135,6 +135,8 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("minimise", "--minimise"),
     ("objective", "--objective"),
     ("diameters_m", "--diameters"),
+    ("anchor_half_spacing_m", "--anchors"),
+    ("bar_offset_m", "--offset"),
     ("max_added_mass_kg", "--max-added-mass-kg"),
     ("wall_thickness_m", "--wall-thickness"),
     ("position", "--position"),

@@ -4,20 +4,28 @@
 //!
 //! - Each candidate is the vehicle with its bars resized by [`BarParams::sized`] (stiffness,
 //!   mass and bar beams follow the diameter), evaluated by the spectral method at every speed.
-//! - Search: the diameters of the grid `A:B:STEP` (rayon, one model per diameter, results in
-//!   grid order: bit-identical for any thread count), then a golden-section refinement between
-//!   the neighbours of the best grid point (the objective is smooth and unimodal there); the
-//!   refined diameter is kept only if it improves on the grid's best.
+//! - Layouts ([`layout`]): the anchor pair and the offset may be searched too; the grid is
+//!   layouts (anchors outer, offsets inner) × diameters, the diameter fastest.
+//! - Search: every point of the grid (rayon, one model per point, results in grid order:
+//!   bit-identical for any thread count), then at each layout a golden-section refinement of
+//!   the diameter between the neighbours of that layout's best grid point (the objective is
+//!   smooth and unimodal there; kept only if it improves), and the best refined layout wins.
+//!   Refining every layout, not only the grid's best one, matters under a mass cap: the grid
+//!   compares layouts at diameters that sit at different distances below the cap (on the
+//!   shipped coach, 1000 kg, front anchor 4.5–8.5 m, a 20-mm grid picks the front anchor at
+//!   7.5 m where the refined optimum is at 8.5 m).
 //! - Confirmation: the chosen design and the base vehicle are run in the time domain at every
 //!   speed. The spectral method takes `a_P95` as the rms of the Wb-weighted acceleration, so the
 //!   like-for-like check of the spectral objective is the time-domain objective with the same
 //!   definition (`N_MV^Z = 6·rms_Wb`, …); the EN 12299 value of the record (95th percentile of
 //!   5-s rms values) is reported beside it.
 
+mod layout;
 mod types;
 
 use rayon::prelude::*;
 
+pub use layout::{Layout, layouts, parse_grid};
 pub use types::{Candidate, Confirmation, DesignResult, Index, Objective, parse_diameters};
 
 use crate::comfort::PositionComfort;
@@ -54,6 +62,8 @@ pub struct DesignProblem {
     pub speeds_kmh: Vec<f64>,
     /// Diameters of the grid, m.
     pub diameters_m: Vec<f64>,
+    /// Layouts of the grid (one: the file's anchors and offset).
+    pub layouts: Vec<Layout>,
     /// Cap on the bars' total mass, kg.
     pub max_added_mass_kg: Option<f64>,
     /// Time-domain confirmation: duration of each run, s.
@@ -75,10 +85,15 @@ impl DesignProblem {
         })
     }
 
-    /// The candidate vehicle with bars of diameter `d`.
-    pub fn vehicle(&self, d: f64) -> Result<VehicleModel> {
+    /// The bars of layout `l` and diameter `d`.
+    fn sized(&self, l: &Layout, d: f64) -> Result<BarParams> {
+        Ok(l.apply(self.bars()?).sized(d))
+    }
+
+    /// The candidate vehicle with bars of layout `l` and diameter `d`.
+    pub fn vehicle(&self, l: &Layout, d: f64) -> Result<VehicleModel> {
         let mut p = self.params.clone();
-        p.bars = Some(self.bars()?.sized(d));
+        p.bars = Some(self.sized(l, d)?);
         VehicleModel::from_params(
             p,
             self.name.clone(),
@@ -98,12 +113,13 @@ impl DesignProblem {
             .collect()
     }
 
-    /// Evaluates the design of diameter `d` by the spectral method.
-    pub fn evaluate(&self, d: f64, track: &TrackModel) -> Result<Candidate> {
-        let v = self.vehicle(d)?;
+    /// Evaluates the design of layout `l` and diameter `d` by the spectral method.
+    pub fn evaluate(&self, l: &Layout, d: f64, track: &TrackModel) -> Result<Candidate> {
+        let v = self.vehicle(l, d)?;
         let per_speed = self.indices(&v, track)?;
         Ok(Candidate {
             diameter_m: d,
+            layout: Some(*l),
             added_mass_kg: v.bars().map_or(0.0, |b| b.bar_mass_kg),
             first_bending_hz: v.carbody_first_bending_hz(),
             objective: self.objective.of(&per_speed),
@@ -117,9 +133,15 @@ impl DesignProblem {
 
     /// Runs the search and the confirmation (on the current rayon pool).
     pub fn solve(&self, track: &TrackModel) -> Result<DesignResult> {
-        let bars = self.bars()?;
+        let nd = self.diameters_m.len();
         if let Some(cap) = self.max_added_mass_kg {
-            let lightest = bars.sized(self.diameters_m[0]).bar_mass_kg;
+            let lightest = self
+                .layouts
+                .iter()
+                .map(|l| Ok(self.sized(l, self.diameters_m[0])?.bar_mass_kg))
+                .collect::<Result<Vec<f64>>>()?
+                .into_iter()
+                .fold(f64::INFINITY, f64::min);
             if lightest > cap {
                 return Err(Invalid::option(
                     "max_added_mass_kg",
@@ -132,73 +154,37 @@ impl DesignProblem {
                 .into());
             }
         }
-        let grid: Vec<Candidate> = self
-            .diameters_m
-            .par_iter()
-            .map(|&d| self.evaluate(d, track))
+        // Layout-major, diameter fastest; collected in grid order.
+        let grid: Vec<Candidate> = (0..self.layouts.len() * nd)
+            .into_par_iter()
+            .map(|i| self.evaluate(&self.layouts[i / nd], self.diameters_m[i % nd], track))
+            .collect::<Result<_>>()?;
+        // Each layout's diameter refined (in parallel, in layout order), the best one wins:
+        // refining only at the grid's best layout would compare the layouts at grid diameters
+        // that sit at different distances below the mass cap.
+        let refined: Vec<Option<(Candidate, usize)>> = (0..self.layouts.len())
+            .into_par_iter()
+            .map(|li| self.refine(li, &grid[li * nd..(li + 1) * nd], track))
             .collect::<Result<_>>()?;
         let mut evaluations = grid.len() * self.speeds_kmh.len();
-        let best_i = (0..grid.len())
-            .filter(|&i| self.feasible(&grid[i]))
-            .fold(None, |b: Option<usize>, i| match b {
-                Some(j) if grid[j].objective <= grid[i].objective => Some(j),
-                _ => Some(i),
-            })
-            .ok_or_else(|| {
-                Invalid::option(
-                    "max_added_mass_kg",
-                    self.max_added_mass_kg.unwrap_or(0.0),
-                    "no design of the grid meets it",
-                )
-            })?;
-        let mut best = grid[best_i].clone();
-        // Golden-section refinement between the neighbours (within the mass cap).
-        let lo = if best_i > 0 {
-            grid[best_i - 1].diameter_m
-        } else {
-            best.diameter_m
-        };
-        let mut hi = if best_i + 1 < grid.len() {
-            grid[best_i + 1].diameter_m
-        } else {
-            best.diameter_m
-        };
-        if let Some(cap) = self.max_added_mass_kg
-            && bars.sized(hi).bar_mass_kg > cap
-        {
-            // The cap binds between the best grid point and the next: search up to the
-            // diameter whose bars weigh exactly the cap.
-            let rho = bars.section.density_kg_m3.unwrap_or(0.0);
-            let area = cap / (f64::from(bars.count) * rho * (bars.x2_m - bars.x1_m));
-            hi = bars
-                .section
-                .diameter_for_area(area)
-                .clamp(best.diameter_m, hi);
-        }
-        if hi > lo {
-            // Maximise −objective; every candidate evaluated is kept, the best one wins.
-            let mut seen: Vec<Candidate> = Vec::new();
-            crate::linear::golden::golden_max(
-                |d| {
-                    let c = self.evaluate(d, track)?;
-                    let o = -c.objective;
-                    seen.push(c);
-                    Ok::<f64, crate::Error>(o)
-                },
-                lo,
-                hi,
-                1e-3 * (hi - lo) / hi,
-            )?;
-            evaluations += seen.len() * self.speeds_kmh.len();
-            for c in seen {
-                if c.objective < best.objective {
-                    best = c;
-                }
+        let mut best: Option<Candidate> = None;
+        for (c, n) in refined.into_iter().flatten() {
+            evaluations += n * self.speeds_kmh.len();
+            if best.as_ref().is_none_or(|b| c.objective < b.objective) {
+                best = Some(c);
             }
         }
+        let best = best.ok_or_else(|| {
+            Invalid::option(
+                "max_added_mass_kg",
+                self.max_added_mass_kg.unwrap_or(0.0),
+                "no design of the grid meets it",
+            )
+        })?;
         let base_per = self.indices(&self.base, track)?;
         let base = Candidate {
             diameter_m: 0.0,
+            layout: None,
             added_mass_kg: 0.0,
             first_bending_hz: self.base.carbody_first_bending_hz(),
             objective: self.objective.of(&base_per),
@@ -224,6 +210,76 @@ impl DesignProblem {
         })
     }
 
+    /// The best design of layout `li` (its grid row `row`, by diameter): the row's best
+    /// feasible point, then a golden-section refinement of the diameter between its neighbours
+    /// (within the mass cap), kept only if it improves; with the refinement's evaluations.
+    /// `None` when no point of the row meets the mass cap.
+    fn refine(
+        &self,
+        li: usize,
+        row: &[Candidate],
+        track: &TrackModel,
+    ) -> Result<Option<(Candidate, usize)>> {
+        let Some(di) =
+            (0..row.len())
+                .filter(|&i| self.feasible(&row[i]))
+                .fold(None, |b: Option<usize>, i| match b {
+                    Some(j) if row[j].objective <= row[i].objective => Some(j),
+                    _ => Some(i),
+                })
+        else {
+            return Ok(None);
+        };
+        let layout = self.layouts[li];
+        let bars = layout.apply(self.bars()?);
+        let mut best = row[di].clone();
+        let lo = if di > 0 {
+            row[di - 1].diameter_m
+        } else {
+            best.diameter_m
+        };
+        let mut hi = if di + 1 < row.len() {
+            row[di + 1].diameter_m
+        } else {
+            best.diameter_m
+        };
+        if let Some(cap) = self.max_added_mass_kg
+            && bars.sized(hi).bar_mass_kg > cap
+        {
+            // The cap binds between the best grid point and the next: search up to the
+            // diameter whose bars weigh exactly the cap.
+            let rho = bars.section.density_kg_m3.unwrap_or(0.0);
+            let area = cap / (f64::from(bars.count) * rho * (bars.x2_m - bars.x1_m));
+            hi = bars
+                .section
+                .diameter_for_area(area)
+                .clamp(best.diameter_m, hi);
+        }
+        if hi <= lo {
+            return Ok(Some((best, 0)));
+        }
+        // Maximise −objective; every candidate evaluated is kept, the best one wins.
+        let mut seen: Vec<Candidate> = Vec::new();
+        crate::linear::golden::golden_max(
+            |d| {
+                let c = self.evaluate(&layout, d, track)?;
+                let o = -c.objective;
+                seen.push(c);
+                Ok::<f64, crate::Error>(o)
+            },
+            lo,
+            hi,
+            1e-3 * (hi - lo) / hi,
+        )?;
+        let n = seen.len();
+        for c in seen {
+            if c.objective < best.objective {
+                best = c;
+            }
+        }
+        Ok(Some((best, n)))
+    }
+
     /// Time-domain runs of the chosen design and the base vehicle at every speed (in parallel,
     /// results in speed order).
     fn confirm(
@@ -232,7 +288,10 @@ impl DesignProblem {
         base: &Candidate,
         track: &TrackModel,
     ) -> Result<(Vec<Confirmation>, f64)> {
-        let design = self.vehicle(best.diameter_m)?;
+        let layout = best.layout.ok_or_else(|| {
+            Invalid::option("bars", "none", "the chosen design has no bar layout")
+        })?;
+        let design = self.vehicle(&layout, best.diameter_m)?;
         let run = |v: &VehicleModel, speed: f64| -> Result<crate::sim::run::RunResult> {
             let fs = crate::sim::run::required_sample_rate(v).max(1000.0);
             let sim = Simulator::new(v, fs, crate::integrate::IntegratorKind::Exact)?;

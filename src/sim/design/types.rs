@@ -73,6 +73,8 @@ impl Objective {
 pub struct Candidate {
     /// Bar diameter, m.
     pub diameter_m: f64,
+    /// Anchors and offset (`None`: the vehicle without bars).
+    pub layout: Option<super::Layout>,
     /// Bars' total mass, kg.
     pub added_mass_kg: f64,
     /// First bending frequency, Hz.
@@ -129,33 +131,8 @@ pub struct DesignResult {
     pub evaluations: usize,
 }
 
-/// Parses a diameter grid `A:B:STEP` (m): `A ≥ 0`, `B ≥ A`, `STEP > 0`, at most 1000 points.
+/// Parses a diameter grid `A:B:STEP` (m): `A ≥ 0`, `B ≥ A`, `STEP > 0`, `B ≤ 10 m`, at most
+/// 1000 points.
 pub fn parse_diameters(text: &str) -> Result<Vec<f64>> {
-    let bad = |rule: &str| Invalid::option("diameters_m", text, rule.to_string());
-    let nums: Vec<f64> = text
-        .split(':')
-        .map(|p| p.trim().parse::<f64>())
-        .collect::<std::result::Result<_, _>>()
-        .map_err(|_| bad("must be A:B:STEP (diameters in m)"))?;
-    let [a, b, step] = nums.as_slice() else {
-        return Err(bad("must be A:B:STEP (diameters in m)").into());
-    };
-    let (a, b, step) = (*a, *b, *step);
-    if !(a.is_finite() && b.is_finite() && step.is_finite()) {
-        return Err(bad("must be finite numbers").into());
-    }
-    if a < 0.0 || step <= 0.0 {
-        return Err(bad("A must be ≥ 0 m and STEP > 0 m").into());
-    }
-    if b < a {
-        return Err(bad("empty range: B must be ≥ A").into());
-    }
-    if b > 10.0 {
-        return Err(bad("diameters must not exceed 10 m").into());
-    }
-    let count = ((b - a) / step + 1e-9).floor() + 1.0;
-    if count > 1000.0 {
-        return Err(bad("more than 1000 diameters: use a larger STEP").into());
-    }
-    Ok((0..count as usize).map(|i| a + step * i as f64).collect())
+    super::parse_grid("diameters_m", text, "m", (0.0, false, 10.0))
 }

@@ -12,6 +12,8 @@ use railride::sim::run::{RunOptions, Simulator};
 use railride::sim::trace::MemorySink;
 use railride::track::TrackModel;
 
+mod layout;
+
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }

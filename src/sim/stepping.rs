@@ -6,7 +6,7 @@
 //! the HHT-α integrator steps sample by sample behind the same interface. Nothing allocates in
 //! the loop: every buffer is sized before the first block.
 
-use crate::comfort::ComfortAccumulator;
+use crate::comfort::{ComfortAccumulator, ComfortGroup};
 use crate::error::Result;
 use crate::integrate::Integrator;
 use crate::integrate::block::{BLOCK_STEPS as L, BlockForm, BlockWorkspace};
@@ -152,6 +152,22 @@ impl Loop<'_> {
         }
     }
 
+    /// [`input_at`](Self::input_at) for the `count` steps from step `k`, into the block's
+    /// input rows (the same numbers), the track sampled a wheelset's block at a time.
+    fn inputs_block(&self, profile: &mut ProfileStream, k: usize, count: usize, buf: &mut Buffers) {
+        for (j, d) in self.offsets.iter().enumerate() {
+            let s = &mut buf.s[..count];
+            for (b, s) in s.iter_mut().enumerate() {
+                *s = self.distance(k + b) - d;
+            }
+            let (eta, etad) = (&mut buf.eta[j * L..], &mut buf.etad[j * L..]);
+            profile.elevation_and_slope_block(s, eta, etad);
+            for e in &mut etad[..count] {
+                *e *= self.v;
+            }
+        }
+    }
+
     /// Runs the loop: steps `1 … n_settle + n_record − 1`; the record keeps steps
     /// `n_settle … n_settle + n_record − 1` (the initial state too when there is no settling),
     /// sent to `comfort` (one accumulator per comfort position; `outputs.1[i]` is position i's
@@ -198,10 +214,42 @@ impl Loop<'_> {
             values: vec![0.0; layout.channels.len()],
             one_eta: vec![0.0; nw],
             one_etad: vec![0.0; nw],
+            s: vec![0.0; L],
         };
         if self.n_record == 0 {
             return Ok(());
         }
+        // The positions' weighting filters run side by side; their state goes back to the
+        // accumulators at the end.
+        let mut group = ComfortGroup::new(comfort, L);
+        let ran = self.blocks(
+            profile,
+            stepper,
+            (comfort, &mut group),
+            (n_out, rows, &acc_slot),
+            &mut buf,
+            layout,
+            sink,
+            &mut bars,
+        );
+        group.finish(comfort);
+        ran
+    }
+
+    /// The blocks of [`run`](Self::run).
+    #[allow(clippy::too_many_arguments)]
+    fn blocks(
+        &self,
+        profile: &mut ProfileStream,
+        stepper: &mut Stepper<'_>,
+        (comfort, group): (&mut [ComfortAccumulator], &mut ComfortGroup),
+        (n_out, rows, acc_slot): (usize, &[usize], &[usize]),
+        buf: &mut Buffers,
+        layout: &TraceLayout,
+        sink: &mut dyn TraceSink,
+        bars: &mut Option<BarFeed<'_>>,
+    ) -> Result<()> {
+        let nw = self.offsets.len();
         let last = self.n_settle + self.n_record - 1;
         if self.n_settle == 0 {
             // The initial state is the record's first sample.
@@ -212,7 +260,7 @@ impl Loop<'_> {
             }
             stepper.observe(&buf.eta, &buf.etad, rows);
             self.record(
-                stepper, comfort, &acc_slot, n_out, 0, 1, &mut buf, layout, sink, &mut bars,
+                stepper, comfort, group, acc_slot, n_out, 0, 1, buf, layout, sink, bars,
             )?;
         }
         let mut k0 = 0; // the current state is step k0
@@ -221,13 +269,7 @@ impl Loop<'_> {
             let recorded = k0 + 1 >= self.n_settle;
             let end = if recorded { last } else { self.n_settle - 1 };
             let count = (end - k0).min(L);
-            for b in 0..count {
-                self.input_at(profile, k0 + 1 + b, &mut buf.one_eta, &mut buf.one_etad);
-                for j in 0..nw {
-                    buf.eta[j * L + b] = buf.one_eta[j];
-                    buf.etad[j * L + b] = buf.one_etad[j];
-                }
-            }
+            self.inputs_block(profile, k0 + 1, count, buf);
             stepper.advance(
                 &buf.eta,
                 &buf.etad,
@@ -248,14 +290,15 @@ impl Loop<'_> {
             self.record(
                 stepper,
                 comfort,
-                &acc_slot,
+                group,
+                acc_slot,
                 n_out,
                 k0 + 1 - count,
                 count,
-                &mut buf,
+                buf,
                 layout,
                 sink,
-                &mut bars,
+                bars,
             )?;
         }
         Ok(())
@@ -268,6 +311,7 @@ impl Loop<'_> {
         &self,
         stepper: &Stepper<'_>,
         comfort: &mut [ComfortAccumulator],
+        group: &mut ComfortGroup,
         acc_slot: &[usize],
         n_out: usize,
         first: usize,
@@ -280,18 +324,14 @@ impl Loop<'_> {
         let nw = self.offsets.len();
         let np = comfort.len();
         let records = !buf.cc.is_empty() || (np == 0 && sink.records());
-        for (i, acc) in comfort.iter_mut().enumerate() {
-            let cc_i = if records {
-                Some(&mut buf.cc[i * L..i * L + count])
-            } else {
-                None
-            };
-            acc.push_block(
-                stepper.output(acc_slot[i]),
-                &mut buf.wb[i * L..i * L + count],
-                cc_i,
-            );
-        }
+        let cc = if records { Some(&mut buf.cc[..]) } else { None };
+        group.push_block(
+            comfort,
+            |i| &stepper.output(acc_slot[i])[..count],
+            &mut buf.wb,
+            cc,
+            L,
+        );
         for b in 0..count {
             let k = first + b;
             let bad = (0..np).find(|&i| {
@@ -346,7 +386,8 @@ pub(crate) struct BarFeed<'m> {
 }
 
 /// The loop's buffers, sized once: the block's inputs (wheelset-major), Wb-weighted samples and
-/// `Cc(t)` per position (position-major), one sample's trace values, one step's inputs.
+/// `Cc(t)` per position (position-major), one sample's trace values, one step's inputs, one
+/// wheelset's distances.
 struct Buffers {
     eta: Vec<f64>,
     etad: Vec<f64>,
@@ -355,4 +396,6 @@ struct Buffers {
     values: Vec<f64>,
     one_eta: Vec<f64>,
     one_etad: Vec<f64>,
+    /// One wheelset's distances over the block.
+    s: Vec<f64>,
 }

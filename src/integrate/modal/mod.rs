@@ -24,15 +24,24 @@
 //!   amplified by up to `cond(T)`; each step's relative rounding is ≈ 10⁻¹⁶ and a lightly damped
 //!   mode accumulates it over ≈ 1/(ζωΔt) steps (≈ 10³ for the coach's bounce at 1 kHz), so
 //!   `cond(T) ≤ 10⁴` keeps the worst-case disagreement with the dense stepper near 10⁻⁸ and the
-//!   typical one (random-walk accumulation) near 10⁻¹¹; the shipped vehicles and variants have cond(T)
-//!   = 2·10²–7.4·10³ (`tests/integrate_modal.rs`), and agree with the dense form to ≤ 7·10⁻¹²;
-//! - an entry of `T⁻¹ΦT` outside the blocks exceeds [`DROP_REL`]·max|Λ|;
+//!   typical one (random-walk accumulation) near 10⁻¹¹. When the transform of `A` has cond above
+//!   [`BALANCE_ABOVE`] (10³), `T` is also computed for the balanced matrix `D⁻¹AD` ([`balance`]:
+//!   powers of two equalising row and column norms, exact) and the better-conditioned form is
+//!   kept; the bound applies to the condition of the transform used. The shipped vehicles and
+//!   variants have cond = 7–2.8·10² (unbalanced up to 7.4·10³, `damper-bushes`, now 97;
+//!   `tests/integrate_modal.rs`), and agree with the dense form to ≤ 7·10⁻¹²;
+//! - an entry of `T⁻¹ΦT` outside the blocks exceeds [`DROP_REL`]·max|Λ| after one refinement
+//!   step of the subspaces (`refine`: a Sylvester solve per pair of blocks, which takes the
+//!   residue of the inverse iteration — up to a few 10⁻¹² relative when the model spans
+//!   0.5–1000 Hz — down to the rounding of forming `T⁻¹ΦT`);
 //! - a cluster larger than [`ModalBlocks::MAX_CLUSTER`].
 
+mod balance;
 pub mod decompose;
+mod refine;
 
 use nalgebra::DMatrix;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::integrate::block::{BlockForm, Transition};
 use crate::integrate::exact::Discretisation;
@@ -46,13 +55,14 @@ pub const MAX_CONDITION: f64 = 1e4;
 pub const DROP_REL: f64 = 1e-12;
 
 /// Which stepper a run uses, and why (reported in the run's JSON).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepperInfo {
     /// `modal` (block-diagonal, O(n) per step) or `dense` (O(n²)).
-    pub form: &'static str,
+    pub form: std::borrow::Cow<'static, str>,
     /// State size n_s.
     pub states: usize,
-    /// 1-norm condition number of the modal transform (when one was computed).
+    /// 1-norm condition number of the modal transform of the balanced state matrix (when one
+    /// was computed; see `balance`).
     pub condition: Option<f64>,
     /// Why the dense form is used (when it is).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -91,6 +101,10 @@ impl ModalBlocks {
     }
 }
 
+/// Above this condition number of the unbalanced transform the balanced one is tried too
+/// (and kept when better conditioned).
+pub const BALANCE_ABOVE: f64 = 1e3;
+
 /// Which stepping form to build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FormChoice {
@@ -113,7 +127,7 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
             &ss.out_x,
             &ss.out_u,
             StepperInfo {
-                form: "dense",
+                form: "dense".into(),
                 states: ns,
                 condition,
                 reason,
@@ -123,20 +137,54 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
     if choice == FormChoice::Dense {
         return dense(Some("requested".into()), None);
     }
-    let dec = match decompose::decompose(&ss.a) {
-        Ok(d) => d,
-        Err(r) => return dense(Some(format!("no modal transform: {r:?}")), None),
+    // Unbalanced first; when its transform is poorly conditioned (or refused), the balanced
+    // matrix D⁻¹AD (T = D T_b, see `balance`); the better-conditioned modal form is kept.
+    let plain = modal_form(ss, disc, None);
+    let plain = match plain {
+        Ok(f) if f.info.condition.is_some_and(|c| c <= BALANCE_ABOVE) => return f,
+        other => other,
     };
+    let balanced = modal_form(ss, disc, Some(balance::balance(&ss.a)));
+    match (plain, balanced) {
+        (Ok(p), Ok(b)) => {
+            if b.info.condition < p.info.condition {
+                b
+            } else {
+                p
+            }
+        }
+        (Ok(f), Err(_)) | (Err(_), Ok(f)) => f,
+        (Err((reason, cond)), Err(_)) => dense(Some(reason), cond),
+    }
+}
+
+/// The modal form from the decomposition of `A` (`balanced = None`) or of the balanced
+/// `D⁻¹AD` (`Some((D⁻¹AD, d))`), or why not (reason, condition).
+fn modal_form(
+    ss: &StateSpace,
+    disc: &Discretisation,
+    balanced: Option<(DMatrix<f64>, Vec<f64>)>,
+) -> Result<BlockForm, (String, Option<f64>)> {
+    let ns = ss.a.nrows();
+    let mut dec = match &balanced {
+        None => decompose::decompose(&ss.a),
+        Some((a_b, _)) => decompose::decompose(a_b),
+    }
+    .map_err(|r| (format!("no modal transform: {r:?}"), None))?;
+    if let Some((_, d)) = &balanced {
+        for (i, &di) in d.iter().enumerate() {
+            dec.t.row_mut(i).scale_mut(di);
+            dec.t_inv.column_mut(i).scale_mut(1.0 / di);
+        }
+    }
     let cond = dec.condition;
     if cond > MAX_CONDITION {
-        return dense(
-            Some(format!(
-                "modal transform ill-conditioned: cond = {cond:.3e} > {MAX_CONDITION:.0e}"
-            )),
+        return Err((
+            format!("modal transform ill-conditioned: cond = {cond:.3e} > {MAX_CONDITION:.0e}"),
             Some(cond),
-        );
+        ));
     }
-    let lam = &dec.t_inv * &disc.phi * &dec.t;
+    let mut lam = &dec.t_inv * &disc.phi * &dec.t;
     let scale = lam
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()))
@@ -151,38 +199,52 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
         if split || c.size == sub {
             blocks.extend((0..c.size / sub).map(|i| (c.start + i * sub, sub)));
         } else if c.size > ModalBlocks::MAX_CLUSTER {
-            return dense(
-                Some(format!(
-                    "a cluster of {} nearly repeated eigenvalues",
-                    c.size
-                )),
+            return Err((
+                format!("a cluster of {} nearly repeated eigenvalues", c.size),
                 Some(cond),
-            );
+            ));
         } else {
             blocks.push((c.start, c.size));
         }
     }
-    let mut dropped = 0.0f64;
     let mut owner = vec![0usize; ns];
     for (k, &(s, n)) in blocks.iter().enumerate() {
         owner[s..s + n].fill(k);
     }
-    for i in 0..ns {
-        for j in 0..ns {
-            if owner[i] != owner[j] {
-                dropped = dropped.max(lam[(i, j)].abs());
+    let off_max = |lam: &DMatrix<f64>| {
+        let mut dropped = 0.0f64;
+        for i in 0..ns {
+            for j in 0..ns {
+                if owner[i] != owner[j] {
+                    dropped = dropped.max(lam[(i, j)].abs());
+                }
+            }
+        }
+        dropped
+    };
+    let mut dropped = off_max(&lam);
+    // Above the bound, one refinement step of the subspaces (see `refine`): T ← T(I + X).
+    if dropped > tol {
+        let x = refine::correction(&lam, &blocks, 1e-15 * scale);
+        let ix = DMatrix::identity(ns, ns) + x;
+        if let Some(ix_inv) = ix.clone().try_inverse() {
+            let (t, t_inv) = (&dec.t * &ix, ix_inv * &dec.t_inv);
+            let lam_r = &t_inv * &disc.phi * &t;
+            let refined = off_max(&lam_r);
+            if refined < dropped {
+                (dec.t, dec.t_inv, lam, dropped) = (t, t_inv, lam_r, refined);
             }
         }
     }
     // NaN (a non-finite transform) fails as well.
     if dropped.is_nan() || dropped > tol {
-        return dense(
-            Some(format!(
+        return Err((
+            format!(
                 "T⁻¹ΦT outside the blocks reaches {:.2e} of its largest entry (> {DROP_REL:.0e})",
                 dropped / scale
-            )),
+            ),
             Some(cond),
-        );
+        ));
     }
     // Stepping order: the pairs' first states, their second states, the 1×1, the clusters.
     let pairs: Vec<usize> = blocks
@@ -220,19 +282,19 @@ pub fn block_form(ss: &StateSpace, disc: &Discretisation, choice: FormChoice) ->
             })
             .collect(),
     };
-    BlockForm::new(
+    Ok(BlockForm::new(
         Transition::Modal(modal),
         Some((t, t_inv)),
         disc,
         &ss.out_x,
         &ss.out_u,
         StepperInfo {
-            form: "modal",
+            form: "modal".into(),
             states: ns,
             condition: Some(cond),
             reason: None,
         },
-    )
+    ))
 }
 
 /// True when the 2-column block at `start` is one complex vector's `[Re v, Im v]`.

@@ -46,14 +46,7 @@ impl StateSpace {
         let nw = system.wheelsets();
         let nz = system.internal_states();
         let ns = 2 * n + nz;
-        let chol = system.mass.clone().cholesky().ok_or_else(|| {
-            Invalid::new(
-                "model",
-                "mass matrix",
-                "M",
-                "must be symmetric positive definite",
-            )
-        })?;
+        let chol = mass_cholesky(system)?;
         let minv_k = chol.solve(&system.stiffness);
         let minv_c = chol.solve(&system.damping_time);
         let minv_ev = chol.solve(&system.track_velocity);
@@ -198,4 +191,19 @@ fn check_len(o: &OutputDef, n: usize, nz: usize, nw: usize) -> Result<()> {
         )
         .into())
     }
+}
+
+/// The Cholesky factor of `system`'s mass matrix; an error if it is not positive definite.
+pub(crate) fn mass_cholesky(
+    system: &LinearSystem,
+) -> Result<nalgebra::linalg::Cholesky<f64, nalgebra::Dyn>> {
+    system.mass.clone().cholesky().ok_or_else(|| {
+        Invalid::new(
+            "model",
+            "mass matrix",
+            "M",
+            "must be symmetric positive definite",
+        )
+        .into()
+    })
 }

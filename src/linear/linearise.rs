@@ -23,8 +23,9 @@
 
 use serde::Serialize;
 
-use crate::error::{Invalid, Result};
+use crate::error::Result;
 use crate::linear::frf::track_response;
+use crate::linear::spectrum::track_psd_time;
 use crate::model::VehicleModel;
 use crate::model::elements::{Joint, Nonlinear};
 use crate::model::system::{ChannelGroup, LinearSystem, OutputDef, Quantity};
@@ -153,14 +154,7 @@ fn rms(
     let mut var = 0.0;
     let mut prev: Option<(f64, f64)> = None;
     for &f in freq {
-        let g = track.psd_time(f, v).ok_or_else(|| {
-            Invalid::new(
-                track.source_path().display().to_string(),
-                "profile",
-                "measured",
-                "the spectral method needs a track given by a PSD",
-            )
-        })?;
+        let g = track_psd_time(track, f, v)?;
         let h = track_response(sys, std::slice::from_ref(o), f, v)[0];
         let w = if rate {
             2.0 * std::f64::consts::PI * f

@@ -141,18 +141,25 @@ pub fn output_psd_of(
     let np = outputs.len();
     let mut psd = vec![Vec::with_capacity(frequency_hz.len()); np];
     for &f in frequency_hz {
-        let g = track.psd_time(f, speed_m_s).ok_or_else(|| {
-            Invalid::new(
-                track.source_path().display().to_string(),
-                "profile",
-                "measured",
-                "the spectral method needs a track given by a PSD",
-            )
-        })?;
+        let g = track_psd_time(track, f, speed_m_s)?;
         let h = track_response(sys, outputs, f, speed_m_s);
         for (p, hp) in psd.iter_mut().zip(&h) {
             p.push(hp.norm_sqr() * g);
         }
     }
     Ok(psd)
+}
+
+/// The track's one-sided PSD in time at `f` Hz and `speed_m_s`; an error naming the track file
+/// for a measured profile (the spectral method needs a PSD).
+pub fn track_psd_time(track: &TrackModel, f: f64, speed_m_s: f64) -> Result<f64> {
+    track.psd_time(f, speed_m_s).ok_or_else(|| {
+        Invalid::new(
+            track.source_path().display().to_string(),
+            "profile",
+            "measured",
+            "the spectral method needs a track given by a PSD",
+        )
+        .into()
+    })
 }

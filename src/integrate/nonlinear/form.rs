@@ -66,14 +66,7 @@ impl NonlinearForm {
         let nw = ss.wheelsets();
         let ns = ss.state_size();
         let nf = elements.len();
-        let chol = system.mass.clone().cholesky().ok_or_else(|| {
-            Invalid::new(
-                "model",
-                "mass matrix",
-                "M",
-                "must be symmetric positive definite",
-            )
-        })?;
+        let chol = crate::integrate::state_space::mass_cholesky(system)?;
         let cz_inv = if ss.internal_states() > 0 {
             system
                 .internal

@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{colour, linear_range, log_range, nothing, plot_err};
+use super::{colour, legend_box, line_with_legend, linear_range, log_range, nothing, plot_err};
 use crate::error::Result;
 use crate::io::atomic::write_atomic;
 
@@ -105,13 +105,7 @@ pub fn plot_frf(
                 }))
                 .map_err(&err)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(&err)?;
+        legend_box(&mut chart, SeriesLabelPosition::LowerLeft, None).map_err(&err)?;
         root.present().map_err(&err)?;
     }
     write_atomic(path, svg.as_bytes())
@@ -212,13 +206,7 @@ fn draw_mode(
             .legend(|(x, y)| Rectangle::new([(x + 5, y - 4), (x + 15, y + 4)], BLACK.filled()));
     }
     if legend {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 11))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
+        legend_box(&mut chart, SeriesLabelPosition::UpperRight, Some(11))?;
     }
     Ok(())
 }
@@ -286,23 +274,9 @@ pub fn plot_psd_panels(path: &Path, title: &str, positions: &[PsdPanel]) -> Resu
                 .draw()
                 .map_err(&err)?;
             for (k, (label, pts)) in ["raw", "Wb-weighted"].iter().zip(d).enumerate() {
-                let c = colour(k);
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
-                    .map_err(&err)?
-                    .label(*label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                    });
+                line_with_legend(&mut chart, label, pts.clone(), colour(k)).map_err(&err)?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .label_font(("sans-serif", 11))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(&err)?;
+            legend_box(&mut chart, SeriesLabelPosition::LowerLeft, Some(11)).map_err(&err)?;
         }
         root.present().map_err(&err)?;
     }

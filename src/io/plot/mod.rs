@@ -66,6 +66,48 @@ pub(crate) fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> IoError
     }
 }
 
+/// Draws `points` as a line of colour `c` with a legend entry `label` (a short line segment).
+pub(crate) fn line_with_legend<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    label: &str,
+    points: Vec<(X::ValueType, Y::ValueType)>,
+    c: RGBColor,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged,
+    Y: Ranged,
+    X::ValueType: Clone + 'static,
+    Y::ValueType: Clone + 'static,
+{
+    chart
+        .draw_series(LineSeries::new(points, c.stroke_width(2)))?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    Ok(())
+}
+
+/// The legend box every plot uses, at `position`; `font` sets a smaller label font.
+pub(crate) fn legend_box<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    font: Option<u32>,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+{
+    let mut labels = chart.configure_series_labels();
+    labels
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK);
+    if let Some(size) = font {
+        labels.label_font(("sans-serif", size));
+    }
+    labels.draw()
+}
+
 /// The error of a plot with no drawable data (`what` says which).
 pub(crate) fn nothing(path: &Path, what: &str) -> crate::Error {
     IoError::Plot {
@@ -190,12 +232,7 @@ fn draw_comfort_panel(
         chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, c.filled())))?;
     }
     if !panel.series.is_empty() {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
+        legend_box(&mut chart, SeriesLabelPosition::UpperLeft, None)?;
     }
     Ok(())
 }
@@ -246,22 +283,9 @@ pub fn plot_psd_overlay(
             .draw()
             .map_err(&err)?;
         for (i, ((label, _, _), pts)) in series.iter().zip(data).enumerate() {
-            let c = colour(i);
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(&err)?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+            line_with_legend(&mut chart, label, pts, colour(i)).map_err(&err)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(&err)?;
+        legend_box(&mut chart, SeriesLabelPosition::UpperRight, None).map_err(&err)?;
         root.present().map_err(&err)?;
     }
     write_atomic(path, svg.as_bytes())

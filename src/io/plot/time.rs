@@ -4,7 +4,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{colour, linear_range, nothing, plot_err};
+use super::{colour, legend_box, line_with_legend, linear_range, nothing, plot_err};
 use crate::error::Result;
 use crate::io::atomic::write_atomic;
 
@@ -81,22 +81,9 @@ pub fn plot_time_series(
             .draw()
             .map_err(&err)?;
         for (i, ((label, _), pts)) in series.iter().zip(data).enumerate() {
-            let c = colour(i);
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(&err)?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+            line_with_legend(&mut chart, label, pts, colour(i)).map_err(&err)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(&err)?;
+        legend_box(&mut chart, SeriesLabelPosition::UpperRight, None).map_err(&err)?;
         root.present().map_err(&err)?;
     }
     write_atomic(path, svg.as_bytes())

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use rustfft::Fft;
 use rustfft::num_complex::Complex64;
 
-use crate::track::profile::{Profile, hermite};
+use crate::track::profile::{Profile, hermite, periodic_block, periodic_cell};
 use crate::track::psd::Psd;
 use crate::track::synth;
 
@@ -136,19 +136,29 @@ impl Blocks {
         let Some(slot) = self.slots.iter().find(|s| s.index == Some(k)) else {
             return (f64::NAN, f64::NAN);
         };
-        let n = self.n;
-        let u = (s_m - self.block_start(k)) / self.spacing_m;
-        // `rem_euclid` is the identity on [0, n) (fmod is exact).
-        let u = if (0.0..n as f64).contains(&u) {
-            u
-        } else {
-            u.rem_euclid(n as f64)
-        };
-        let u = if u.is_finite() { u } else { 0.0 };
-        let i = (u as usize).min(n - 1); // u ∈ [0, n]: truncation is the floor
-        let t = (u - i as f64).clamp(0.0, 1.0);
-        let (a, b) = (slot.data[i], slot.data[(i + 1) % n]);
+        let (i, j, t) = periodic_cell((s_m - self.block_start(k)) / self.spacing_m, self.n);
+        let (a, b) = (slot.data[i], slot.data[j]);
         hermite(self.spacing_m, t, a.re, a.im, b.re, b.im)
+    }
+
+    /// [`base`](Self::base) of block k at each of `s_m` (all in its owned range past the
+    /// cross-fade, so the block alone gives the random part there), into `z` and `slope` (same
+    /// length), by [`periodic_block`]; `false` (nothing written) when block k is not held.
+    pub(super) fn base_block(&self, k: u64, s_m: &[f64], z: &mut [f64], slope: &mut [f64]) -> bool {
+        let Some(slot) = self.slots.iter().find(|s| s.index == Some(k)) else {
+            return false;
+        };
+        let d = &slot.data[..self.n];
+        periodic_block(
+            self.block_start(k),
+            self.spacing_m,
+            self.n,
+            |i| (d[i].re, d[i].im),
+            s_m,
+            z,
+            slope,
+        );
+        true
     }
 
     /// Random part of the stream at `s_m`, cross-fades included.

@@ -61,7 +61,7 @@ use blocks::{Blocks, Slot};
 
 use super::defect::Defect;
 use super::model::{Excitation, MIN_PERIOD_IN_LAMBDA_MAX, TrackModel, check_spacing_for_band};
-use super::profile::Profile;
+use super::profile::{Profile, overlay_defects};
 use super::synth;
 use crate::error::{Invalid, Result};
 
@@ -294,33 +294,52 @@ impl ProfileStream {
     }
 
     /// [`elevation_and_slope`](Self::elevation_and_slope) at each of the distances `s_m`
-    /// (non-decreasing, as a run's wheelset moves), into `z` and `slope`: the same numbers,
-    /// with the stream's dispatch done once for the whole slice when it lies in the one-shot
-    /// first block or a fixed profile.
+    /// (monotone, as a run's wheelset moves: a block of steps), into `z` and `slope`: the same
+    /// interpolant, to rounding ([`Profile::elevation_and_slope_block`]), for a slice that lies
+    /// in a fixed profile, in the one-shot first block, or in one streamed block past its
+    /// cross-fade; a slice reaching into a cross-fade is read sample by sample.
     pub fn elevation_and_slope_block(&mut self, s_m: &[f64], z: &mut [f64], slope: &mut [f64]) {
         let (z, slope) = (&mut z[..s_m.len()], &mut slope[..s_m.len()]);
-        let fixed = match &self.kind {
-            Kind::Fixed(p) => Some(p),
-            Kind::Blocks(b) => match (&b.first, s_m.first(), s_m.last()) {
-                (Some(p), Some(&s0), Some(&s1))
-                    if b.first_is_profile && b.block_of(s0) == 0 && b.block_of(s1) == 0 =>
-                {
-                    Some(p)
-                }
-                _ => None,
-            },
+        let (Some(&first), Some(&last)) = (s_m.first(), s_m.last()) else {
+            return;
         };
-        match fixed {
-            Some(p) => {
-                for ((&s, z), m) in s_m.iter().zip(z.iter_mut()).zip(slope.iter_mut()) {
-                    (*z, *m) = p.elevation_and_slope(s);
-                }
+        // A monotone slice lies between its ends.
+        let (lo, hi) = if first <= last {
+            (first, last)
+        } else {
+            (last, first)
+        };
+        if lo.is_nan() || hi.is_nan() {
+            return self.each(s_m, z, slope);
+        }
+        let b = match &mut self.kind {
+            Kind::Fixed(p) => return p.elevation_and_slope_block(s_m, z, slope),
+            Kind::Blocks(b) => b,
+        };
+        let k = b.block_of(lo);
+        if k != b.block_of(hi) {
+            return self.each(s_m, z, slope);
+        }
+        if k == 0
+            && b.first_is_profile
+            && let Some(p) = &b.first
+        {
+            // The one-shot profile, with its own defects.
+            return p.elevation_and_slope_block(s_m, z, slope);
+        }
+        if k == 0 || lo - b.block_start(k) >= b.overlap_m {
+            b.hold(k);
+            if b.base_block(k, s_m, z, slope) {
+                return overlay_defects(&self.defects, s_m, z, slope);
             }
-            None => {
-                for ((&s, z), m) in s_m.iter().zip(z.iter_mut()).zip(slope.iter_mut()) {
-                    (*z, *m) = self.elevation_and_slope(s);
-                }
-            }
+        }
+        self.each(s_m, z, slope)
+    }
+
+    /// [`elevation_and_slope`](Self::elevation_and_slope) sample by sample.
+    fn each(&mut self, s_m: &[f64], z: &mut [f64], slope: &mut [f64]) {
+        for ((&s, z), m) in s_m.iter().zip(z.iter_mut()).zip(slope.iter_mut()) {
+            (*z, *m) = self.elevation_and_slope(s);
         }
     }
 

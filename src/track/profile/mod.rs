@@ -13,6 +13,10 @@
 //! 300 km/h and 1 kHz) and holds it linearly in time; with the default grid (λ_min/10) the
 //! Hermite cubic is resolved far below that hold's own error.
 
+mod block;
+
+pub(crate) use block::{overlay_defects, periodic_block};
+
 use super::defect::Defect;
 
 /// How the profile continues outside its grid.
@@ -181,42 +185,58 @@ impl Profile {
         let u = (s_m - self.start_m) / self.spacing_m;
         match self.extension {
             Extension::Periodic => {
-                let nf = n as f64;
-                // `rem_euclid` returns u itself for 0 ≤ u < n (fmod is exact): skip it there.
-                let mut w = if (0.0..nf).contains(&u) {
-                    u
-                } else {
-                    u.rem_euclid(nf)
-                };
-                if !w.is_finite() {
-                    w = 0.0;
-                }
-                // `rem_euclid` may round up to exactly n.
-                // w ∈ [0, n]: truncation is the floor (no libm call).
-                let i = (w as usize).min(n - 1);
-                let t = (w - i as f64).clamp(0.0, 1.0);
-                Located::Inside {
-                    i,
-                    // (i + 1) mod n without an integer division.
-                    j: if i + 1 == n { 0 } else { i + 1 },
-                    t,
-                }
+                let (i, j, t) = periodic_cell(u, n);
+                Located::Inside { i, j, t }
             }
-            Extension::Hold => {
-                if u < 0.0 || u.is_nan() {
-                    return Located::Held(0);
-                }
-                if u > (n - 1) as f64 {
-                    return Located::Held(n - 1);
-                }
-                let i = (u as usize).min(n - 2); // u ∈ [0, n − 1]: truncation is the floor
-                Located::Inside {
-                    i,
-                    j: i + 1,
-                    t: (u - i as f64).min(1.0),
-                }
-            }
+            Extension::Hold => hold_cell(u, n),
         }
+    }
+}
+
+/// The interval of a periodic grid of `n` nodes holding grid coordinate `u` = (s − x₀)/Δx:
+/// nodes i, j = (i + 1) mod n and the local coordinate t ∈ [0, 1] (a non-finite `u` reads node 0).
+#[inline(always)]
+pub(crate) fn periodic_cell(u: f64, n: usize) -> (usize, usize, f64) {
+    if (0.0..(n - 1) as f64).contains(&u) {
+        // Inside the grid (the common case): what the general case below gives there, without
+        // its checks — floor(u) < n − 1 and t = u − floor(u) ∈ [0, 1) exactly.
+        let i = u as i64; // i64, not usize: conversions to and from f64 of one instruction
+        return (i as usize, i as usize + 1, u - i as f64);
+    }
+    let nf = n as f64;
+    // `rem_euclid` returns u itself for 0 ≤ u < n (fmod is exact): skip it there.
+    let mut w = if (0.0..nf).contains(&u) {
+        u
+    } else {
+        u.rem_euclid(nf)
+    };
+    if !w.is_finite() {
+        w = 0.0;
+    }
+    // `rem_euclid` may round up to exactly n. w ∈ [0, n] (n ≤ 2²⁵): truncation through i64 is
+    // the floor, without the saturating checks of a conversion to usize.
+    let i = (w as i64 as usize).min(n - 1);
+    let t = (w - i as f64).clamp(0.0, 1.0);
+    // (i + 1) mod n without an integer division.
+    (i, if i + 1 == n { 0 } else { i + 1 }, t)
+}
+
+/// The interval of a held (measured) grid of `n` ≥ 2 nodes holding grid coordinate `u`, or the
+/// end node held before (after) the grid.
+#[inline(always)]
+fn hold_cell(u: f64, n: usize) -> Located {
+    if u < 0.0 || u.is_nan() {
+        return Located::Held(0);
+    }
+    if u > (n - 1) as f64 {
+        return Located::Held(n - 1);
+    }
+    // u ∈ [0, n − 1]: truncation is the floor.
+    let i = (u as i64 as usize).min(n - 2);
+    Located::Inside {
+        i,
+        j: i + 1,
+        t: (u - i as f64).min(1.0),
     }
 }
 

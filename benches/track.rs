@@ -1,6 +1,7 @@
 //! Track synthesis: 10 km of ORE B176 low level at 0.05 m spacing (200 000 points; the grid is
 //! the smallest even 5-smooth size ≥ 200 000), and the evaluation of elevation and slope as the
-//! integrator reads them (1 kHz at 300 km/h over the same 10 km).
+//! integrator reads them (1 kHz at 300 km/h over the same 10 km): per sample and, side by side,
+//! a block of steps at a time as the time loop reads them.
 
 use std::path::Path;
 
@@ -33,6 +34,39 @@ fn synthesis(c: &mut Criterion) {
             })
         },
     );
+    // The simulator's read, side by side: per sample (the reference) and a block of 100 steps
+    // at a time (what the time loop uses), the same 120 000 distances.
+    let mut group = c.benchmark_group("track under a wheelset, 10 km at 300 km/h, 1 kHz");
+    group.bench_function("per sample (elevation_and_slope)", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for k in 0..steps {
+                let (z, m) = profile.elevation_and_slope(k as f64 * ds);
+                acc += z + m;
+            }
+            acc
+        })
+    });
+    group.bench_function("blocks of 100 (elevation_and_slope_block)", |b| {
+        let (mut s, mut z, mut m) = (vec![0.0; 100], vec![0.0; 100], vec![0.0; 100]);
+        b.iter(|| {
+            let mut acc = 0.0;
+            for k0 in (0..steps).step_by(100) {
+                let count = 100.min(steps - k0);
+                for (b, s) in s[..count].iter_mut().enumerate() {
+                    *s = (k0 + b) as f64 * ds;
+                }
+                profile.elevation_and_slope_block(&s[..count], &mut z, &mut m);
+                acc += z[..count]
+                    .iter()
+                    .zip(&m[..count])
+                    .map(|(z, m)| z + m)
+                    .sum::<f64>();
+            }
+            acc
+        })
+    });
+    group.finish();
 }
 
 criterion_group!(benches, synthesis);

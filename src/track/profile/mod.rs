@@ -55,14 +55,18 @@ impl Profile {
     ) -> Profile {
         debug_assert_eq!(base.len(), base_slope.len());
         debug_assert!(base.len() >= 2 && spacing_m > 0.0);
-        let samples = base
-            .iter()
-            .enumerate()
-            .map(|(i, z)| {
-                let x = start_m + i as f64 * spacing_m;
-                z + defects.iter().map(|d| d.elevation(x)).sum::<f64>()
-            })
-            .collect();
+        let samples = if defects.is_empty() {
+            // z + (an empty sum) is z.
+            base.clone()
+        } else {
+            base.iter()
+                .enumerate()
+                .map(|(i, z)| {
+                    let x = start_m + i as f64 * spacing_m;
+                    z + defects.iter().map(|d| d.elevation(x)).sum::<f64>()
+                })
+                .collect()
+        };
         Profile {
             start_m,
             spacing_m,

@@ -9,7 +9,8 @@
 //! - [`psd`]: ORE B176 / ERRI low and high level, FRA classes 1–6, TB/T 3352, tabulated; one-sided
 //!   in Ω (rad/m); conversions to cycle/m and to time frequency at a speed.
 //! - [`synth`]: random-phase inverse FFT over the band, ChaCha20-seeded, bit-reproducible.
-//! - [`Profile`]: cubic Hermite between nodes with exact node slopes; slope = d(elevation)/ds.
+//! - [`Profile`]: cubic Hermite between nodes with exact node slopes; slope = d(elevation)/ds;
+//!   read per sample (the reference) or a block of steps at a time (the time loop).
 //! - [`measured`]: a CSV of distance and elevation, resampled to the run's grid.
 //! - [`defect`]: raised-cosine dips and bumps superposed on the profile.
 //! - [`stream`]: the profile of a run of any length in bounded memory: the one-shot synthesis

@@ -154,12 +154,17 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             "--plot",
         )?);
     }
+    // The spectra (and so the Wb-weighted Welch PSDs) only for --psd-csv, --plot and --mcap.
+    let mut spectra_sink = railride::sim::trace::SpectraSink::default();
     let mut sinks: Vec<&mut dyn TraceSink> = Vec::new();
     if let Some(s) = csv.as_mut() {
         sinks.push(s);
     }
     if let Some(s) = mcap.as_mut() {
         sinks.push(s);
+    }
+    if psd_csv.is_some() || args.plot.is_some() {
+        sinks.push(&mut spectra_sink);
     }
     let mut tee = railride::sim::trace::Tee::new(sinks);
     let result = sim.run(&track, &options, &mut tee)?;
@@ -169,18 +174,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     if let Some(s) = mcap {
         s.close()?;
     }
-    let spectra: Vec<_> = result
-        .positions
-        .iter()
-        .filter_map(|p| {
-            Some(railride::sim::trace::PositionSpectrum {
-                position: p.name.clone(),
-                frequency_hz: p.comfort.psd.as_ref()?.frequency_hz.clone(),
-                psd: p.comfort.psd.as_ref()?.density.clone(),
-                psd_wb: p.comfort.psd_wb.as_ref()?.density.clone(),
-            })
-        })
-        .collect();
+    let spectra = spectra_sink.spectra;
     if let Some(file) = psd_csv {
         railride::io::psd_csv::write_psd_csv(file, &spectra)?;
     }

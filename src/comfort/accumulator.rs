@@ -1,6 +1,7 @@
 //! Streaming comfort evaluation of one position's vertical acceleration trace.
 
 use crate::comfort::stats::{quantile_linear, sperling_wz_lines, sperling_wz_rms};
+use crate::comfort::windows::FiveSecondWindows;
 use crate::comfort::{
     ComfortError, P95, PositionComfort, SPECTRAL_BAND_HZ, block_len, comfort_welch_segment,
     en12299_scale, iso2631_scale, sperling_comfort_scale,
@@ -11,6 +12,10 @@ use crate::signal::{Discretisation, SosFilter, Weighting, WelchAccumulator};
 /// Streaming comfort evaluation at one position: push acceleration samples (m/s²) as they are
 /// produced; memory is bounded (the list of 5-s block rms values, a 5-s ring of squared Wb
 /// samples for `Cc(t)`, and two Welch accumulators of one 5-s segment each).
+///
+/// The Welch PSD of the raw signal is always estimated (it gives `wz_lines`); the one of the
+/// Wb-weighted signal only for a consumer of spectra (see [`with_wb_psd`](Self::with_wb_psd)):
+/// it is as costly as the rest of the evaluation together.
 #[derive(Debug, Clone)]
 pub struct ComfortAccumulator {
     fs_hz: f64,
@@ -23,17 +28,11 @@ pub struct ComfortAccumulator {
     sum_sq_wb: f64,
     sum_sq_wk: f64,
     sum_sq_bs: f64,
-    block_len: usize,
-    block_sum: f64,
-    block_fill: usize,
-    blocks: Vec<f64>,
-    ring: Vec<f64>,
-    ring_pos: usize,
-    ring_sum: f64,
-    ring_full: bool,
-    cc_max_sq: f64,
+    /// 5-s blocks and the `Cc(t)` window of the Wb-weighted signal.
+    windows: FiveSecondWindows,
     welch_raw: WelchAccumulator,
-    welch_wb: WelchAccumulator,
+    /// `None` when the Wb-weighted PSD is not asked for.
+    welch_wb: Option<WelchAccumulator>,
     first_nonfinite: Option<(u64, f64)>,
 }
 
@@ -85,17 +84,9 @@ impl ComfortAccumulator {
             sum_sq_wb: 0.0,
             sum_sq_wk: 0.0,
             sum_sq_bs: 0.0,
-            block_len: n_block,
-            block_sum: 0.0,
-            block_fill: 0,
-            blocks: Vec::new(),
-            ring: vec![0.0; n_block],
-            ring_pos: 0,
-            ring_sum: 0.0,
-            ring_full: false,
-            cc_max_sq: 0.0,
+            windows: FiveSecondWindows::new(n_block),
             welch_raw: WelchAccumulator::new(fs_hz, nperseg, noverlap)?,
-            welch_wb: WelchAccumulator::new(fs_hz, nperseg, noverlap)?,
+            welch_wb: Some(WelchAccumulator::new(fs_hz, nperseg, noverlap)?),
             first_nonfinite: None,
         })
     }
@@ -103,6 +94,23 @@ impl ComfortAccumulator {
     /// Name the position (or file) in error messages, e.g. `comfort at centre`.
     pub fn with_source(mut self, source: impl Into<String>) -> Self {
         self.source = source.into();
+        self
+    }
+
+    /// Whether to estimate the Welch PSD of the Wb-weighted signal (`psd_wb` of
+    /// [`finish`](Self::finish); default yes). Without it `psd_wb` is `None` and every other
+    /// result has the same bits. To be chosen before the first sample.
+    pub fn with_wb_psd(mut self, wanted: bool) -> Self {
+        assert_eq!(self.n, 0, "with_wb_psd before the first sample");
+        if !wanted {
+            self.welch_wb = None;
+        } else if self.welch_wb.is_none() {
+            let (nperseg, noverlap) = comfort_welch_segment(self.fs_hz);
+            self.welch_wb = Some(
+                WelchAccumulator::new(self.fs_hz, nperseg, noverlap)
+                    .expect("the segmentation was accepted by `new`"),
+            );
+        }
         self
     }
 
@@ -118,7 +126,7 @@ impl ComfortAccumulator {
 
     /// Samples in one 5-s block.
     pub fn block_len(&self) -> usize {
-        self.block_len
+        self.windows.len()
     }
 
     /// Add one vertical acceleration sample (m/s²); returns the current EN 12299 Wb-weighted
@@ -158,65 +166,63 @@ impl ComfortAccumulator {
     /// each; writes `Cc(t)` into `cc` when given. A non-finite sample is noted and skipped.
     pub(crate) fn push_filtered(&mut self, a: &[f64], w: [&[f64]; 3], mut cc: Option<&mut [f64]>) {
         let mut start = 0;
-        for (i, &x) in a.iter().enumerate() {
-            if x.is_finite() {
-                self.accumulate_one(x, w[0][i], w[1][i], w[2][i]);
-            } else {
-                self.welch_block(&a[start..i], &w[0][start..i]);
-                start = i + 1;
-                self.note_nonfinite(x);
+        while start < a.len() {
+            // The finite run from `start`, then the non-finite sample ending it (if any).
+            let end = a[start..]
+                .iter()
+                .position(|x| !x.is_finite())
+                .map_or(a.len(), |i| start + i);
+            let r = start..end;
+            self.accumulate_run(
+                &a[r.clone()],
+                [&w[0][r.clone()], &w[1][r.clone()], &w[2][r.clone()]],
+                cc.as_deref_mut().map(|c| &mut c[r.clone()]),
+            );
+            if end < a.len() {
+                self.note_nonfinite(a[end]);
+                if let Some(c) = cc.as_deref_mut() {
+                    c[end] = self.continuous_comfort().unwrap_or(f64::NAN);
+                }
             }
-            if let Some(c) = cc.as_deref_mut() {
-                c[i] = self.continuous_comfort().unwrap_or(f64::NAN);
-            }
+            start = end + 1;
         }
-        self.welch_block(&a[start..], &w[0][start..]);
     }
 
-    fn welch_block(&mut self, a: &[f64], wb: &[f64]) {
+    /// A run of finite samples and their weighted values into the sums, blocks, `Cc` window
+    /// and PSDs: the additions of [`accumulate`](Self::accumulate) on each in turn, a sum at
+    /// a time (the same bits).
+    fn accumulate_run(&mut self, a: &[f64], w: [&[f64]; 3], cc: Option<&mut [f64]>) {
+        let n = a.len();
+        let (wb, wk, bs) = (&w[0][..n], &w[1][..n], &w[2][..n]);
+        let (mut s, mut s_wb, mut s_wk, mut s_bs) =
+            (self.sum_sq, self.sum_sq_wb, self.sum_sq_wk, self.sum_sq_bs);
+        for i in 0..n {
+            s += a[i] * a[i];
+            s_wb += wb[i] * wb[i];
+            s_wk += wk[i] * wk[i];
+            s_bs += bs[i] * bs[i];
+        }
+        (self.sum_sq, self.sum_sq_wb, self.sum_sq_wk, self.sum_sq_bs) = (s, s_wb, s_wk, s_bs);
+        self.n += n as u64;
+        self.windows.push_slice(wb, cc);
         self.welch_raw.push_slice(a);
-        self.welch_wb.push_slice(wb);
+        if let Some(welch) = self.welch_wb.as_mut() {
+            welch.push_slice(wb);
+        }
     }
 
-    /// One finite sample and its weighted values into the sums, blocks, `Cc` ring and PSDs.
+    /// One finite sample and its weighted values into the sums, blocks, `Cc` window and PSDs.
     fn accumulate(&mut self, a: f64, wb: f64, wk: f64, bs: f64) {
-        self.accumulate_one(a, wb, wk, bs);
-        self.welch_raw.push(a);
-        self.welch_wb.push(wb);
-    }
-
-    /// [`accumulate`](Self::accumulate) without the PSDs.
-    #[inline]
-    fn accumulate_one(&mut self, a: f64, wb: f64, wk: f64, bs: f64) {
         self.n += 1;
         self.sum_sq += a * a;
         let wb2 = wb * wb;
         self.sum_sq_wb += wb2;
         self.sum_sq_wk += wk * wk;
         self.sum_sq_bs += bs * bs;
-
-        // Consecutive 5-s blocks.
-        self.block_sum += wb2;
-        self.block_fill += 1;
-        if self.block_fill == self.block_len {
-            self.blocks
-                .push((self.block_sum / self.block_len as f64).sqrt());
-            self.block_sum = 0.0;
-            self.block_fill = 0;
-        }
-
-        // 5-s moving window for Cc(t); the running sum is recomputed exactly once per window
-        // to keep rounding from drifting.
-        self.ring_sum += wb2 - self.ring[self.ring_pos];
-        self.ring[self.ring_pos] = wb2;
-        self.ring_pos += 1;
-        if self.ring_pos == self.block_len {
-            self.ring_pos = 0;
-            self.ring_full = true;
-            self.ring_sum = self.ring.iter().sum();
-        }
-        if self.ring_full && self.ring_sum > self.cc_max_sq {
-            self.cc_max_sq = self.ring_sum;
+        self.windows.push(wb2);
+        self.welch_raw.push(a);
+        if let Some(welch) = self.welch_wb.as_mut() {
+            welch.push(wb);
         }
     }
 
@@ -235,8 +241,7 @@ impl ComfortAccumulator {
     /// Current continuous comfort `Cc(t)`: rms of the Wb-weighted signal over the last 5 s,
     /// m/s²; `None` before 5 s of samples.
     pub fn continuous_comfort(&self) -> Option<f64> {
-        self.ring_full
-            .then(|| (self.ring_sum.max(0.0) / self.block_len as f64).sqrt())
+        self.windows.continuous()
     }
 
     /// The indices of the samples pushed so far.
@@ -251,14 +256,16 @@ impl ComfortAccumulator {
                 "acceleration samples must be finite",
             ));
         }
-        if self.blocks.is_empty() {
+        let blocks = self.windows.blocks();
+        if blocks.is_empty() {
             return Err(invalid(
                 &self.source,
                 "a_m_s2",
                 format!("{} samples ({:.3} s)", self.n, self.n as f64 / self.fs_hz),
                 format!(
                     "record must hold at least one 5-s comfort block ({} samples at {} Hz)",
-                    self.block_len, self.fs_hz
+                    self.windows.len(),
+                    self.fs_hz
                 ),
             ));
         }
@@ -267,11 +274,11 @@ impl ComfortAccumulator {
         let rms_wb = (self.sum_sq_wb / n).sqrt();
         let a_w = (self.sum_sq_wk / n).sqrt();
         let rms_bs = (self.sum_sq_bs / n).sqrt();
-        let p95 = quantile_linear(&self.blocks, P95).expect("at least one block");
+        let p95 = quantile_linear(blocks, P95).expect("at least one block");
         let n_mvz = 6.0 * p95;
         let wz = sperling_wz_rms(rms_bs);
         let psd = self.welch_raw.finish()?;
-        let psd_wb = self.welch_wb.finish()?;
+        let psd_wb = self.welch_wb.as_ref().map(|w| w.finish()).transpose()?;
         let (lo, hi) = SPECTRAL_BAND_HZ;
         let wz_lines = sperling_wz_lines(&psd.frequency_hz, &psd.density, lo, hi);
         Ok(PositionComfort {
@@ -289,11 +296,11 @@ impl ComfortAccumulator {
             wz_lines,
             rms_bs_m_s2: rms_bs,
             duration_s: Some(n / self.fs_hz),
-            n_blocks: self.blocks.len(),
-            cc_max_m_s2: Some((self.cc_max_sq / self.block_len as f64).sqrt()),
-            block_rms_wb_m_s2: self.blocks.clone(),
+            n_blocks: blocks.len(),
+            cc_max_m_s2: Some(self.windows.cc_max()),
+            block_rms_wb_m_s2: blocks.to_vec(),
             psd: Some(psd),
-            psd_wb: Some(psd_wb),
+            psd_wb,
         })
     }
 }

@@ -13,6 +13,7 @@
 use serde::Serialize;
 
 use crate::comfort::stats::quantile_linear;
+use crate::comfort::windows::FiveSecondWindows;
 use crate::comfort::{ComfortError, P95, block_len, en12299_scale};
 use crate::error::Invalid;
 use crate::signal::{SosFilter, Weighting};
@@ -27,15 +28,8 @@ pub struct HorizontalAccumulator {
     n: u64,
     sum_sq: f64,
     sum_sq_wd: f64,
-    block_len: usize,
-    block_sum: f64,
-    block_fill: usize,
-    blocks: Vec<f64>,
-    ring: Vec<f64>,
-    ring_pos: usize,
-    ring_sum: f64,
-    ring_full: bool,
-    cc_max_sq: f64,
+    /// 5-s blocks and the `Cc(t)` window of the Wd-weighted signal.
+    windows: FiveSecondWindows,
     first_nonfinite: Option<(u64, f64)>,
 }
 
@@ -107,15 +101,7 @@ impl HorizontalAccumulator {
             n: 0,
             sum_sq: 0.0,
             sum_sq_wd: 0.0,
-            block_len: n_block,
-            block_sum: 0.0,
-            block_fill: 0,
-            blocks: Vec::new(),
-            ring: vec![0.0; n_block],
-            ring_pos: 0,
-            ring_sum: 0.0,
-            ring_full: false,
-            cc_max_sq: 0.0,
+            windows: FiveSecondWindows::new(n_block),
             first_nonfinite: None,
         })
     }
@@ -140,32 +126,13 @@ impl HorizontalAccumulator {
         self.sum_sq += a_m_s2 * a_m_s2;
         let w2 = w * w;
         self.sum_sq_wd += w2;
-        self.block_sum += w2;
-        self.block_fill += 1;
-        if self.block_fill == self.block_len {
-            self.blocks
-                .push((self.block_sum / self.block_len as f64).sqrt());
-            self.block_sum = 0.0;
-            self.block_fill = 0;
-        }
-        self.ring_sum += w2 - self.ring[self.ring_pos];
-        self.ring[self.ring_pos] = w2;
-        self.ring_pos += 1;
-        if self.ring_pos == self.block_len {
-            self.ring_pos = 0;
-            self.ring_full = true;
-            self.ring_sum = self.ring.iter().sum();
-        }
-        if self.ring_full && self.ring_sum > self.cc_max_sq {
-            self.cc_max_sq = self.ring_sum;
-        }
+        self.windows.push(w2);
         w
     }
 
     /// Current `Cc(t)` (5-s moving Wd rms), m/s²; `None` before 5 s of samples.
     pub fn continuous_comfort(&self) -> Option<f64> {
-        self.ring_full
-            .then(|| (self.ring_sum.max(0.0) / self.block_len as f64).sqrt())
+        self.windows.continuous()
     }
 
     /// The statistics so far. Errors on a non-finite sample or a record shorter than 5 s.
@@ -180,13 +147,14 @@ impl HorizontalAccumulator {
                 "acceleration samples must be finite".into(),
             ));
         }
-        let Some(p95) = quantile_linear(&self.blocks, P95) else {
+        let Some(p95) = quantile_linear(self.windows.blocks(), P95) else {
             return Err(invalid(
                 "a_m_s2".into(),
                 format!("{} samples ({:.3} s)", self.n, self.n as f64 / self.fs_hz),
                 format!(
                     "record must hold at least one 5-s comfort block ({} samples at {} Hz)",
-                    self.block_len, self.fs_hz
+                    self.windows.len(),
+                    self.fs_hz
                 ),
             ));
         };
@@ -195,8 +163,8 @@ impl HorizontalAccumulator {
             rms_m_s2: (self.sum_sq / n).sqrt(),
             rms_wd_m_s2: (self.sum_sq_wd / n).sqrt(),
             a_p95_wd_m_s2: p95,
-            n_blocks: self.blocks.len(),
-            cc_max_m_s2: (self.cc_max_sq / self.block_len as f64).sqrt(),
+            n_blocks: self.windows.blocks().len(),
+            cc_max_m_s2: self.windows.cc_max(),
             duration_s: n / self.fs_hz,
         })
     }

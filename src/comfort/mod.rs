@@ -22,6 +22,7 @@ pub mod record;
 mod scales;
 mod spectral;
 mod stats;
+mod windows;
 
 pub use accumulator::{ComfortAccumulator, evaluate};
 pub use error::ComfortError;

@@ -494,8 +494,10 @@ impl<'a> Simulator<'a> {
 
         let positions = self.vehicle.positions();
         let np = positions.len();
+        // The Wb-weighted PSDs only for a sink that takes the spectra.
+        let spectra = sink.spectra();
         let mut comfort: Vec<ComfortAccumulator> = (0..np)
-            .map(|_| ComfortAccumulator::new(fs))
+            .map(|_| ComfortAccumulator::new(fs).map(|a| a.with_wb_psd(spectra)))
             .collect::<Result<_>>()?;
         let accelerations: Vec<usize> = (0..np)
             .map(|i| {

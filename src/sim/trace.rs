@@ -82,6 +82,12 @@ pub trait TraceSink {
     fn records(&self) -> bool {
         true
     }
+    /// Whether the sink uses the spectra of [`RunSummary`]: a run estimates the Wb-weighted
+    /// Welch PSD of each position (`PositionComfort::psd_wb`, half the cost of the comfort
+    /// evaluation) only for a sink that does; without one `RunSummary::spectra` is empty.
+    fn spectra(&self) -> bool {
+        false
+    }
 }
 
 /// One-sided acceleration PSDs at a comfort position (Welch of the recorded trace, or the
@@ -174,5 +180,35 @@ impl TraceSink for Tee<'_> {
     }
     fn records(&self) -> bool {
         self.sinks.iter().any(|s| s.records())
+    }
+    fn spectra(&self) -> bool {
+        self.sinks.iter().any(|s| s.spectra())
+    }
+}
+
+/// Keeps a run's spectra (`railride simulate --psd-csv`/`--plot`) and nothing of its trace.
+#[derive(Debug, Clone, Default)]
+pub struct SpectraSink {
+    /// The spectra handed over at the end of the run.
+    pub spectra: Vec<PositionSpectrum>,
+}
+
+impl TraceSink for SpectraSink {
+    fn begin(&mut self, _info: &RunInfo, _layout: &TraceLayout) -> Result<()> {
+        self.spectra.clear();
+        Ok(())
+    }
+    fn sample(&mut self, _t_s: f64, _values: &[f64]) -> Result<()> {
+        Ok(())
+    }
+    fn finish(&mut self, summary: &RunSummary) -> Result<()> {
+        self.spectra.clone_from(&summary.spectra);
+        Ok(())
+    }
+    fn records(&self) -> bool {
+        false
+    }
+    fn spectra(&self) -> bool {
+        true
     }
 }

@@ -270,4 +270,9 @@ impl TraceSink for McapSink {
         self.finished = true;
         Ok(())
     }
+
+    /// The spectra go to one `…/spectrum` topic per position.
+    fn spectra(&self) -> bool {
+        true
+    }
 }

@@ -10,11 +10,9 @@ use crate::signal::FilterBank;
 /// up to `max_block` samples (sized once; `push_block` allocates nothing).
 #[derive(Debug, Clone)]
 pub struct ComfortGroup {
+    /// Lane `3i + f`: position i, filter f = Wb, Wk, B_S.
     bank: FilterBank,
     max_block: usize,
-    /// The block's samples of every lane, sample-major (`max_block × bank.width()`; lane
-    /// `3i + f`: position i, filter f = Wb, Wk, B_S).
-    samples: Vec<f64>,
     /// Weighted samples of the block, lane-major (`lanes × max_block`).
     weighted: Vec<f64>,
 }
@@ -24,9 +22,8 @@ impl ComfortGroup {
     /// to `max_block` samples.
     pub fn new(accs: &[ComfortAccumulator], max_block: usize) -> ComfortGroup {
         let filters: Vec<_> = accs.iter().flat_map(|a| a.filters()).collect();
-        let bank = FilterBank::new(&filters);
+        let bank = FilterBank::new(&filters, max_block);
         ComfortGroup {
-            samples: vec![0.0; bank.width() * max_block],
             weighted: vec![0.0; bank.lanes() * max_block],
             bank,
             max_block,
@@ -52,19 +49,16 @@ impl ComfortGroup {
         let np = accs.len();
         let count = if np == 0 { 0 } else { a(0).len() };
         assert!(count <= self.max_block && count <= stride);
-        let width = self.bank.width();
-        let xs = &mut self.samples[..count * width];
         for i in 0..np {
-            for (b, &x) in a(i).iter().enumerate() {
-                xs[b * width + 3 * i..b * width + 3 * i + 3].fill(x);
+            for f in 0..3 {
+                self.bank.set_input(3 * i + f, a(i));
             }
         }
-        self.bank.process_block(xs, count);
+        self.bank.process_block(count);
         let m = self.max_block;
         for l in 0..3 * np {
-            for (b, w) in self.weighted[l * m..l * m + count].iter_mut().enumerate() {
-                *w = xs[b * width + l];
-            }
+            self.bank
+                .output(l, &mut self.weighted[l * m..l * m + count]);
         }
         for (i, acc) in accs.iter_mut().enumerate() {
             let w = |f: usize| &self.weighted[(3 * i + f) * m..(3 * i + f) * m + count];

@@ -1,79 +1,177 @@
-//! Several [`SosFilter`] cascades run side by side ("lanes"): one sample of every lane per step,
-//! section by section, the lanes' loop innermost over contiguous coefficient and state rows so
-//! that the compiler vectorises it and the lanes' independent recurrences overlap.
+//! Several [`SosFilter`] cascades run side by side ("lanes"), a block of samples at a time.
 //!
 //! Each lane computes exactly what its [`SosFilter::process`] computes, in the same order
 //! (gain, then each biquad in transposed direct form II), so the bank gives the same bits as the
-//! filters one by one. Lanes with fewer sections are padded with identity sections
-//! (`b = [1, 0, 0]`, `a = [0, 0]`) after their own: `y = 1·y + 0` leaves a finite `y` exact.
+//! filters one by one.
+//!
+//! Layout, near what the arithmetic needs: the lanes are sorted by their number of sections and
+//! paired into chunks of [`W`] = 2 (one SSE2 register of the x86-64 baseline, or one NEON
+//! register); a chunk has the sections of its longer lane, the shorter lane padded with identity
+//! sections (`b = [1, 0, 0]`, `a = [0, 0]`: `y = 1·y + 0` leaves a finite `y` exact). The
+//! comfort bank (Wb, Wk: 5 sections; B_S: 3; three positions) runs 21 chunk-sections per sample,
+//! 42 lane-sections for the 39 of the filters. A chunk runs the whole block before the next, its
+//! sections' state held in locals (registers) over the block; the section count is a
+//! compile-time constant for 1 … [`MAX_UNROLLED`] sections (the loop over sections unrolled)
+//! and a loop beyond. No run-time CPU-feature selection: the same instructions on every machine.
 
 use crate::signal::SosFilter;
 
-/// Lanes per chunk: the chunk's lanes are straight-line code over `[f64; W]` that the compiler
-/// turns into vector instructions (two SSE2 or one AVX register).
-const W: usize = 4;
+/// Lanes per chunk.
+const W: usize = 2;
 
-/// A bank of digital cascades run side by side (see the module docs). `process` allocates
-/// nothing.
+/// Section counts up to which a chunk's block loop is specialised (unrolled).
+const MAX_UNROLLED: usize = 6;
+
+/// W lanes' values, aligned so that SSE2 can take them as memory operands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(16))]
+struct V([f64; W]);
+
+/// One section's coefficients for the W lanes of a chunk.
+#[derive(Debug, Clone, Copy)]
+struct Coef {
+    b0: V,
+    b1: V,
+    b2: V,
+    a1: V,
+    a2: V,
+}
+
+const IDENTITY: Coef = Coef {
+    b0: V([1.0; W]),
+    b1: V([0.0; W]),
+    b2: V([0.0; W]),
+    a1: V([0.0; W]),
+    a2: V([0.0; W]),
+};
+
+/// W lanes with the same number of sections (padding included).
+#[derive(Debug, Clone)]
+struct Chunk {
+    gain: V,
+    coef: Vec<Coef>,
+    /// `(s1, s2)` per section.
+    state: Vec<(V, V)>,
+}
+
+/// One section of W lanes, transposed direct form II, the arithmetic of
+/// [`Biquad::process`](crate::signal::Biquad) lane by lane.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // one index over seven arrays
+fn section(e: &Coef, s: &mut (V, V), v: &mut V) {
+    for k in 0..W {
+        let x = v.0[k];
+        let y = e.b0.0[k] * x + s.0.0[k];
+        s.0.0[k] = e.b1.0[k] * x - e.a1.0[k] * y + s.1.0[k];
+        s.1.0[k] = e.b2.0[k] * x - e.a2.0[k] * y;
+        v.0[k] = y;
+    }
+}
+
+#[inline(always)]
+fn gain(g: &V, v: &mut V) {
+    for (x, g) in v.0.iter_mut().zip(&g.0) {
+        *x *= g;
+    }
+}
+
+impl Chunk {
+    /// The block `x` through the chunk, in place, with `S` sections known at compile time.
+    fn run<const S: usize>(&mut self, x: &mut [V]) {
+        let coef: &[Coef; S] = self.coef[..].try_into().expect("S sections");
+        let state: &mut [(V, V); S] = (&mut self.state[..]).try_into().expect("S sections");
+        let mut st = *state;
+        let g = self.gain;
+        for v in x {
+            gain(&g, v);
+            for (e, s) in coef.iter().zip(st.iter_mut()) {
+                section(e, s, v);
+            }
+        }
+        *state = st;
+    }
+
+    /// As [`run`](Self::run) for any number of sections.
+    fn run_any(&mut self, x: &mut [V]) {
+        for v in x {
+            gain(&self.gain, v);
+            for (e, s) in self.coef.iter().zip(self.state.iter_mut()) {
+                section(e, s, v);
+            }
+        }
+    }
+
+    fn process(&mut self, x: &mut [V]) {
+        match self.coef.len() {
+            0 => self.run::<0>(x),
+            1 => self.run::<1>(x),
+            2 => self.run::<2>(x),
+            3 => self.run::<3>(x),
+            4 => self.run::<4>(x),
+            5 => self.run::<5>(x),
+            MAX_UNROLLED => self.run::<MAX_UNROLLED>(x),
+            _ => self.run_any(x),
+        }
+    }
+}
+
+/// A bank of digital cascades run side by side (see the module docs), with its buffer for
+/// blocks of up to `max_block` samples. Nothing is allocated after [`new`](Self::new).
 #[derive(Debug, Clone)]
 pub struct FilterBank {
     lanes: usize,
-    chunks: usize,
-    sections: usize,
-    gain: Vec<[f64; W]>,
-    /// Per section and chunk (entry `s·chunks + c`): coefficients and state of its W lanes.
-    coef: Vec<Section>,
+    /// `(chunk, slot)` of each lane.
+    place: Vec<(usize, usize)>,
+    chunks: Vec<Chunk>,
+    max_block: usize,
+    /// Chunk-major block buffer: chunk c's sample b at `buf[c·max_block + b]`.
+    buf: Vec<V>,
 }
-
-#[derive(Debug, Clone, Copy)]
-struct Section {
-    b0: [f64; W],
-    b1: [f64; W],
-    b2: [f64; W],
-    a1: [f64; W],
-    a2: [f64; W],
-    s1: [f64; W],
-    s2: [f64; W],
-}
-
-const IDENTITY: Section = Section {
-    b0: [1.0; W],
-    b1: [0.0; W],
-    b2: [0.0; W],
-    a1: [0.0; W],
-    a2: [0.0; W],
-    s1: [0.0; W],
-    s2: [0.0; W],
-};
 
 impl FilterBank {
-    /// A bank of copies of `filters` (coefficients and current state), lane l = `filters[l]`.
-    pub fn new(filters: &[&SosFilter]) -> FilterBank {
+    /// A bank of copies of `filters` (coefficients and current state), lane l = `filters[l]`,
+    /// for blocks of up to `max_block` samples.
+    pub fn new(filters: &[&SosFilter], max_block: usize) -> FilterBank {
         let lanes = filters.len();
-        let chunks = lanes.div_ceil(W);
-        let sections = filters.iter().map(|f| f.sections.len()).max().unwrap_or(0);
-        let mut gain = vec![[1.0; W]; chunks];
-        let mut coef = vec![IDENTITY; sections * chunks];
-        for (l, f) in filters.iter().enumerate() {
-            let (c, k) = (l / W, l % W);
-            gain[c][k] = f.gain();
-            for (s, q) in f.sections.iter().enumerate() {
-                let e = &mut coef[s * chunks + c];
-                e.b0[k] = q.b[0];
-                e.b1[k] = q.b[1];
-                e.b2[k] = q.b[2];
-                e.a1[k] = q.a[0];
-                e.a2[k] = q.a[1];
-                e.s1[k] = q.s1;
-                e.s2[k] = q.s2;
+        // Lanes by decreasing section count (stable), paired.
+        let mut order: Vec<usize> = (0..lanes).collect();
+        order.sort_by_key(|&l| std::cmp::Reverse(filters[l].sections.len()));
+        let mut place = vec![(0, 0); lanes];
+        let mut chunks = Vec::with_capacity(lanes.div_ceil(W));
+        for (c, group) in order.chunks(W).enumerate() {
+            let n_sections = filters[group[0]].sections.len();
+            let mut chunk = Chunk {
+                gain: V([1.0; W]),
+                coef: vec![IDENTITY; n_sections],
+                state: vec![(V([0.0; W]), V([0.0; W])); n_sections],
+            };
+            for (k, &l) in group.iter().enumerate() {
+                place[l] = (c, k);
+                let f = filters[l];
+                chunk.gain.0[k] = f.gain();
+                for (s, q) in f.sections.iter().enumerate() {
+                    let e = &mut chunk.coef[s];
+                    e.b0.0[k] = q.b[0];
+                    e.b1.0[k] = q.b[1];
+                    e.b2.0[k] = q.b[2];
+                    e.a1.0[k] = q.a[0];
+                    e.a2.0[k] = q.a[1];
+                    chunk.state[s] = {
+                        let (mut s1, mut s2) = chunk.state[s];
+                        s1.0[k] = q.s1;
+                        s2.0[k] = q.s2;
+                        (s1, s2)
+                    };
+                }
             }
+            chunks.push(chunk);
         }
         FilterBank {
             lanes,
+            place,
+            buf: vec![V([0.0; W]); chunks.len() * max_block],
             chunks,
-            sections,
-            gain,
-            coef,
+            max_block,
         }
     }
 
@@ -82,64 +180,68 @@ impl FilterBank {
         self.lanes
     }
 
-    /// Values per sample in [`process_block`](Self::process_block)'s buffer: the lanes padded
-    /// to a whole number of chunks (the padding lanes are filtered too and ignored).
-    pub fn width(&self) -> usize {
-        self.chunks * W
+    /// Largest block, samples.
+    pub fn max_block(&self) -> usize {
+        self.max_block
+    }
+
+    /// Lane-section products per sample (padding included): the multiply-add count of the bank
+    /// is `9·W·Σ` over chunks of their sections.
+    pub fn lane_sections(&self) -> usize {
+        self.chunks.iter().map(|c| W * c.coef.len()).sum()
     }
 
     /// One sample per lane through its cascade, in place: `x[l]` in, lane l's output out.
     pub fn process(&mut self, x: &mut [f64]) {
-        let mut v = [0.0; W];
-        for c in 0..self.chunks {
-            let lanes = (self.lanes - c * W).min(W);
-            v[..lanes].copy_from_slice(&x[c * W..c * W + lanes]);
-            self.chunk(c, &mut v);
-            x[c * W..c * W + lanes].copy_from_slice(&v[..lanes]);
-        }
-    }
-
-    /// `count` samples of every lane, sample-major with [`width`](Self::width) values per
-    /// sample (`x[b·width + l]`), filtered in place sample by sample.
-    pub fn process_block(&mut self, x: &mut [f64], count: usize) {
-        let width = self.width();
-        for row in x[..count * width].chunks_exact_mut(width) {
-            for (c, v) in row.chunks_exact_mut(W).enumerate() {
-                let v: &mut [f64; W] = v.try_into().expect("chunk of W lanes");
-                self.chunk(c, v);
+        for (c, chunk) in self.chunks.iter_mut().enumerate() {
+            let mut v = V([0.0; W]);
+            let mine = || self.place.iter().enumerate().filter(|(_, p)| p.0 == c);
+            for (l, &(_, k)) in mine() {
+                v.0[k] = x[l];
+            }
+            chunk.process(std::slice::from_mut(&mut v));
+            for (l, &(_, k)) in mine() {
+                x[l] = v.0[k];
             }
         }
     }
 
-    /// One sample of chunk `c`'s lanes: gain, then each section (transposed direct form II,
-    /// the order of [`SosFilter::process`]).
-    #[inline(always)]
-    #[allow(clippy::needless_range_loop)] // one index over seven arrays
-    fn chunk(&mut self, c: usize, v: &mut [f64; W]) {
-        for (x, g) in v.iter_mut().zip(&self.gain[c]) {
-            *x *= g;
+    /// Sets lane l's input for the next [`process_block`](Self::process_block) (`x.len()` =
+    /// the block's length ≤ `max_block`).
+    pub fn set_input(&mut self, l: usize, x: &[f64]) {
+        let (c, k) = self.place[l];
+        let m = self.max_block;
+        for (v, &x) in self.buf[c * m..c * m + x.len()].iter_mut().zip(x) {
+            v.0[k] = x;
         }
-        for s in 0..self.sections {
-            let e = &mut self.coef[s * self.chunks + c];
-            for k in 0..W {
-                let x = v[k];
-                let y = e.b0[k] * x + e.s1[k];
-                e.s1[k] = e.b1[k] * x - e.a1[k] * y + e.s2[k];
-                e.s2[k] = e.b2[k] * x - e.a2[k] * y;
-                v[k] = y;
-            }
+    }
+
+    /// Filters the first `count` samples of every lane's input, in place.
+    pub fn process_block(&mut self, count: usize) {
+        assert!(count <= self.max_block);
+        let m = self.max_block;
+        for (chunk, x) in self.chunks.iter_mut().zip(self.buf.chunks_exact_mut(m)) {
+            chunk.process(&mut x[..count]);
+        }
+    }
+
+    /// Lane l's output of the last [`process_block`](Self::process_block) into `y` (its first
+    /// `y.len()` samples).
+    pub fn output(&self, l: usize, y: &mut [f64]) {
+        let (c, k) = self.place[l];
+        let m = self.max_block;
+        for (y, v) in y.iter_mut().zip(&self.buf[c * m..c * m + m]) {
+            *y = v.0[k];
         }
     }
 
     /// Copies the bank's state back into `filters` (the same filters, in lane order, that
     /// built it), so that they continue where the bank stopped.
     pub fn store_state(&self, filters: &mut [&mut SosFilter]) {
-        for (l, f) in filters.iter_mut().enumerate() {
-            let (c, k) = (l / W, l % W);
-            for (s, q) in f.sections.iter_mut().enumerate() {
-                let e = &self.coef[s * self.chunks + c];
-                q.s1 = e.s1[k];
-                q.s2 = e.s2[k];
+        for (f, &(c, k)) in filters.iter_mut().zip(&self.place) {
+            for (q, (s1, s2)) in f.sections.iter_mut().zip(&self.chunks[c].state) {
+                q.s1 = s1.0[k];
+                q.s2 = s2.0[k];
             }
         }
     }
@@ -166,7 +268,7 @@ mod tests {
         // Different section counts are padded.
         let counts: Vec<usize> = alone.iter().map(|f| f.sections().len()).collect();
         assert!(counts.iter().any(|&c| c != counts[0]), "{counts:?}");
-        let mut bank = FilterBank::new(&alone.iter().collect::<Vec<_>>());
+        let mut bank = FilterBank::new(&alone.iter().collect::<Vec<_>>(), 1);
         let mut x = vec![0.0; ws.len()];
         for k in 0..5000 {
             let t = k as f64 / fs;
@@ -189,6 +291,70 @@ mod tests {
         for f in &mut copies {
             f.reset();
         }
+        bank.store_state(&mut copies.iter_mut().collect::<Vec<_>>());
+        for (f, g) in copies.iter_mut().zip(&mut alone) {
+            assert_eq!(f.process(0.25).to_bits(), g.process(0.25).to_bits());
+        }
+    }
+
+    /// The comfort bank (Wb, Wk, B_S of three positions) a block at a time, blocks of uneven
+    /// length, against each filter alone sample by sample: the same bits; and its padding is
+    /// at most one lane per chunk of fewer sections.
+    #[test]
+    fn comfort_bank_blocks_give_the_bits_of_each_filter_alone() {
+        let fs = 1000.0;
+        let mut alone: Vec<SosFilter> = (0..3)
+            .flat_map(|_| [Weighting::EnWb, Weighting::IsoWk, Weighting::SperlingBs])
+            .map(|w| w.digital_with(fs, Discretisation::Matched).unwrap())
+            .collect();
+        // Plus a cascade longer than the unrolled counts (7 stable biquads).
+        let long: Vec<crate::signal::Biquad> = (0..7)
+            .map(|i| {
+                let r = 0.5 + 0.06 * i as f64;
+                let th = 0.1 + 0.3 * i as f64;
+                crate::signal::Biquad::new(
+                    [0.3, 0.1 * i as f64, -0.05],
+                    [-2.0 * r * th.cos(), r * r],
+                )
+            })
+            .collect();
+        alone.push(SosFilter::new(0.7, long, fs));
+        let sections: usize = alone.iter().map(|f| f.sections().len()).sum();
+        let max_block = 96;
+        let mut bank = FilterBank::new(&alone.iter().collect::<Vec<_>>(), max_block);
+        assert!(bank.lane_sections() >= sections);
+        assert!(
+            bank.lane_sections() <= sections + 5,
+            "{} for {sections}",
+            bank.lane_sections()
+        );
+        let signal = |l: usize, k: usize| {
+            let t = k as f64 / fs;
+            (2.0 * std::f64::consts::PI * (1.0 + l as f64) * t).sin()
+                + 0.3 * ((k * 7919 + l * 104_729) % 1000) as f64 / 1000.0
+        };
+        let (mut k0, mut y) = (0, vec![0.0; max_block]);
+        while k0 < 20_000 {
+            let count = max_block - (k0 / 7) % 50;
+            for l in 0..alone.len() {
+                let x: Vec<f64> = (k0..k0 + count).map(|k| signal(l, k)).collect();
+                bank.set_input(l, &x);
+            }
+            bank.process_block(count);
+            for (l, f) in alone.iter_mut().enumerate() {
+                bank.output(l, &mut y[..count]);
+                for (b, k) in (k0..k0 + count).enumerate() {
+                    assert_eq!(
+                        y[b].to_bits(),
+                        f.process(signal(l, k)).to_bits(),
+                        "lane {l} step {k}"
+                    );
+                }
+            }
+            k0 += count;
+        }
+        let mut copies = alone.clone();
+        copies.iter_mut().for_each(SosFilter::reset);
         bank.store_state(&mut copies.iter_mut().collect::<Vec<_>>());
         for (f, g) in copies.iter_mut().zip(&mut alone) {
             assert_eq!(f.process(0.25).to_bits(), g.process(0.25).to_bits());

@@ -224,3 +224,82 @@ mod properties {
         }
     }
 }
+
+/// Welch written out plainly: each segment copied, mean removed, periodic Hann applied, the
+/// full-length complex FFT of the real segment (no packing, no split), one-sided `|X|²`
+/// averaged and scaled as scipy does.
+fn reference_welch(x: &[f64], fs: f64, nperseg: usize, noverlap: usize) -> Vec<f64> {
+    use rustfft::num_complex::Complex64;
+    let hop = nperseg - noverlap;
+    let w: Vec<f64> = (0..nperseg)
+        .map(|m| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * m as f64 / nperseg as f64).cos())
+        .collect();
+    let scale = 1.0 / (fs * w.iter().map(|v| v * v).sum::<f64>());
+    let fft = rustfft::FftPlanner::<f64>::new().plan_fft_forward(nperseg);
+    let nbins = nperseg / 2 + 1;
+    let mut sum = vec![0.0; nbins];
+    let k = (x.len() - noverlap) / hop;
+    for s in 0..k {
+        let seg = &x[s * hop..s * hop + nperseg];
+        let mean = seg.iter().sum::<f64>() / nperseg as f64;
+        let mut z: Vec<Complex64> = seg
+            .iter()
+            .zip(&w)
+            .map(|(v, w)| Complex64::new((v - mean) * w, 0.0))
+            .collect();
+        fft.process(&mut z);
+        for (s, c) in sum.iter_mut().zip(&z) {
+            *s += c.norm_sqr();
+        }
+    }
+    sum.iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let one_sided = if i == 0 || (nperseg.is_multiple_of(2) && i == nbins - 1) {
+                1.0
+            } else {
+                2.0
+            };
+            s * scale * one_sided / k as f64
+        })
+        .collect()
+}
+
+/// The streaming estimator (linear segment buffer, windowing into the packed half-length
+/// transform, the split sharing each bin pair) against the plain reference above, on white
+/// noise with a DC offset, for the comfort segmentation (5000/2500 at 1 kHz), an odd hop and
+/// an odd segment length, pushed in uneven slices: equal to 1e-12 of the peak density (two
+/// FFT algorithms of ~13 rounding stages each differ by a few 1e-16 of the peak).
+#[test]
+fn streaming_welch_equals_a_plain_reference_welch() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let x: Vec<f64> = (0..61_003)
+        .map(|k| {
+            let n: f64 = StandardNormal.sample(&mut rng);
+            0.7 + n + (0.013 * k as f64).sin()
+        })
+        .collect();
+    for (nperseg, noverlap) in [(5000, 2500), (1000, 333), (777, 400), (64, 0)] {
+        let want = reference_welch(&x, 1000.0, nperseg, noverlap);
+        let mut acc = WelchAccumulator::new(1000.0, nperseg, noverlap).unwrap();
+        let (mut k, mut step) = (0, 1);
+        while k < x.len() {
+            let end = (k + step).min(x.len());
+            acc.push_slice(&x[k..end]);
+            k = end;
+            step = (step * 5 + 17) % 3001 + 1;
+        }
+        let got = acc.finish().unwrap().density;
+        let peak = want.iter().copied().fold(0.0, f64::max);
+        assert_eq!(got.len(), want.len());
+        for (i, (g, w)) in got.iter().zip(&want).enumerate() {
+            assert!(
+                (g - w).abs() <= 1e-12 * peak,
+                "nperseg {nperseg} bin {i}: {g} vs {w}"
+            );
+        }
+        // One sample at a time gives the same bits as the slices.
+        let batch = welch(&x, 1000.0, nperseg, noverlap).unwrap().density;
+        assert_eq!(batch, got);
+    }
+}

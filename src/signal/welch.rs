@@ -53,6 +53,10 @@ impl Psd {
 
 /// Streaming Welch estimator: push samples one by one; bounded memory (one segment buffer, the
 /// FFT work space and the running sum of periodograms).
+///
+/// The segment buffer is linear (oldest sample first): after each segment its last
+/// `noverlap` samples move to the front, so a segment is windowed straight from it into the
+/// transform's input (one pass, no ring unrolling).
 #[derive(Clone)]
 pub struct WelchAccumulator {
     fs_hz: f64,
@@ -61,8 +65,9 @@ pub struct WelchAccumulator {
     window: Vec<f64>,
     /// `1/(fs·Σw²)`.
     scale: f64,
-    ring: Vec<f64>,
-    pos: usize,
+    /// The current segment's samples so far, oldest first (`fill` of `nperseg`).
+    buf: Vec<f64>,
+    fill: usize,
     count: u64,
     /// Samples still needed to complete the next segment.
     to_next: usize,
@@ -70,7 +75,6 @@ pub struct WelchAccumulator {
     sum: Vec<f64>,
     /// Scalar (no run-time SIMD selection) so that results are bit-identical on every machine.
     fft: Arc<dyn Fft<f64>>,
-    input: Vec<f64>,
     output: Vec<Complex64>,
     scratch: Vec<Complex64>,
     /// `e^{−2πik/n}`, k = 0 … n/2, for the real-FFT split (empty when `nperseg` is odd).
@@ -137,7 +141,6 @@ impl WelchAccumulator {
         } else {
             Vec::new()
         };
-        let input = vec![0.0; nperseg];
         let output = vec![Complex64::new(0.0, 0.0); len];
         let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
         let nbins = nperseg / 2 + 1;
@@ -147,14 +150,13 @@ impl WelchAccumulator {
             hop: nperseg - noverlap,
             window,
             scale: 1.0 / (fs_hz * sum_w2),
-            ring: vec![0.0; nperseg],
-            pos: 0,
+            buf: vec![0.0; nperseg],
+            fill: 0,
             count: 0,
             to_next: nperseg,
             n_segments: 0,
             sum: vec![0.0; nbins],
             fft,
-            input,
             output,
             scratch,
             twiddles,
@@ -183,16 +185,12 @@ impl WelchAccumulator {
         if !x.is_finite() && self.first_nonfinite.is_none() {
             self.first_nonfinite = Some((self.count, x));
         }
-        self.ring[self.pos] = x;
-        self.pos += 1;
-        if self.pos == self.nperseg {
-            self.pos = 0;
-        }
+        self.buf[self.fill] = x;
+        self.fill += 1;
         self.count += 1;
         self.to_next -= 1;
         if self.to_next == 0 {
             self.segment();
-            self.to_next = self.hop;
         }
     }
 
@@ -200,42 +198,32 @@ impl WelchAccumulator {
     /// run of samples up to the next segment boundary at a time.
     pub fn push_slice(&mut self, mut x: &[f64]) {
         while !x.is_empty() {
-            let take = x.len().min(self.to_next).min(self.nperseg - self.pos);
+            let take = x.len().min(self.to_next);
             let (now, rest) = x.split_at(take);
             if self.first_nonfinite.is_none()
                 && let Some(i) = now.iter().position(|v| !v.is_finite())
             {
                 self.first_nonfinite = Some((self.count + i as u64, now[i]));
             }
-            self.ring[self.pos..self.pos + take].copy_from_slice(now);
-            self.pos += take;
-            if self.pos == self.nperseg {
-                self.pos = 0;
-            }
+            self.buf[self.fill..self.fill + take].copy_from_slice(now);
+            self.fill += take;
             self.count += take as u64;
             self.to_next -= take;
             if self.to_next == 0 {
                 self.segment();
-                self.to_next = self.hop;
             }
             x = rest;
         }
     }
 
-    /// Periodogram of the last `nperseg` samples, added to the running sum.
+    /// Periodogram of the segment in `buf` (full), added to the running sum; then the last
+    /// `noverlap` samples move to the front for the next segment.
     fn segment(&mut self) {
-        // Oldest sample sits at `pos` (the ring is full).
-        let (newer, older) = self.ring.split_at(self.pos);
-        let k = older.len();
-        self.input[..k].copy_from_slice(older);
-        self.input[k..].copy_from_slice(newer);
-        let mean = self.input.iter().sum::<f64>() / self.nperseg as f64;
-        for (v, w) in self.input.iter_mut().zip(&self.window) {
-            *v = (*v - mean) * w;
-        }
+        let x = &self.buf[..];
+        let mean = x.iter().sum::<f64>() / self.nperseg as f64;
         if self.twiddles.is_empty() {
-            for (o, &v) in self.output.iter_mut().zip(&self.input) {
-                *o = Complex64::new(v, 0.0);
+            for ((o, &v), w) in self.output.iter_mut().zip(x).zip(&self.window) {
+                *o = Complex64::new((v - mean) * w, 0.0);
             }
             self.fft
                 .process_with_scratch(&mut self.output, &mut self.scratch);
@@ -243,29 +231,22 @@ impl WelchAccumulator {
                 *s += c.norm_sqr();
             }
         } else {
-            for (o, p) in self.output.iter_mut().zip(self.input.chunks_exact(2)) {
-                *o = Complex64::new(p[0], p[1]);
+            for ((o, p), w) in self
+                .output
+                .iter_mut()
+                .zip(x.chunks_exact(2))
+                .zip(self.window.chunks_exact(2))
+            {
+                *o = Complex64::new((p[0] - mean) * w[0], (p[1] - mean) * w[1]);
             }
             self.fft
                 .process_with_scratch(&mut self.output, &mut self.scratch);
-            let h = self.output.len();
-            // Bins k = 0 and k = h pair Z_0 with itself (Z_h = Z_0); 0 < k < h pairs Z_k with
-            // Z̄_{h−k}.
-            let z = &self.output;
-            let bin = |zk: Complex64, zc: Complex64, w: &Complex64| {
-                let e = (zk + zc) * 0.5;
-                let d = (zk - zc) * 0.5;
-                // O_k = d / i = −i·d.
-                let o = Complex64::new(d.im, -d.re);
-                (e + w * o).norm_sqr()
-            };
-            let (sum, tw) = (&mut self.sum[..=h], &self.twiddles[..=h]);
-            sum[0] += bin(z[0], z[0].conj(), &tw[0]);
-            for k in 1..h {
-                sum[k] += bin(z[k], z[h - k].conj(), &tw[k]);
-            }
-            sum[h] += bin(z[0], z[0].conj(), &tw[h]);
+            split_into(&self.output, &self.twiddles, &mut self.sum);
         }
+        let keep = self.nperseg - self.hop;
+        self.buf.copy_within(self.hop.., 0);
+        self.fill = keep;
+        self.to_next = self.hop;
         self.n_segments += 1;
     }
 
@@ -309,6 +290,38 @@ impl WelchAccumulator {
             frequency_hz,
             density,
         })
+    }
+}
+
+/// Adds `|X_k|²`, k = 0 … h, of the real segment whose packed half-length transform is `z`
+/// (`h = z.len()`, `tw[k] = e^{−2πik/2h}`) to `sum`: `X_k = E_k + tw_k·O_k` with
+/// `E_k = (Z_k + Z̄_{h−k})/2`, `O_k = (Z_k − Z̄_{h−k})/(2i)`, `Z_h = Z_0`.
+///
+/// Bins k and h − k share their pair: `E_{h−k} = Ē_k`, `O_{h−k} = Ō_k` exactly (the sums are
+/// the same two numbers added, conjugation and the halving are exact), so each pair's `E` and
+/// `O` are formed once.
+fn split_into(z: &[Complex64], tw: &[Complex64], sum: &mut [f64]) {
+    let h = z.len();
+    let (sum, tw) = (&mut sum[..=h], &tw[..=h]);
+    let half = |zk: Complex64, zc: Complex64| {
+        let e = (zk + zc) * 0.5;
+        let d = (zk - zc) * 0.5;
+        // O = d / i = −i·d.
+        (e, Complex64::new(d.im, -d.re))
+    };
+    // k = 0 and k = h pair Z_0 with itself.
+    let (e, o) = half(z[0], z[0].conj());
+    sum[0] += (e + tw[0] * o).norm_sqr();
+    sum[h] += (e + tw[h] * o).norm_sqr();
+    for k in 1..h.div_ceil(2) {
+        let (e, o) = half(z[k], z[h - k].conj());
+        sum[k] += (e + tw[k] * o).norm_sqr();
+        sum[h - k] += (e.conj() + tw[h - k] * o.conj()).norm_sqr();
+    }
+    if h.is_multiple_of(2) && h > 0 {
+        let m = h / 2;
+        let (e, o) = half(z[m], z[m].conj());
+        sum[m] += (e + tw[m] * o).norm_sqr();
     }
 }
 

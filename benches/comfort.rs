@@ -1,9 +1,16 @@
 //! Comfort evaluation cost: 300 s at 1 kHz for 3 positions (the benchmark, default
 //! matched weightings), plus the pieces (weighting filters by both discretisations, Welch).
+//!
+//! Group `comfort-run`: what a run does, side by side with the reference path it must equal
+//! bit for bit: the accumulators fed sample by sample (each filter alone, both PSDs) against
+//! the [`ComfortGroup`] fed blocks of the run's length (filter bank, run-wise bookkeeping),
+//! with and without the Wb-weighted PSD. Group `filter-bank`: the nine comfort filters of
+//! three positions one by one against the bank.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railride::comfort::{ComfortAccumulator, evaluate};
-use railride::signal::{Discretisation, Weighting, welch};
+use railride::comfort::{ComfortAccumulator, ComfortGroup, evaluate};
+use railride::integrate::block::BLOCK_STEPS;
+use railride::signal::{Discretisation, FilterBank, SosFilter, Weighting, welch};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -59,5 +66,97 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The three positions' accumulators through a group, blocks of `BLOCK_STEPS` samples.
+fn grouped(x: &[Vec<f64>], wb_psd: bool) -> f64 {
+    let mut accs: Vec<ComfortAccumulator> = (0..x.len())
+        .map(|_| ComfortAccumulator::new(FS).unwrap().with_wb_psd(wb_psd))
+        .collect();
+    let l = BLOCK_STEPS;
+    let mut group = ComfortGroup::new(&accs, l);
+    let mut wb = vec![0.0; x.len() * l];
+    let n = x[0].len();
+    let mut k = 0;
+    while k < n {
+        let end = (k + l).min(n);
+        group.push_block(&mut accs, |i| &x[i][k..end], &mut wb, None, l);
+        k = end;
+    }
+    group.finish(&mut accs);
+    accs.iter().map(|a| a.finish().unwrap().n_mvz).sum()
+}
+
+fn run_path(c: &mut Criterion) {
+    let x = traces();
+    let mut g = c.benchmark_group("comfort-run");
+    g.sample_size(10);
+    g.bench_function(
+        "reference: push sample by sample, 3 positions x 300 s",
+        |b| {
+            b.iter(|| {
+                let mut s = 0.0;
+                for t in &x {
+                    let mut acc = ComfortAccumulator::new(FS).unwrap();
+                    for &v in t {
+                        acc.push(v);
+                    }
+                    s += acc.finish().unwrap().n_mvz;
+                }
+                black_box(s)
+            })
+        },
+    );
+    g.bench_function("group blocks, with Wb PSD", |b| {
+        b.iter(|| black_box(grouped(&x, true)))
+    });
+    g.bench_function(
+        "group blocks, without Wb PSD (a run without spectra)",
+        |b| b.iter(|| black_box(grouped(&x, false))),
+    );
+    g.finish();
+
+    let filters: Vec<SosFilter> = (0..3)
+        .flat_map(|_| [Weighting::EnWb, Weighting::IsoWk, Weighting::SperlingBs])
+        .map(|w| w.digital(FS).unwrap())
+        .collect();
+    let mut g = c.benchmark_group("filter-bank");
+    g.sample_size(10);
+    g.bench_function("reference: 9 comfort filters one by one, 300 s", |b| {
+        b.iter(|| {
+            let mut fs = filters.clone();
+            let mut s = 0.0;
+            for (l, f) in fs.iter_mut().enumerate() {
+                for &v in &x[l / 3] {
+                    s += f.process(v);
+                }
+            }
+            black_box(s)
+        })
+    });
+    g.bench_function("bank of the 9, blocks of BLOCK_STEPS, 300 s", |b| {
+        let l = BLOCK_STEPS;
+        let mut y = vec![0.0; l];
+        b.iter(|| {
+            let mut bank = FilterBank::new(&filters.iter().collect::<Vec<_>>(), l);
+            let mut s = 0.0;
+            let n = x[0].len();
+            let mut k = 0;
+            while k < n {
+                let end = (k + l).min(n);
+                for lane in 0..filters.len() {
+                    bank.set_input(lane, &x[lane / 3][k..end]);
+                }
+                bank.process_block(end - k);
+                for lane in 0..filters.len() {
+                    bank.output(lane, &mut y[..end - k]);
+                    s += y[0];
+                }
+                k = end;
+            }
+            black_box(s)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, run_path);
 criterion_main!(benches);

@@ -6,7 +6,8 @@
 //!   filtered causally by the digital weightings (default matched discretisation, within
 //!   0.25 % of the analog |W| up to 80 Hz at 1 kHz; EN 12299 Wb, ISO 2631-1 Wk,
 //!   Sperling B_S); `rms`, weighted rms, consecutive 5-s block rms of the Wb signal, their 95th
-//!   percentile (linear interpolation, numpy's default) and Welch PSDs are accumulated;
+//!   percentile (linear interpolation, numpy's default) and Welch PSDs (raw; Wb-weighted when
+//!   asked for) are accumulated;
 //! - **spectra** ([`from_psd`]): the weighted mean squares are `∫ |W(f)|² G(f) df` with the exact
 //!   analog `|W|` over [`SPECTRAL_BAND_HZ`], and `a_ZP95^Wb` is taken as the Wb-weighted rms
 //!   (flagged by `p95_from_rms`).

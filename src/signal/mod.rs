@@ -7,7 +7,7 @@
 //!   fitted to the analog magnitude) or [`Discretisation::PrewarpedBilinear`] (textbook).
 //! - [`Weighting`]: EN 12299 Wb/Wd/Wc, ISO 2631-1 Wk, ISO 2631-4 Wb, Sperling B_S/B_W with exact
 //!   `|W(f)|` and digital filters.
-//! - [`FilterBank`]: several cascades run side by side, one sample of each per step (the same
+//! - [`FilterBank`]: several cascades run side by side, a block of samples at a time (the same
 //!   bits as each [`SosFilter`] alone).
 
 mod bank;

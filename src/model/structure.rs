@@ -110,7 +110,7 @@ pub fn free_free_modes(
     let n = s.dof_x.len();
     // Rigid bars on rigid anchors: θ(x2) = θ(x1), eliminated by q = T q_r.
     let t = match s.rigid_bars {
-        None => DMatrix::identity(n, n),
+        None => None,
         Some((t1, t2)) => {
             let mut t = DMatrix::zeros(n, n - 1);
             let mut c = 0;
@@ -124,15 +124,21 @@ pub fn free_free_modes(
                 }
                 c += 1;
             }
-            t
+            Some(t)
         }
     };
-    let kr = t.transpose() * &s.k * &t;
-    let mr = t.transpose() * &s.m * &t;
-    let (values, vectors) = generalized_symmetric(&kr, &mr).ok_or_else(|| {
+    let reduced = t
+        .as_ref()
+        .map(|t| (t.transpose() * &s.k * t, t.transpose() * &s.m * t));
+    let (kr, mr) = reduced.as_ref().map_or((&s.k, &s.m), |(k, m)| (k, m));
+    let (values, vectors) = generalized_symmetric(kr, mr).ok_or_else(|| {
         ModelError::Numerical("carbody eigenproblem (mass matrix not positive definite)".into())
     })?;
-    let vectors = &t * vectors;
+    // Without the constraint the transformation is the identity and is not formed.
+    let vectors = match &t {
+        Some(t) => t * vectors,
+        None => vectors,
+    };
     if values.len() < 3 {
         return Err(ModelError::Numerical(
             "carbody has fewer than three DOFs".into(),

@@ -410,10 +410,11 @@ impl Sweep {
             }
             .validate()?;
         }
-        let models = names
-            .par_iter()
-            .map(|n| VehicleModel::load(vehicle_path, (n != BASE).then_some(n.as_str())))
-            .collect::<Result<Vec<_>>>()?;
+        let asked: Vec<Option<&str>> = names
+            .iter()
+            .map(|n| (n != BASE).then_some(n.as_str()))
+            .collect();
+        let models = VehicleModel::load_variants(vehicle_path, &asked)?;
         let plan = SweepPlan {
             vehicle: models[0].name().to_string(),
             track: track.name().to_string(),

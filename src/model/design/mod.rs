@@ -12,13 +12,15 @@
 
 use std::path::Path;
 
+mod memo;
 mod section;
 
+pub use memo::Evaluations;
 pub use section::{SectionReach, section_reach};
 
 use super::ModelError;
 use super::params::{self, BarParams, CarbodyParams, VehicleParams};
-use super::vehicle::{build, read_spec};
+use super::vehicle::{read_spec, support_points};
 use crate::error::{Invalid, Result};
 
 /// Relative tolerance of the bisection on the frequency (0.01 %, inside the 0.1 % asked).
@@ -64,14 +66,7 @@ pub struct BarDesign {
 
 /// First symmetric bending frequency (Hz) with an effective stiffness `k` per bar (N/m).
 pub fn first_bending_at(p: &VehicleParams, k: f64) -> Result<f64> {
-    let mut q = p.clone();
-    if let Some(b) = q.bars.as_mut() {
-        b.effective_stiffness_n_m = k;
-        b.target_bending_hz = None;
-    }
-    build(&q)?.first_bending_hz.ok_or_else(|| {
-        ModelError::Numerical("no mode dominated by symmetric carbody bending".into()).into()
-    })
+    Evaluations::new().first_bending_at(p, k)
 }
 
 /// The bracket of a bar sizing: the frequencies with bars of zero stiffness and with rigid bars,
@@ -94,12 +89,19 @@ impl Bracket {
 }
 
 /// Checks that `target_hz` can be reached by sizing the bars of `p` (between the first bending
-/// frequency with bars of zero stiffness and with rigid bars); two model builds, no bisection.
-pub fn check_reachable(p: &VehicleParams, target_hz: f64, source: &str, field: &str) -> Result<()> {
+/// frequency with bars of zero stiffness and with rigid bars); two model builds (found in `ev`
+/// when another variant made them), no bisection.
+pub fn check_reachable(
+    ev: &Evaluations,
+    p: &VehicleParams,
+    target_hz: f64,
+    source: &str,
+    field: &str,
+) -> Result<()> {
     if has_mass(p) {
-        return section::bracket(p, target_hz, source, field).map(|_| ());
+        return section::bracket(ev, p, target_hz, source, field).map(|_| ());
     }
-    bracket(p, target_hz, source, field).map(|_| ())
+    bracket(ev, p, target_hz, source, field).map(|_| ())
 }
 
 /// Whether the bars of `p` are a section of a material (sized with their mass).
@@ -109,29 +111,42 @@ fn has_mass(p: &VehicleParams) -> bool {
         .is_some_and(|b| b.section.density_kg_m3.is_some())
 }
 
-/// Mass of the carbody without the bar system, kg.
+/// Mass of the carbody without the bar system, kg: of the structure [`build`] assembles (the
+/// same mesh, the mass its free–free modes report), without solving for modes.
+///
+/// [`build`]: super::vehicle::build
 pub fn carbody_mass_kg(p: &VehicleParams) -> Result<f64> {
-    let mut q = p.clone();
-    q.bars = None;
-    Ok(match build(&q)?.carbody {
-        super::assembly::CarbodyRep::Modal(m) => m.mass_kg,
-        super::assembly::CarbodyRep::Imported(m) => m.mass_kg,
-        super::assembly::CarbodyRep::Rigid { mass_kg, .. } => mass_kg,
+    Ok(match &p.carbody {
+        CarbodyParams::Beam(b) | CarbodyParams::RigidFromBeam(b) => {
+            let s = super::beam::assemble(b, None, &support_points(p));
+            super::structure::rigid_modes(&s).0
+        }
+        CarbodyParams::Imported(ip) => {
+            super::fe::imported::build(&ip.line, &ip.options, None, "carbody.fe_modes.file")?
+                .mass_kg
+        }
+        CarbodyParams::Rigid { mass_kg, .. } => *mass_kg,
     })
 }
 
 /// First bending frequency (Hz) of `p` as given, bars' mass and bar beams left out.
-fn massless_at(p: &VehicleParams, k: f64) -> Result<f64> {
+fn massless_at(ev: &Evaluations, p: &VehicleParams, k: f64) -> Result<f64> {
     let mut q = p.clone();
     if let Some(b) = q.bars.as_mut() {
         b.bar_mass_kg = 0.0;
         b.beam = None;
         b.anchor_mass_kg = b.section.supports_mass_kg / 2.0;
     }
-    first_bending_at(&q, k)
+    ev.first_bending_at(&q, k)
 }
 
-fn bracket(p: &VehicleParams, target_hz: f64, source: &str, field: &str) -> Result<Bracket> {
+fn bracket(
+    ev: &Evaluations,
+    p: &VehicleParams,
+    target_hz: f64,
+    source: &str,
+    field: &str,
+) -> Result<Bracket> {
     let bad = |value: f64, rule: String| -> crate::Error {
         Invalid::new(source, field, value, rule).into()
     };
@@ -187,8 +202,8 @@ fn bracket(p: &VehicleParams, target_hz: f64, source: &str, field: &str) -> Resu
     } else {
         1.0
     };
-    let f_lo = first_bending_at(p, 0.0)?;
-    let f_hi = first_bending_at(p, k_of(u_max))?;
+    let f_lo = ev.first_bending_at(p, 0.0)?;
+    let f_hi = ev.first_bending_at(p, k_of(u_max))?;
     let limit_text = if k_max.is_finite() {
         format!(
             "the {f_hi:.4} Hz that rigid bars on these anchorages ({:.4e} N/m per end) reach",
@@ -214,17 +229,19 @@ fn bracket(p: &VehicleParams, target_hz: f64, source: &str, field: &str) -> Resu
     })
 }
 
-/// Sizes the bars of `p` for `target_hz`. `source` and `field` name the target in errors.
+/// Sizes the bars of `p` for `target_hz`. `source` and `field` name the target in errors;
+/// `ev` holds the evaluations already made on this file's models.
 pub fn size_bars(
+    ev: &Evaluations,
     p: &VehicleParams,
     target_hz: f64,
     source: &str,
     field: &str,
 ) -> Result<BarDesign> {
     if has_mass(p) {
-        return section::size_section(p, target_hz, source, field);
+        return section::size_section(ev, p, target_hz, source, field);
     }
-    let br = bracket(p, target_hz, source, field)?;
+    let br = bracket(ev, p, target_hz, source, field)?;
     let (u_max, f_lo, f_hi) = (br.u_max, br.f_lo, br.f_hi);
     let k_of = |u: f64| br.k_of(u);
     let bars = p
@@ -240,7 +257,7 @@ pub fn size_bars(
     };
     while (f - target_hz).abs() > FREQUENCY_TOLERANCE * target_hz && evaluations < 200 {
         u = 0.5 * (lo + hi);
-        f = first_bending_at(p, k_of(u))?;
+        f = ev.first_bending_at(p, k_of(u))?;
         evaluations += 1;
         if f < target_hz { lo = u } else { hi = u }
     }
@@ -283,7 +300,13 @@ pub fn design_bars(
     target_hz: f64,
 ) -> Result<(String, VehicleParams, BarDesign)> {
     let (chosen, _, p) = design_params(path, variant)?;
-    let d = size_bars(&p, target_hz, "options", "target_bending_hz")?;
+    let d = size_bars(
+        &Evaluations::new(),
+        &p,
+        target_hz,
+        "options",
+        "target_bending_hz",
+    )?;
     Ok((chosen, p, d))
 }
 

@@ -15,7 +15,7 @@
 //! diameter found grows monotonically with the target); the peak is refined by golden-section
 //! search around the best grid point (the branch is unimodal there).
 
-use super::{BarDesign, FREQUENCY_TOLERANCE, carbody_mass_kg, first_bending_at, massless_at};
+use super::{BarDesign, Evaluations, FREQUENCY_TOLERANCE, carbody_mass_kg, massless_at};
 use crate::error::{Invalid, Result};
 use crate::model::params::{BarParams, VehicleParams};
 
@@ -42,12 +42,12 @@ pub struct SectionReach {
 }
 
 /// The first bending frequency (Hz) with the bars of `p` resized to diameter `d` (m).
-pub fn frequency_at(p: &VehicleParams, bars: &BarParams, d: f64) -> Result<f64> {
+pub fn frequency_at(ev: &Evaluations, p: &VehicleParams, bars: &BarParams, d: f64) -> Result<f64> {
     let mut q = p.clone();
     let b = bars.sized(d);
     let k = b.effective_stiffness_n_m;
     q.bars = Some(b);
-    first_bending_at(&q, k)
+    ev.first_bending_at(&q, k)
 }
 
 fn bars_of(p: &VehicleParams) -> Result<&BarParams> {
@@ -73,12 +73,17 @@ fn grid(p: &VehicleParams, bars: &BarParams) -> Result<(f64, Vec<f64>)> {
 
 /// The range a section family reaches on the model of `p` (scan and golden-section peak).
 pub fn section_reach(p: &VehicleParams) -> Result<SectionReach> {
+    reach(&Evaluations::new(), p)
+}
+
+/// [`section_reach`] with the evaluations already made in `ev`.
+fn reach(ev: &Evaluations, p: &VehicleParams) -> Result<SectionReach> {
     let bars = bars_of(p)?;
     let (d_min, ds) = grid(p, bars)?;
-    let min_hz = frequency_at(p, bars, d_min)?;
+    let min_hz = frequency_at(ev, p, bars, d_min)?;
     let fs: Vec<f64> = ds
         .iter()
-        .map(|&d| frequency_at(p, bars, d))
+        .map(|&d| frequency_at(ev, p, bars, d))
         .collect::<Result<_>>()?;
     let best = (0..fs.len()).fold(0, |b, i| if fs[i] > fs[b] { i } else { b });
     let at_bound = best + 1 == ds.len();
@@ -86,7 +91,7 @@ pub fn section_reach(p: &VehicleParams) -> Result<SectionReach> {
         (ds[best], fs[best])
     } else {
         let lo = if best == 0 { d_min } else { ds[best - 1] };
-        crate::linear::golden::golden_max(|d| frequency_at(p, bars, d), lo, ds[best + 1], 1e-7)?
+        crate::linear::golden::golden_max(|d| frequency_at(ev, p, bars, d), lo, ds[best + 1], 1e-7)?
             .best
     };
     let (peak_diameter_m, peak_hz) = if fs[best] > peak_hz {
@@ -107,6 +112,7 @@ pub fn section_reach(p: &VehicleParams) -> Result<SectionReach> {
 /// The bracket `[d_lo, d_hi]` crossing `target_hz` on the rising branch (with its frequencies),
 /// or the target refused with the limit named (the scan stops at the first crossing).
 pub(super) fn bracket(
+    ev: &Evaluations,
     p: &VehicleParams,
     target_hz: f64,
     source: &str,
@@ -119,7 +125,7 @@ pub(super) fn bracket(
     }
     let bars = bars_of(p)?;
     let (d_min, ds) = grid(p, bars)?;
-    let f_min = frequency_at(p, bars, d_min)?;
+    let f_min = frequency_at(ev, p, bars, d_min)?;
     let mut evaluations = 1;
     if target_hz < f_min * (1.0 - FREQUENCY_TOLERANCE) {
         return Err(bad(format!(
@@ -129,7 +135,7 @@ pub(super) fn bracket(
     }
     let (mut d_lo, mut f_lo) = (d_min, f_min);
     for &d in &ds {
-        let f = frequency_at(p, bars, d)?;
+        let f = frequency_at(ev, p, bars, d)?;
         evaluations += 1;
         if f >= target_hz {
             return Ok((d_lo, f_lo, d, f, evaluations));
@@ -139,7 +145,7 @@ pub(super) fn bracket(
         }
         (d_lo, f_lo) = (d, f);
     }
-    let reach = section_reach(p)?;
+    let reach = reach(ev, p)?;
     if target_hz <= reach.peak_hz * (1.0 + FREQUENCY_TOLERANCE) {
         // Within the bisection's tolerance of the peak.
         return Ok((
@@ -150,7 +156,7 @@ pub(super) fn bracket(
             evaluations,
         ));
     }
-    let rigid = massless_at(p, bars.max_effective_stiffness())?;
+    let rigid = massless_at(ev, p, bars.max_effective_stiffness())?;
     Err(bad(format!(
         "target is above the {:.4} Hz that bars of this section reach at most (diameter {:.1} mm, {:.1} kg per bar{}; a heavier bar lowers the frequency again); massless rigid bars on these anchorages would reach {rigid:.4} Hz",
         reach.peak_hz,
@@ -166,6 +172,7 @@ pub(super) fn bracket(
 
 /// Sizes the bars' section of `p` (diameter, with its mass) for `target_hz`.
 pub(super) fn size_section(
+    ev: &Evaluations,
     p: &VehicleParams,
     target_hz: f64,
     source: &str,
@@ -173,7 +180,7 @@ pub(super) fn size_section(
 ) -> Result<BarDesign> {
     let bars = bars_of(p)?;
     let (mut lo, mut f_lo, mut hi, mut f_hi, mut evaluations) =
-        bracket(p, target_hz, source, field)?;
+        bracket(ev, p, target_hz, source, field)?;
     let (mut d, mut f) = if (f_hi - target_hz).abs() <= (target_hz - f_lo).abs() {
         (hi, f_hi)
     } else {
@@ -181,7 +188,7 @@ pub(super) fn size_section(
     };
     while (f - target_hz).abs() > FREQUENCY_TOLERANCE * target_hz && evaluations < 200 {
         d = 0.5 * (lo + hi);
-        f = frequency_at(p, bars, d)?;
+        f = frequency_at(ev, p, bars, d)?;
         evaluations += 1;
         if f < target_hz {
             (lo, f_lo) = (d, f);
@@ -193,9 +200,9 @@ pub(super) fn size_section(
     let sized = bars.sized(d);
     let k_eff = sized.effective_stiffness_n_m;
     let count = f64::from(bars.count);
-    let zero_stiffness_hz = frequency_at(p, bars, bars.section.min_diameter_m())?;
-    let limit_hz = massless_at(p, bars.max_effective_stiffness())?;
-    let massless_hz = massless_at(p, k_eff)?;
+    let zero_stiffness_hz = frequency_at(ev, p, bars, bars.section.min_diameter_m())?;
+    let limit_hz = massless_at(ev, p, bars.max_effective_stiffness())?;
+    let massless_hz = massless_at(ev, p, k_eff)?;
     Ok(BarDesign {
         target_hz,
         achieved_hz: f,

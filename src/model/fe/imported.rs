@@ -32,7 +32,7 @@ use crate::model::params::{BarParams, ModalDamping};
 use crate::model::structure::{CarbodyModeKind, classify_shape, modal_damping};
 
 /// Options of the import (from `[carbody.fe_modes]`).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ImportOptions {
     /// Carbody length, m.
     pub length_m: f64,
@@ -55,7 +55,7 @@ pub struct ImportOptions {
 /// The FE model's static deflection `w` (m) along the line under a self-equilibrated pair of
 /// moments `±moment_n_m` about `y` at the anchor sections (either sense): an attachment mode. `Δθ_s = θ_s(x2) − θ_s(x1)` per unit moment is the carbody's full static
 /// rotational flexibility between the anchors.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StaticResponse {
     /// The file, as named in errors.
     pub source: String,

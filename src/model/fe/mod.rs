@@ -56,7 +56,7 @@ pub struct LineSpec {
 
 /// The modes along the carbody line, SI: stations `x` (m) and `w` (stations × modes) in
 /// `1/√kg` (unit modal mass), frequencies in Hz.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct LineModes {
     /// The file, as named in errors.
     pub source: String,

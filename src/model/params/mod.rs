@@ -25,7 +25,7 @@ pub const DEFAULT_MODAL_DAMPING: f64 = 0.02;
 pub const STEEL_YOUNGS_MODULUS_PA: f64 = 210e9;
 
 /// The validated parameters of one vehicle variant.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct VehicleParams {
     /// The carbody.
     pub carbody: CarbodyParams,
@@ -61,7 +61,7 @@ pub struct EquipmentParams {
 }
 
 /// The carbody.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum CarbodyParams {
     /// A flexible free–free beam.
     Beam(BeamParams),
@@ -82,7 +82,7 @@ pub enum CarbodyParams {
 
 /// A carbody whose modes come from a 3-D FE model: the line modes read from the file and the
 /// import options.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ImportedParams {
     /// The modes along the carbody line, SI.
     pub line: std::sync::Arc<crate::model::fe::LineModes>,
@@ -119,7 +119,7 @@ pub struct Segment {
 }
 
 /// The flexible carbody.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BeamParams {
     /// Length `L`, m.
     pub length_m: f64,
@@ -136,7 +136,7 @@ pub struct BeamParams {
 }
 
 /// Modal damping ratios of the carbody's elastic modes.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ModalDamping {
     /// For modes without a value of their own.
     pub default: f64,
@@ -151,7 +151,7 @@ pub struct ModalDamping {
 }
 
 /// The anti-bending bar system.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BarParams {
     /// Number of bars.
     pub count: u32,
@@ -251,7 +251,7 @@ impl BarSection {
 }
 
 /// The bars as beams (all `count` bars together, moving in phase).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BarBeam {
     /// Elements along a bar.
     pub elements: usize,
@@ -349,7 +349,7 @@ impl BarParams {
 }
 
 /// What carries the carbody.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 // Built once per model and never in a loop: the size difference (the bogies' curves and stops)
 // costs nothing worth a box.
 #[allow(clippy::large_enum_variant)]
@@ -361,7 +361,7 @@ pub enum Supports {
 }
 
 /// Bogies, suspensions and wheelsets.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BogieParams {
     /// Half pivot distance `a_c`, m.
     pub half_pivot_m: f64,
@@ -398,7 +398,7 @@ pub struct BogieParams {
 }
 
 /// A spring to the ground.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GroundSpring {
     /// Position, m.
     pub x_m: f64,

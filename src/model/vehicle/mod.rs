@@ -3,15 +3,17 @@
 
 use std::path::{Path, PathBuf};
 
+mod load;
+
 use nalgebra::DVector;
 
 use super::Position;
 use super::assembly::{self, CarbodyRep};
-use super::params::{self, BarParams, CarbodyParams, Supports, VehicleParams};
+use super::params::{BarParams, CarbodyParams, Supports, VehicleParams};
 use super::spec::VehicleSpec;
 use super::structure::{self, CarbodyModeKind};
 use super::system::{ChannelGroup, LinearSystem, OutputDef, Quantity};
-use crate::error::{Error, Invalid, Result};
+use crate::error::{Invalid, Result};
 use crate::linear::modes::{SystemMode, system_modes};
 
 /// A built vehicle model (one variant of one vehicle file).
@@ -40,10 +42,7 @@ pub struct Parts {
 
 /// Reads and parses a vehicle file.
 pub fn read_spec(path: &Path) -> Result<(String, VehicleSpec)> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = load::read_text(path)?;
     let spec = parse_spec(&text, &path.display().to_string())?;
     Ok((text, spec))
 }
@@ -53,13 +52,20 @@ pub fn parse_spec(text: &str, source: &str) -> Result<VehicleSpec> {
     crate::error::parse_toml(text, source, "vehicle file")
 }
 
+/// Where the carbody is supported (bogie pivots or ground springs), m: the points the carbody
+/// mesh has nodes at.
+pub(crate) fn support_points(p: &VehicleParams) -> Vec<f64> {
+    let length = p.carbody.length_m();
+    match &p.supports {
+        Supports::Bogies(b) => vec![length / 2.0 - b.half_pivot_m, length / 2.0 + b.half_pivot_m],
+        Supports::Ground(g) => g.iter().map(|s| s.x_m).collect(),
+    }
+}
+
 /// Builds the carbody, assembles the system and computes its modes.
 pub fn build(p: &VehicleParams) -> Result<Parts> {
     let length = p.carbody.length_m();
-    let support_points: Vec<f64> = match &p.supports {
-        Supports::Bogies(b) => vec![length / 2.0 - b.half_pivot_m, length / 2.0 + b.half_pivot_m],
-        Supports::Ground(g) => g.iter().map(|s| s.x_m).collect(),
-    };
+    let support_points = support_points(p);
     let carbody = match &p.carbody {
         CarbodyParams::Beam(b) => CarbodyRep::Modal(Box::new(structure::free_free_modes(
             b,
@@ -112,97 +118,6 @@ pub fn build(p: &VehicleParams) -> Result<Parts> {
 }
 
 impl VehicleModel {
-    /// Reads, parses, validates and builds `path` with `variant` (`None` or `base`: the base
-    /// vehicle). An unknown variant is invalid input listing the valid ones.
-    pub fn load(path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        VehicleModel::from_text(text, path, variant)
-    }
-
-    /// Parses, validates and builds vehicle-file text as if read from `path` (which names the
-    /// file in errors and gives the model its name).
-    pub fn from_text(text: String, path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
-        let source = path.display().to_string();
-        let spec = parse_spec(&text, &source)?;
-        // Every variant must be valid, whichever is built: its parameters, and whether a bar
-        // target frequency can be reached (two model builds each, no bisection).
-        params::resolve(&spec, None, &source)?;
-        for (i, v) in spec.variant.iter().enumerate() {
-            let p = params::resolve(&spec, Some(&v.name), &source)?;
-            if v.name != variant.unwrap_or("base")
-                && let Some(target) = p.bars.as_ref().and_then(|b| b.target_bending_hz)
-                && matches!(p.carbody, CarbodyParams::Beam(_))
-            {
-                let field = if v.bars_target_bending_hz.is_some() {
-                    format!("variant[{i}].bars_target_bending_hz")
-                } else if v.bars.is_some() {
-                    format!("variant[{i}].bars.target_bending_hz")
-                } else {
-                    format!("variant[{i}] (bars.target_bending_hz)")
-                };
-                super::design::check_reachable(&p, target, &source, &field)?;
-            }
-        }
-        let p = params::resolve(&spec, variant, &source)?;
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        VehicleModel::from_params(p, name, variant.unwrap_or("base"), path, text)
-    }
-
-    /// Builds a model from validated parameters (bars with a target frequency are sized first).
-    pub fn from_params(
-        mut p: VehicleParams,
-        name: String,
-        variant: &str,
-        path: &Path,
-        text: String,
-    ) -> Result<VehicleModel> {
-        let flexible = matches!(
-            p.carbody,
-            CarbodyParams::Beam(_) | CarbodyParams::Imported(_)
-        );
-        if let Some(target) = p
-            .bars
-            .as_ref()
-            .and_then(|b| b.target_bending_hz)
-            .filter(|_| flexible)
-        {
-            let design = super::design::size_bars(
-                &p,
-                target,
-                &path.display().to_string(),
-                "bars.target_bending_hz",
-            )?;
-            if let Some(b) = p.bars.as_mut() {
-                // The bars as sized: stiffness, and for a section its diameter, mass and beams.
-                *b = BarParams {
-                    target_bending_hz: Some(target),
-                    ..design.bars
-                };
-            }
-        }
-        let parts = build(&p)?;
-        Ok(VehicleModel {
-            name,
-            variant: variant.to_string(),
-            source_path: path.to_path_buf(),
-            source_text: text,
-            params: p,
-            parts,
-        })
-    }
-
-    /// The variants in the file, in file order (not including `base`).
-    pub fn variant_names(path: &Path) -> Result<Vec<String>> {
-        let (_, spec) = read_spec(path)?;
-        Ok(spec.variant.iter().map(|v| v.name.clone()).collect())
-    }
-
     /// File stem, e.g. `coach`.
     pub fn name(&self) -> &str {
         &self.name

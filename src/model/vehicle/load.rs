@@ -1,0 +1,173 @@
+//! Loading a vehicle file: parse, validate every variant, then size and build only the variants
+//! asked for. The first-bending evaluations of the sizing are kept in one
+//! [`Evaluations`] per file, so variants that differ only in the bars' target share their
+//! bracket and a sized variant reuses the builds its check made.
+
+use std::path::Path;
+
+use rayon::prelude::*;
+
+use super::{VehicleModel, build, parse_spec, read_spec};
+use crate::error::{Error, Result};
+use crate::model::design::{self, Evaluations};
+use crate::model::params::{self, BarParams, CarbodyParams, VehicleParams};
+use crate::model::spec::VehicleSpec;
+
+impl VehicleModel {
+    /// Reads, parses, validates and builds `path` with `variant` (`None` or `base`: the base
+    /// vehicle). An unknown variant is invalid input listing the valid ones.
+    pub fn load(path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
+        let text = read_text(path)?;
+        VehicleModel::from_text(text, path, variant)
+    }
+
+    /// Reads the file once and builds each of `variants` (`None` or `base`: the base vehicle),
+    /// in parallel, in the order given: every variant validated once, each variant asked for
+    /// sized and built once, evaluations shared. The models equal those of
+    /// [`VehicleModel::load`] one by one.
+    pub fn load_variants(path: &Path, variants: &[Option<&str>]) -> Result<Vec<VehicleModel>> {
+        let text = read_text(path)?;
+        let file = File::parse(&text, path, variants)?;
+        variants
+            .par_iter()
+            .map(|v| file.model(*v, text.clone()))
+            .collect()
+    }
+
+    /// Parses, validates and builds vehicle-file text as if read from `path` (which names the
+    /// file in errors and gives the model its name).
+    pub fn from_text(text: String, path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
+        File::parse(&text, path, &[variant])?.model(variant, text)
+    }
+
+    /// Builds a model from validated parameters (bars with a target frequency are sized first).
+    pub fn from_params(
+        p: VehicleParams,
+        name: String,
+        variant: &str,
+        path: &Path,
+        text: String,
+    ) -> Result<VehicleModel> {
+        VehicleModel::sized(&Evaluations::new(), p, name, variant, path, text)
+    }
+
+    /// [`VehicleModel::from_params`] with the evaluations already made on the file's models.
+    fn sized(
+        ev: &Evaluations,
+        mut p: VehicleParams,
+        name: String,
+        variant: &str,
+        path: &Path,
+        text: String,
+    ) -> Result<VehicleModel> {
+        let flexible = matches!(
+            p.carbody,
+            CarbodyParams::Beam(_) | CarbodyParams::Imported(_)
+        );
+        if let Some(target) = p
+            .bars
+            .as_ref()
+            .and_then(|b| b.target_bending_hz)
+            .filter(|_| flexible)
+        {
+            let design = design::size_bars(
+                ev,
+                &p,
+                target,
+                &path.display().to_string(),
+                "bars.target_bending_hz",
+            )?;
+            if let Some(b) = p.bars.as_mut() {
+                // The bars as sized: stiffness, and for a section its diameter, mass and beams.
+                *b = BarParams {
+                    target_bending_hz: Some(target),
+                    ..design.bars
+                };
+            }
+        }
+        let parts = build(&p)?;
+        Ok(VehicleModel {
+            name,
+            variant: variant.to_string(),
+            source_path: path.to_path_buf(),
+            source_text: text,
+            params: p,
+            parts,
+        })
+    }
+
+    /// The variants in the file, in file order (not including `base`).
+    pub fn variant_names(path: &Path) -> Result<Vec<String>> {
+        let (_, spec) = read_spec(path)?;
+        Ok(spec.variant.iter().map(|v| v.name.clone()).collect())
+    }
+}
+
+/// The file's text, or an I/O error naming it.
+pub(super) fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// A parsed and validated vehicle file, and the evaluations made on its models.
+struct File<'a> {
+    path: &'a Path,
+    source: String,
+    spec: VehicleSpec,
+    evaluations: Evaluations,
+}
+
+impl<'a> File<'a> {
+    /// Parses `text` and validates every variant, whichever is built: its parameters, and
+    /// whether a bar target frequency can be reached (two model builds each, no bisection). The
+    /// variants in `built` are not checked for reachability here: their sizing refuses an
+    /// unreachable target, naming `bars.target_bending_hz`.
+    fn parse(text: &str, path: &'a Path, built: &[Option<&str>]) -> Result<File<'a>> {
+        let source = path.display().to_string();
+        let spec = parse_spec(text, &source)?;
+        let evaluations = Evaluations::new();
+        params::resolve(&spec, None, &source)?;
+        for (i, v) in spec.variant.iter().enumerate() {
+            let p = params::resolve(&spec, Some(&v.name), &source)?;
+            if !built.iter().any(|b| b.unwrap_or("base") == v.name)
+                && let Some(target) = p.bars.as_ref().and_then(|b| b.target_bending_hz)
+                && matches!(p.carbody, CarbodyParams::Beam(_))
+            {
+                let field = if v.bars_target_bending_hz.is_some() {
+                    format!("variant[{i}].bars_target_bending_hz")
+                } else if v.bars.is_some() {
+                    format!("variant[{i}].bars.target_bending_hz")
+                } else {
+                    format!("variant[{i}] (bars.target_bending_hz)")
+                };
+                design::check_reachable(&evaluations, &p, target, &source, &field)?;
+            }
+        }
+        Ok(File {
+            path,
+            source,
+            spec,
+            evaluations,
+        })
+    }
+
+    /// Sizes and builds `variant`; `text` becomes the model's source text.
+    fn model(&self, variant: Option<&str>, text: String) -> Result<VehicleModel> {
+        let p = params::resolve(&self.spec, variant, &self.source)?;
+        let name = self
+            .path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        VehicleModel::sized(
+            &self.evaluations,
+            p,
+            name,
+            variant.unwrap_or("base"),
+            self.path,
+            text,
+        )
+    }
+}

@@ -7,7 +7,20 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{colour, legend_box, line_with_legend, linear_range, log_range, nothing, plot_err};
+use super::{
+    FULL_SIZE, LogLogStyle, colour, legend_box, line_with_legend, linear_range, log_log_chart,
+    log_range, nothing, plot_err, positive,
+};
+
+/// The style of one position's panel of [`plot_psd_panels`].
+const PANEL: LogLogStyle = LogLogStyle {
+    caption: 16,
+    margin: 10,
+    x_area: 40,
+    y_area: 65,
+    labels: 11,
+    desc: 13,
+};
 use crate::error::Result;
 use crate::io::atomic::write_atomic;
 
@@ -22,14 +35,6 @@ pub struct FrfSeries {
     pub magnitude: Vec<f64>,
     /// Peaks to annotate: `(frequency Hz, magnitude)`.
     pub peaks: Vec<(f64, f64)>,
-}
-
-fn positive(f: &[f64], v: &[f64]) -> Vec<(f64, f64)> {
-    f.iter()
-        .zip(v)
-        .map(|(&a, &b)| (a, b))
-        .filter(|&(a, b)| a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0)
-        .collect()
 }
 
 /// Magnitude against frequency on log–log axes, one line per series, each peak marked and
@@ -57,24 +62,7 @@ pub fn plot_frf(
         let err = plot_err(path);
         let root = SVGBackend::with_string(&mut svg, (1000, 620)).into_drawing_area();
         root.fill(&WHITE).map_err(&err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(16)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x.log_scale(), y.log_scale())
-            .map_err(&err)?;
-        chart
-            .configure_mesh()
-            .x_desc("frequency (Hz)")
-            .y_desc(y_label)
-            .x_label_formatter(&|v| format!("{v}"))
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style(("sans-serif", 13))
-            .axis_desc_style(("sans-serif", 15))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(&err)?;
+        let mut chart = log_log_chart(&root, title, FULL_SIZE, (x, y), y_label).map_err(&err)?;
         for (i, (s, pts)) in series.iter().zip(data).enumerate() {
             let c = colour(i);
             chart
@@ -255,24 +243,14 @@ pub fn plot_psd_panels(path: &Path, title: &str, positions: &[PsdPanel]) -> Resu
             .map_err(&err)?;
         let areas = root.split_evenly((1, n));
         for ((p, d), area) in positions.iter().zip(&data).zip(&areas) {
-            let mut chart = ChartBuilder::on(area)
-                .caption(&p.0, ("sans-serif", 16))
-                .margin(10)
-                .x_label_area_size(40)
-                .y_label_area_size(65)
-                .build_cartesian_2d(x.clone().log_scale(), y.clone().log_scale())
-                .map_err(&err)?;
-            chart
-                .configure_mesh()
-                .x_desc("frequency (Hz)")
-                .y_desc("PSD ((m/s²)²/Hz)")
-                .x_label_formatter(&|v| format!("{v}"))
-                .y_label_formatter(&|v| format!("{v:.0e}"))
-                .label_style(("sans-serif", 11))
-                .axis_desc_style(("sans-serif", 13))
-                .light_line_style(RGBColor(235, 235, 235))
-                .draw()
-                .map_err(&err)?;
+            let mut chart = log_log_chart(
+                area,
+                &p.0,
+                PANEL,
+                (x.clone(), y.clone()),
+                "PSD ((m/s²)²/Hz)",
+            )
+            .map_err(&err)?;
             for (k, (label, pts)) in ["raw", "Wb-weighted"].iter().zip(d).enumerate() {
                 line_with_legend(&mut chart, label, pts.clone(), colour(k)).map_err(&err)?;
             }

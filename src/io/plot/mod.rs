@@ -108,6 +108,69 @@ where
     labels.draw()
 }
 
+/// Sizes (px) of a log–log frequency chart: caption font, margin, label areas, tick-label and
+/// axis-description fonts.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LogLogStyle {
+    pub caption: u32,
+    pub margin: u32,
+    pub x_area: u32,
+    pub y_area: u32,
+    pub labels: u32,
+    pub desc: u32,
+}
+
+/// The style of a full-size frequency plot.
+pub(crate) const FULL_SIZE: LogLogStyle = LogLogStyle {
+    caption: 20,
+    margin: 16,
+    x_area: 45,
+    y_area: 80,
+    labels: 13,
+    desc: 15,
+};
+
+/// A chart with both axes logarithmic.
+pub(crate) type LogLogChart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>;
+
+/// The log–log chart every frequency plot draws on: frequency `x` (Hz) and `y` on log axes,
+/// `y_desc` the y axis, the light grid, plain x ticks and `1e-3`-style y ticks.
+pub(crate) fn log_log_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    style: LogLogStyle,
+    (x, y): (Range<f64>, Range<f64>),
+    y_desc: &str,
+) -> std::result::Result<LogLogChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", style.caption))
+        .margin(style.margin)
+        .x_label_area_size(style.x_area)
+        .y_label_area_size(style.y_area)
+        .build_cartesian_2d(x.log_scale(), y.log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc("frequency (Hz)")
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| format!("{v}"))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .label_style(("sans-serif", style.labels))
+        .axis_desc_style(("sans-serif", style.desc))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    Ok(chart)
+}
+
+/// The points `(f, v)` with both finite and positive (drawable on log–log axes).
+pub(crate) fn positive(f: &[f64], v: &[f64]) -> Vec<(f64, f64)> {
+    f.iter()
+        .zip(v)
+        .map(|(&a, &b)| (a, b))
+        .filter(|&(a, b)| a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0)
+        .collect()
+}
+
 /// The error of a plot with no drawable data (`what` says which).
 pub(crate) fn nothing(path: &Path, what: &str) -> crate::Error {
     IoError::Plot {
@@ -245,14 +308,7 @@ pub fn plot_psd_overlay(
     title: &str,
     series: &[(String, Vec<f64>, Vec<f64>)],
 ) -> Result<()> {
-    let positive = |s: &(String, Vec<f64>, Vec<f64>)| -> Vec<(f64, f64)> {
-        s.1.iter()
-            .zip(&s.2)
-            .map(|(&f, &p)| (f, p))
-            .filter(|&(f, p)| f.is_finite() && p.is_finite() && f > 0.0 && p > 0.0)
-            .collect()
-    };
-    let data: Vec<Vec<(f64, f64)>> = series.iter().map(positive).collect();
+    let data: Vec<Vec<(f64, f64)>> = series.iter().map(|s| positive(&s.1, &s.2)).collect();
     let (Some(x), Some(y)) = (
         log_range(data.iter().flatten().map(|p| p.0)),
         log_range(data.iter().flatten().map(|p| p.1)),
@@ -264,24 +320,12 @@ pub fn plot_psd_overlay(
         let err = plot_err(path);
         let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
         root.fill(&WHITE).map_err(&err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 22))
-            .margin(16)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x.log_scale(), y.log_scale())
-            .map_err(&err)?;
-        chart
-            .configure_mesh()
-            .x_desc("frequency (Hz)")
-            .y_desc("PSD ((m/s²)²/Hz)")
-            .x_label_formatter(&|v| format!("{v}"))
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style(("sans-serif", 13))
-            .axis_desc_style(("sans-serif", 15))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(&err)?;
+        let style = LogLogStyle {
+            caption: 22,
+            ..FULL_SIZE
+        };
+        let mut chart =
+            log_log_chart(&root, title, style, (x, y), "PSD ((m/s²)²/Hz)").map_err(&err)?;
         for (i, ((label, _, _), pts)) in series.iter().zip(data).enumerate() {
             line_with_legend(&mut chart, label, pts, colour(i)).map_err(&err)?;
         }

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use criterion::{Criterion, criterion_group, criterion_main};
 use railride::linear::frf;
 use railride::model::VehicleModel;
+use rayon::prelude::*;
 
 fn shipped(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -33,6 +34,41 @@ fn build_and_modes(c: &mut Criterion) {
     g.finish();
 }
 
+/// The five variants of the default sweep: each loaded alone, in parallel (what a sweep did:
+/// every load parses the file and checks every other variant's bar target), against one shared
+/// load (`load_variants`: one parse and check, evaluations shared, built in parallel).
+fn sweep_variants(c: &mut Criterion) {
+    let path = shipped("coach.toml");
+    let names = [
+        None,
+        Some("bars-10hz"),
+        Some("bars-12hz"),
+        Some("bars-14hz"),
+        Some("rigid"),
+    ];
+    let mut g = c.benchmark_group("sweep variants load");
+    g.sample_size(10);
+    g.bench_function("each alone (par_iter of load)", |b| {
+        b.iter(|| {
+            let models: Vec<VehicleModel> = names
+                .par_iter()
+                .map(|v| VehicleModel::load(black_box(&path), *v).unwrap())
+                .collect();
+            black_box(models.len())
+        })
+    });
+    g.bench_function("load_variants", |b| {
+        b.iter(|| {
+            black_box(
+                VehicleModel::load_variants(black_box(&path), &names)
+                    .unwrap()
+                    .len(),
+            )
+        })
+    });
+    g.finish();
+}
+
 fn track_response(c: &mut Criterion) {
     let m = VehicleModel::load(&shipped("coach.toml"), None).unwrap();
     let outs = m.outputs();
@@ -48,5 +84,5 @@ fn track_response(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, build_and_modes, track_response);
+criterion_group!(benches, build_and_modes, sweep_variants, track_response);
 criterion_main!(benches);

@@ -87,7 +87,7 @@ fn run_block(table: &Table, form: &BlockForm, nw: usize, rows: &[usize], steps: 
                 etad[j * L + b] = d;
             }
         }
-        form.advance(&mut ws, &eta, &etad, count, rows, None);
+        form.advance(&mut ws, &eta, &etad, count, rows);
         acc += ws.output(0)[0];
         k += count;
     }

@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{DMatrix, DVector};
-use railride::integrate::block::{BLOCK_STEPS as L, BlockForm, ForceHook, ForceInput};
+use railride::integrate::block::{BLOCK_STEPS as L, BlockForm};
 use railride::integrate::exact::Discretisation;
 use railride::integrate::modal::{FormChoice, block_form};
 use railride::integrate::state_space::StateSpace;
@@ -61,8 +61,8 @@ fn disagreement(
                 etad[j * L + s] = d[j];
             }
         }
-        a.advance(&mut wa, &eta, &etad, count, &rows, None);
-        b.advance(&mut wb, &eta, &etad, count, &rows, None);
+        a.advance(&mut wa, &eta, &etad, count, &rows);
+        b.advance(&mut wb, &eta, &etad, count, &rows);
         for o in 0..n_out {
             for (ya, yb) in wa.output(o).iter().zip(wb.output(o)) {
                 diff[o] = diff[o].max((ya - yb).abs());
@@ -300,66 +300,5 @@ fn chirp(k: usize, eta: &mut [f64], etad: &mut [f64]) {
         let phase = 2.0 * std::f64::consts::PI * (0.5 * t + t * t);
         eta[j] = 1e-3 * phase.sin();
         etad[j] = 1e-3 * w(t) * phase.cos();
-    }
-}
-
-/// A linear spring added through the force hook (the extension point for non-linear elements)
-/// against the same spring assembled into `K`: the hook holds the force over each step (zero-
-/// order hold on the state), so the two converge at first order in Δt (error ratio ≈ 2 per
-/// halving, checked in [1.7, 2.3]).
-#[test]
-fn force_hook_converges_to_the_assembled_element() {
-    let (m, c, k, k_extra) = (1000.0, 3000.0, 4.0e5, 1.5e5);
-    let with_k = common::base_oscillator(m, c, k + k_extra);
-    let without = common::base_oscillator(m, c, k);
-    struct Spring(f64);
-    impl ForceHook for Spring {
-        fn force(&mut self, sensed: &[f64], force: &mut [f64]) {
-            force[0] = -self.0 * (sensed[0] - sensed[1]);
-        }
-    }
-    let error = |dt: f64| {
-        let outputs = vec![common::disp_output(&without, 0)];
-        let ss = StateSpace::new(&without, &outputs).unwrap();
-        let disc = Discretisation::first_order_hold(&ss.a, &ss.b, dt);
-        // The force acts on q̈ (state rows n..2n) through M⁻¹; it senses q − η.
-        let input = ForceInput {
-            b: DMatrix::from_row_slice(2, 1, &[0.0, 1.0 / m]),
-            sense_x: DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]),
-            sense_u: DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1.0, 0.0]),
-        };
-        let hooked = block_form(&ss, &disc, FormChoice::Auto).with_force_input(&ss.a, &input, dt);
-        let (reference, _) = forms(&with_k, &outputs, dt);
-        let steps = (2.0 / dt).round() as usize;
-        let (mut wh, mut wr) = (hooked.workspace(), reference.workspace());
-        hooked.set_state(&mut wh, &[0.0, 0.0], &[0.0], &[0.0]);
-        reference.set_state(&mut wr, &[0.0, 0.0], &[0.0], &[0.0]);
-        let (mut eta, mut etad) = (vec![0.0; L], vec![0.0; L]);
-        let (mut worst, mut peak) = (0.0f64, 0.0f64);
-        let mut done = 0;
-        let mut spring = Spring(k_extra);
-        while done < steps {
-            let count = (steps - done).min(L);
-            for s in 0..count {
-                let t = (done + 1 + s) as f64 * dt;
-                eta[s] = 1e-2 * (1.0 - (-t / 0.05).exp());
-                etad[s] = 1e-2 / 0.05 * (-t / 0.05).exp();
-            }
-            hooked.advance(&mut wh, &eta, &etad, count, &[0], Some(&mut spring));
-            reference.advance(&mut wr, &eta, &etad, count, &[0], None);
-            for (a, b) in wh.output(0).iter().zip(wr.output(0)) {
-                worst = worst.max((a - b).abs());
-                peak = peak.max(b.abs());
-            }
-            done += count;
-        }
-        worst / peak
-    };
-    let e = [error(2e-3), error(1e-3), error(5e-4)];
-    eprintln!("hook vs assembled spring: {e:?}");
-    assert!(e[0] < 0.05, "{e:?}");
-    for w in e.windows(2) {
-        let ratio = w[0] / w[1];
-        assert!((1.7..=2.3).contains(&ratio), "{e:?}");
     }
 }

@@ -53,7 +53,7 @@ impl Stepper<'_> {
 
     fn advance(&mut self, eta: &[f64], etad: &[f64], count: usize, rows: &[usize]) {
         match self {
-            Stepper::Block { form, ws } => form.advance(ws, eta, etad, count, rows, None),
+            Stepper::Block { form, ws } => form.advance(ws, eta, etad, count, rows),
             Stepper::Nonlinear { form, ws } => form.advance(ws, eta, etad, count, rows),
             Stepper::Sample {
                 integ,

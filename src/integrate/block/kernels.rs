@@ -1,11 +1,20 @@
 //! The loops of a block: input term, recurrence, outputs. Each has a fixed order of
-//! operations (bit-reproducible), works on buffers sized once, and runs along contiguous rows
-//! where it can so that the compiler vectorises it.
+//! operations (bit-reproducible), works on buffers sized once, and runs on two-lane rows
+//! ([`super::lanes`]) along the block, so that every product is a vector operation on two
+//! slots (SSE2) with the same scalar operations in each lane.
+//!
+//! What the arithmetic needs per step (n_s states in R = n_s/2 rows, n_w wheelsets, n_y
+//! outputs): the input term n_s·n_w multiply-adds, the recurrence 4 multiplies and 4 adds per
+//! 2×2 block, the outputs n_y·(n_s + n_w). Two lanes and no fused multiply-add (not in the
+//! baseline) make a multiply-add of a streamed operand three instructions (load, multiply,
+//! add) per two slots; the tiles below keep their partial sums in registers so that nothing
+//! else is streamed.
 
-use super::{BLOCK_STEPS as L, BlockForm, BlockWorkspace, ForceForm, ForceHook, Transition};
+use super::lanes::{self, LaneTransition, V2};
+use super::{BLOCK_STEPS as L, BlockForm, BlockWorkspace, Transition};
 use crate::integrate::modal::ModalBlocks;
 
-/// `out = Λ x` (set-up and checks).
+/// `out = Λ x` in the stepping coordinates (set-up and checks).
 pub(super) fn apply_transition(t: &Transition, x: &[f64], out: &mut [f64]) {
     match t {
         Transition::Dense(phi) => {
@@ -15,235 +24,254 @@ pub(super) fn apply_transition(t: &Transition, x: &[f64], out: &mut [f64]) {
                 axpy(xj, &phi[j * n..(j + 1) * n], out);
             }
         }
-        Transition::Modal(m) => {
-            out.copy_from_slice(x);
-            modal_step(m, out, |_| 0.0);
-        }
+        Transition::Modal(m) => modal_step(m, x, out),
     }
 }
 
-/// Steps per tile of the block products: the tile's partial sums are a `[f64; T]` that the
-/// compiler keeps in vector registers.
+/// Steps per tile of the block products: the tile's partial sums are `T` registers.
 const T: usize = 8;
 
-/// `acc[l] += a·x[l]` over one tile.
-#[inline(always)]
-fn tile_axpy(acc: &mut [f64; T], a: f64, x: &[f64]) {
-    let x: &[f64; T] = x.try_into().expect("a tile");
-    for (s, v) in acc.iter_mut().zip(x) {
-        *s += a * v;
-    }
-}
-
 /// `P[:, b] = H η_{k0+b}` for the block's steps (`η_{k0}` is the last input of the previous
-/// block), written into the state buffer: per wheelset an `axpy` along the block.
+/// block), written into the state rows: per row a tile of steps at a time, summed over the
+/// wheelsets in order from 0. The inputs are first spread to both lanes.
 pub(super) fn input_term(form: &BlockForm, ws: &mut BlockWorkspace, eta: &[f64], count: usize) {
-    let (ns, nw) = (form.ns, form.nw);
+    let nw = form.nw;
     if count == 0 {
         return;
     }
-    for i in 0..ns {
-        let row = &mut ws.states[i * L..i * L + count];
-        row.fill(0.0);
-        for j in 0..nw {
-            let h = form.h[j * ns + i];
-            row[0] += h * ws.eta_prev[j];
-            let src = &eta[j * L..j * L + count - 1];
-            for (r, e) in row[1..].iter_mut().zip(src) {
-                *r += h * e;
-            }
+    for j in 0..nw {
+        let eb = &mut ws.eb[j * L..j * L + count];
+        eb[0] = V2::splat(ws.eta_prev[j]);
+        for (e, &x) in eb[1..].iter_mut().zip(&eta[j * L..j * L + count - 1]) {
+            *e = V2::splat(x);
         }
+    }
+    let eb = &ws.eb[..];
+    let states = &mut ws.states[..];
+    // The common wheelset counts with the sum over them unrolled (the same order).
+    match nw {
+        0 => states.fill(V2::ZERO),
+        1 => input_rows::<1>(&form.h, eb, states, count),
+        2 => input_rows::<2>(&form.h, eb, states, count),
+        4 => input_rows::<4>(&form.h, eb, states, count),
+        6 => input_rows::<6>(&form.h, eb, states, count),
+        8 => input_rows::<8>(&form.h, eb, states, count),
+        _ => input_rows_any(&form.h, nw, eb, states, count),
+    }
+}
+
+/// The input term on every row for `NW` wheelsets.
+#[inline(always)]
+fn input_rows<const NW: usize>(h: &[V2], eb: &[V2], states: &mut [V2], count: usize) {
+    for (h, row) in h.chunks_exact(NW).zip(states.chunks_exact_mut(L)) {
+        let h: &[V2; NW] = h.try_into().expect("a row");
+        let mut b = 0;
+        while b + T <= count {
+            let mut acc = [V2::ZERO; T];
+            for (j, &hj) in h.iter().enumerate() {
+                let e: &[V2; T] = eb[j * L + b..j * L + b + T].try_into().expect("a tile");
+                for (a, &e) in acc.iter_mut().zip(e) {
+                    *a = *a + hj * e;
+                }
+            }
+            row[b..b + T].copy_from_slice(&acc);
+            b += T;
+        }
+        input_tail(h, eb, &mut row[..count], b);
+    }
+}
+
+/// The input term for any number of wheelsets.
+fn input_rows_any(h: &[V2], nw: usize, eb: &[V2], states: &mut [V2], count: usize) {
+    for (h, row) in h.chunks_exact(nw).zip(states.chunks_exact_mut(L)) {
+        input_tail(h, eb, &mut row[..count], 0);
+    }
+}
+
+/// The input term on `row[b0..]`, one step at a time (the order of the tiles).
+#[inline(always)]
+fn input_tail(h: &[V2], eb: &[V2], row: &mut [V2], b0: usize) {
+    for (b, out) in row.iter_mut().enumerate().skip(b0) {
+        let mut acc = V2::ZERO;
+        for (j, &hj) in h.iter().enumerate() {
+            acc = acc + hj * eb[j * L + b];
+        }
+        *out = acc;
     }
 }
 
 /// The state recurrence over the block, `w̃ ← Λ w̃ + P_b`, each new state written over its
-/// column of `P`. In modal form every block of `Λ` is its own recurrence along its rows of the
-/// buffer (no gathering of a step's column); four 2×2 blocks (or 1×1 blocks) advance side by
-/// side so that their independent chains overlap. Each entry is computed as in
-/// [`modal_step`], so the bits are the same.
+/// entry of `P`. In modal form each row pair of a pair group is its own recurrence along the
+/// block; four groups (eight pairs) advance side by side so that their independent chains
+/// overlap. Each lane computes `a·x0 + b·x1 + p` as [`modal_step`] does, so the bits are
+/// the same as one pair at a time.
 pub(super) fn recurrence(form: &BlockForm, ws: &mut BlockWorkspace, count: usize) {
-    match &form.transition {
-        Transition::Modal(m) => modal_rows(m, &mut ws.w, &mut ws.states, count),
-        Transition::Dense(phi) => {
+    assert!(count <= L);
+    let st = &mut ws.states[..];
+    let w = &mut ws.w[..];
+    match &form.lanes.transition {
+        LaneTransition::Modal {
+            groups,
+            pa,
+            pb,
+            pc,
+            pd,
+            singles,
+            cluster_slot,
+            clusters,
+        } => {
+            let coef = [&pa[..], pb, pc, pd];
+            let mut g = 0;
+            while g < *groups {
+                match groups - g {
+                    1 => pair_groups::<1>(coef, g, w, st, count),
+                    2 => pair_groups::<2>(coef, g, w, st, count),
+                    3 => pair_groups::<3>(coef, g, w, st, count),
+                    _ => pair_groups::<4>(coef, g, w, st, count),
+                }
+                g += 4;
+            }
+            let r0 = 2 * groups;
+            let mut q = 0;
+            while q < singles.len() {
+                match singles.len() - q {
+                    1 => single_rows::<1>(singles, r0, q, w, st, count),
+                    2 => single_rows::<2>(singles, r0, q, w, st, count),
+                    3 => single_rows::<3>(singles, r0, q, w, st, count),
+                    _ => single_rows::<4>(singles, r0, q, w, st, count),
+                }
+                q += 4;
+            }
+            let mut s0 = *cluster_slot;
+            for cl in clusters {
+                cluster(cl, s0, w, st, count);
+                s0 += cl.size;
+            }
+        }
+        LaneTransition::Dense(phi) => {
+            let n = form.ns;
+            let tmp = &mut ws.tmp;
             for b in 0..count {
-                dense_step(phi, &mut ws.w, &mut ws.tmp, |i| ws.states[i * L + b]);
-                for (i, w) in ws.w.iter().enumerate() {
-                    ws.states[i * L + b] = *w;
+                for (i, t) in tmp.iter_mut().enumerate() {
+                    *t = lanes::get(st, L, i, b);
+                }
+                for j in 0..n {
+                    axpy(lanes::get(w, 1, j, 0), &phi[j * n..(j + 1) * n], tmp);
+                }
+                for (i, &t) in tmp.iter().enumerate() {
+                    lanes::set(w, 1, i, 0, t);
+                    lanes::set(st, L, i, b, t);
                 }
             }
         }
     }
 }
 
-/// Pairs advanced side by side.
-const Q: usize = 4;
-
-/// The modal recurrence along the rows of `st` (state-major, `L` per row), from `w`; leaves
-/// the last state in `w`.
-fn modal_rows(m: &ModalBlocks, w: &mut [f64], st: &mut [f64], count: usize) {
-    let np = m.pairs;
-    let (first, rest) = st.split_at_mut(np * L);
-    let (second, rest) = rest.split_at_mut(np * L);
-    let mut i = 0;
-    while i < np {
-        let q = (np - i).min(Q);
-        let (mut x0, mut x1) = ([0.0; Q], [0.0; Q]);
-        let (mut a, mut bb, mut c, mut d) = ([0.0; Q], [0.0; Q], [0.0; Q], [0.0; Q]);
-        for k in 0..q {
-            (x0[k], x1[k]) = (w[i + k], w[np + i + k]);
-            (a[k], bb[k], c[k], d[k]) = (m.pa[i + k], m.pb[i + k], m.pc[i + k], m.pd[i + k]);
-        }
-        let (f, s) = (
-            &mut first[i * L..(i + q) * L],
-            &mut second[i * L..(i + q) * L],
-        );
-        for b in 0..count {
-            for k in 0..q {
-                let n0 = a[k] * x0[k] + bb[k] * x1[k] + f[k * L + b];
-                let n1 = c[k] * x0[k] + d[k] * x1[k] + s[k * L + b];
-                (x0[k], x1[k]) = (n0, n1);
-                f[k * L + b] = n0;
-                s[k * L + b] = n1;
-            }
-        }
-        for k in 0..q {
-            (w[i + k], w[np + i + k]) = (x0[k], x1[k]);
-        }
-        i += q;
-    }
-    let n1 = m.singles.len();
-    let (singles, rest) = rest.split_at_mut(n1 * L);
-    let ws = &mut w[2 * np..];
-    let mut i = 0;
-    while i < n1 {
-        let q = (n1 - i).min(Q);
-        let (mut x, mut l) = ([0.0; Q], [0.0; Q]);
-        for k in 0..q {
-            (x[k], l[k]) = (ws[i + k], m.singles[i + k]);
-        }
-        let r = &mut singles[i * L..(i + q) * L];
-        for b in 0..count {
-            for k in 0..q {
-                x[k] = l[k] * x[k] + r[k * L + b];
-                r[k * L + b] = x[k];
-            }
-        }
-        ws[i..i + q].copy_from_slice(&x[..q]);
-        i += q;
-    }
-    let wc = &mut w[2 * np + n1..];
-    let mut off = 0;
-    for cl in &m.clusters {
-        let n = cl.size;
-        let mut x = [0.0f64; ModalBlocks::MAX_CLUSTER];
-        x[..n].copy_from_slice(&wc[off..off + n]);
-        let r = &mut rest[off * L..(off + n) * L];
-        for b in 0..count {
-            let mut t = [0.0f64; ModalBlocks::MAX_CLUSTER];
-            for (k, t) in t.iter_mut().enumerate().take(n) {
-                *t = dot(&cl.matrix[k * n..(k + 1) * n], &x[..n]) + r[k * L + b];
-            }
-            for k in 0..n {
-                x[k] = t[k];
-                r[k * L + b] = t[k];
-            }
-        }
-        wc[off..off + n].copy_from_slice(&x[..n]);
-        off += n;
-    }
-}
-
-/// The recurrence with a force hook: before each step the elements sense
-/// `s = S̃_x w̃ + S̃_η η + S_η̇ η̇` and the hook's forces enter as `G_f f`.
-pub(super) fn recurrence_hooked(
-    form: &BlockForm,
-    force: &ForceForm,
-    ws: &mut BlockWorkspace,
-    eta: &[f64],
-    etad: &[f64],
+/// Pair groups `g0 … g0 + Q` (rows `2g0 … 2(g0 + Q)`) over the block.
+#[inline(always)]
+fn pair_groups<const Q: usize>(
+    [pa, pb, pc, pd]: [&[V2]; 4],
+    g0: usize,
+    w: &mut [V2],
+    st: &mut [V2],
     count: usize,
-    hook: &mut dyn ForceHook,
 ) {
-    let (ns, nw) = (form.ns, form.nw);
+    let c = |v: &[V2]| -> [V2; Q] { std::array::from_fn(|k| v[g0 + k]) };
+    let (a, bb, cc, d) = (c(pa), c(pb), c(pc), c(pd));
+    let mut x0: [V2; Q] = std::array::from_fn(|k| w[2 * (g0 + k)]);
+    let mut x1: [V2; Q] = std::array::from_fn(|k| w[2 * (g0 + k) + 1]);
+    let st = &mut st[2 * g0 * L..2 * (g0 + Q) * L];
     for b in 0..count {
-        for s in 0..force.n_sense {
-            let mut v = dot(&force.sx[s * ns..(s + 1) * ns], &ws.w);
-            for j in 0..nw {
-                let (e, ed) = if b == 0 {
-                    (ws.eta_prev[j], ws.etad_prev[j])
-                } else {
-                    (eta[j * L + b - 1], etad[j * L + b - 1])
-                };
-                v += force.s_eta[s * nw + j] * e + force.s_etad[s * nw + j] * ed;
-            }
-            ws.sensed[s] = v;
+        for k in 0..Q {
+            let n0 = a[k] * x0[k] + bb[k] * x1[k] + st[2 * k * L + b];
+            let n1 = cc[k] * x0[k] + d[k] * x1[k] + st[(2 * k + 1) * L + b];
+            (x0[k], x1[k]) = (n0, n1);
+            st[2 * k * L + b] = n0;
+            st[(2 * k + 1) * L + b] = n1;
         }
-        hook.force(&ws.sensed, &mut ws.forces);
-        for (f, &fv) in ws.forces.iter().enumerate() {
-            for i in 0..ns {
-                ws.states[i * L + b] += force.gf[f * ns + i] * fv;
-            }
-        }
-        match &form.transition {
-            Transition::Modal(m) => {
-                let states = &ws.states;
-                modal_step(m, &mut ws.w, |i| states[i * L + b]);
-            }
-            Transition::Dense(phi) => {
-                dense_step(phi, &mut ws.w, &mut ws.tmp, |i| ws.states[i * L + b]);
-            }
-        }
-        for (i, w) in ws.w.iter().enumerate() {
-            ws.states[i * L + b] = *w;
-        }
+    }
+    for k in 0..Q {
+        w[2 * (g0 + k)] = x0[k];
+        w[2 * (g0 + k) + 1] = x1[k];
     }
 }
 
-/// One dense step, `w ← Φ w + p(i)` with `Φ` column-major: `axpy`s down its columns.
+/// Rows `r0 + q0 … r0 + q0 + Q` of 1×1 blocks over the block.
 #[inline(always)]
-fn dense_step(phi: &[f64], w: &mut [f64], tmp: &mut [f64], p: impl Fn(usize) -> f64) {
-    let n = w.len();
-    for (i, t) in tmp.iter_mut().enumerate() {
-        *t = p(i);
+fn single_rows<const Q: usize>(
+    l: &[V2],
+    r0: usize,
+    q0: usize,
+    w: &mut [V2],
+    st: &mut [V2],
+    count: usize,
+) {
+    let l: [V2; Q] = std::array::from_fn(|k| l[q0 + k]);
+    let r = r0 + q0;
+    let mut x: [V2; Q] = std::array::from_fn(|k| w[r + k]);
+    let st = &mut st[r * L..(r + Q) * L];
+    for b in 0..count {
+        for k in 0..Q {
+            x[k] = l[k] * x[k] + st[k * L + b];
+            st[k * L + b] = x[k];
+        }
     }
-    for (j, &wj) in w.iter().enumerate() {
-        axpy(wj, &phi[j * n..(j + 1) * n], tmp);
-    }
-    w.copy_from_slice(tmp);
+    w[r..r + Q].copy_from_slice(&x);
 }
 
-/// One modal step in place, `w ← Λ w + p(i)`.
-#[inline(always)]
-fn modal_step(m: &ModalBlocks, w: &mut [f64], p: impl Fn(usize) -> f64) {
+/// A dense cluster block on slots `s0 … s0 + size`, one scalar at a time.
+fn cluster(
+    cl: &crate::integrate::modal::DenseBlock,
+    s0: usize,
+    w: &mut [V2],
+    st: &mut [V2],
+    count: usize,
+) {
+    let n = cl.size;
+    let mut x = [0.0f64; ModalBlocks::MAX_CLUSTER];
+    for (k, x) in x.iter_mut().enumerate().take(n) {
+        *x = lanes::get(w, 1, s0 + k, 0);
+    }
+    for b in 0..count {
+        let mut t = [0.0f64; ModalBlocks::MAX_CLUSTER];
+        for (k, t) in t.iter_mut().enumerate().take(n) {
+            *t = dot(&cl.matrix[k * n..(k + 1) * n], &x[..n]) + lanes::get(st, L, s0 + k, b);
+        }
+        for k in 0..n {
+            x[k] = t[k];
+            lanes::set(st, L, s0 + k, b, t[k]);
+        }
+    }
+    for (k, &x) in x.iter().enumerate().take(n) {
+        lanes::set(w, 1, s0 + k, 0, x);
+    }
+}
+
+/// One modal step, `out = Λ x` (in stepping coordinates, scalar).
+fn modal_step(m: &ModalBlocks, x: &[f64], out: &mut [f64]) {
     let np = m.pairs;
-    let (first, rest) = w.split_at_mut(np);
-    let (second, rest) = rest.split_at_mut(np);
     for i in 0..np {
-        let (x0, x1) = (first[i], second[i]);
-        first[i] = m.pa[i] * x0 + m.pb[i] * x1 + p(i);
-        second[i] = m.pc[i] * x0 + m.pd[i] * x1 + p(np + i);
+        let (x0, x1) = (x[i], x[np + i]);
+        out[i] = m.pa[i] * x0 + m.pb[i] * x1;
+        out[np + i] = m.pc[i] * x0 + m.pd[i] * x1;
     }
-    let (singles, rest) = rest.split_at_mut(m.singles.len());
-    for (i, (s, l)) in singles.iter_mut().zip(&m.singles).enumerate() {
-        *s = l * *s + p(2 * np + i);
+    for (i, l) in m.singles.iter().enumerate() {
+        out[2 * np + i] = l * x[2 * np + i];
     }
-    let base = 2 * np + m.singles.len();
-    let mut off = 0;
+    let mut off = 2 * np + m.singles.len();
     for c in &m.clusters {
         let n = c.size;
-        let x = &mut rest[off..off + n];
-        let mut tmp = [0.0f64; ModalBlocks::MAX_CLUSTER];
-        for (i, t) in tmp.iter_mut().enumerate().take(n) {
-            *t = dot(&c.matrix[i * n..(i + 1) * n], x) + p(base + off + i);
+        for i in 0..n {
+            out[off + i] = dot(&c.matrix[i * n..(i + 1) * n], &x[off..off + n]);
         }
-        x.copy_from_slice(&tmp[..n]);
         off += n;
     }
 }
 
 /// The outputs `rows` at the block's steps, slot by slot:
-/// `y_o = Σ_i C̃[o,i] w̃_i + Σ_j (D̃[o,j] η_j + D_η̇[o,j] η̇_j)`, summed in that order from 0 (zero
-/// coefficients skipped), a tile of steps at a time.
+/// `y_o = Σ_r (C̃[o, r]·w̃_r summed over lanes) + Σ_j (D̃[o,j] η_j + D_η̇[o,j] η̇_j)`: the rows
+/// with a non-zero coefficient summed in order from 0 in each lane, then the two lanes, then
+/// the inputs' non-zero terms in order, a tile of steps at a time.
 pub(super) fn outputs(
     form: &BlockForm,
     ws: &mut BlockWorkspace,
@@ -252,42 +280,52 @@ pub(super) fn outputs(
     count: usize,
     rows: &[usize],
 ) {
-    let (ns, nw) = (form.ns, form.nw);
+    let st = &ws.states;
     for (slot, &o) in rows.iter().enumerate() {
         let y = &mut ws.y[slot * L..slot * L + count];
-        let c = &form.c[o * ns..(o + 1) * ns];
-        let (de, dd) = (
-            &form.d_eta[o * nw..(o + 1) * nw],
-            &form.d_etad[o * nw..(o + 1) * nw],
-        );
+        let out = &form.out[o];
         let mut b = 0;
         while b + T <= count {
-            let mut acc = [0.0; T];
-            for (i, &a) in c.iter().enumerate() {
-                if a != 0.0 {
-                    tile_axpy(&mut acc, a, &ws.states[i * L + b..i * L + b + T]);
+            let mut acc = [V2::ZERO; T];
+            for &(r, cr) in &out.states {
+                let s: &[V2; T] = st[r * L + b..r * L + b + T].try_into().expect("a tile");
+                for (a, &s) in acc.iter_mut().zip(s) {
+                    *a = *a + cr * s;
                 }
             }
-            for j in 0..nw {
-                if de[j] != 0.0 {
-                    tile_axpy(&mut acc, de[j], &eta[j * L + b..j * L + b + T]);
-                }
-                if dd[j] != 0.0 {
-                    tile_axpy(&mut acc, dd[j], &etad[j * L + b..j * L + b + T]);
-                }
+            let mut yt = [0.0; T];
+            for (y, a) in yt.iter_mut().zip(&acc) {
+                *y = a.sum();
             }
-            y[b..b + T].copy_from_slice(&acc);
+            for &(j, is_rate, d) in &out.inputs {
+                let u = if is_rate { etad } else { eta };
+                tile_axpy(&mut yt, d, &u[j * L + b..j * L + b + T]);
+            }
+            y[b..b + T].copy_from_slice(&yt);
             b += T;
         }
-        let tail = &mut y[b..];
-        tail.fill(0.0);
-        for (i, &a) in c.iter().enumerate() {
-            axpy(a, &ws.states[i * L + b..i * L + count], tail);
+        for (t, y) in y[b..].iter_mut().enumerate() {
+            let k = b + t;
+            let mut acc = V2::ZERO;
+            for &(r, cr) in &out.states {
+                acc = acc + cr * st[r * L + k];
+            }
+            let mut v = acc.sum();
+            for &(j, is_rate, d) in &out.inputs {
+                let u = if is_rate { etad } else { eta };
+                v += d * u[j * L + k];
+            }
+            *y = v;
         }
-        for j in 0..nw {
-            axpy(de[j], &eta[j * L + b..j * L + count], tail);
-            axpy(dd[j], &etad[j * L + b..j * L + count], tail);
-        }
+    }
+}
+
+/// `acc[l] += a·x[l]` over one tile.
+#[inline(always)]
+fn tile_axpy(acc: &mut [f64; T], a: f64, x: &[f64]) {
+    let x: &[f64; T] = x.try_into().expect("a tile");
+    for (s, v) in acc.iter_mut().zip(x) {
+        *s += a * v;
     }
 }
 

@@ -18,23 +18,23 @@
 //! wheelset for the block (`η`, `η̇`: `n_w × L`, one row per wheelset); `P = H·[η_{k−1} …]` is one
 //! (`n_s × n_w`)·(`n_w × L`) product; the recurrence `w̃ ← Λ w̃ + P_k` runs over the block,
 //! writing each state over its `P` column; the outputs the run needs are one
-//! (`n_y × n_s`)·(`n_s × L`) product. All buffers are state-major (row `i` holds state `i` for
-//! the block's steps), so the two products are `axpy`s along the block that the compiler
-//! vectorises; each has a fixed order of operations, so a run gives the same bits on any machine
-//! and thread count (no library kernel chosen at run time). Nothing allocates while stepping.
+//! (`n_y × n_s`)·(`n_s × L`) product. All buffers are state-major in two-lane rows ([`lanes`]:
+//! a row holds two states of the same kind for the block's steps), so that the products and
+//! the recurrence are vector operations on two states at a time; each has a fixed order of
+//! operations, so a run gives the same bits on any machine and thread count (no library kernel
+//! chosen at run time). Nothing allocates while stepping.
 //!
-//! **Force hook** ([`ForceHook`], the extension point for non-linear force elements): an element
-//! senses `s_k = S_x x_k + S_u [η_k; η̇_k]` (deflections, velocities) and returns generalised
-//! forces `f_k = F(s_k)`, held over the step (zero-order hold, `Γ_f = ∫₀^Δt e^{As} ds B_f`). The
-//! linear part stays exact and fast; with a hook the recurrence calls it once per step (the
-//! products over the block are unchanged).
-
+//! Non-linear force elements have their own exact-plus-Newton stepper
+//! ([`crate::integrate::nonlinear`]); this form is the linear one.
+//!
 mod kernels;
+mod lanes;
 
 use nalgebra::DMatrix;
 
 use crate::integrate::exact::Discretisation;
 use crate::integrate::modal::{ModalBlocks, StepperInfo};
+use lanes::{Lanes, V2};
 
 /// Steps per block: the state-major buffers (`n_s × L` values) of a 44-state model stay within a
 /// 32-KiB L1 data cache per buffer up to L = 64… a few hundred; 128 measured fastest.
@@ -49,73 +49,52 @@ pub enum Transition {
     Dense(Vec<f64>),
 }
 
-/// Force input of non-linear elements (see [`ForceHook`]), in the physical state coordinates.
-#[derive(Debug, Clone)]
-pub struct ForceInput {
-    /// Continuous input matrix of the forces on the state `ẋ` (n_s × n_f).
-    pub b: DMatrix<f64>,
-    /// Sensed quantities from the state (n_sense × n_s).
-    pub sense_x: DMatrix<f64>,
-    /// Sensed quantities from the input `[η; η̇]` (n_sense × 2 n_w).
-    pub sense_u: DMatrix<f64>,
-}
-
-/// A non-linear force law, called once per step with what its elements sense.
-pub trait ForceHook {
-    /// Writes the forces `force` (length n_f) for the sensed values `sensed` (length n_sense).
-    fn force(&mut self, sensed: &[f64], force: &mut [f64]);
-}
-
 /// The discretised system ready for block stepping (immutable, shared by runs).
 #[derive(Debug, Clone)]
 pub struct BlockForm {
     pub(crate) ns: usize,
     pub(crate) nw: usize,
+    /// The transition as built (shape, set-up).
     pub(crate) transition: Transition,
+    /// Slots and the transition in two-lane rows.
+    pub(crate) lanes: Lanes,
     /// `x = T w`; `None` when T = I (dense form).
     pub(crate) t: Option<DMatrix<f64>>,
     pub(crate) t_inv: Option<DMatrix<f64>>,
     /// `G1` (n_s × n_w) in stepping coordinates, for `w = w̃ + G1 η`.
     pub(crate) g1: DMatrix<f64>,
-    /// `H = Λ G1 + G0`, column-major (n_s × n_w).
-    pub(crate) h: Vec<f64>,
-    /// Output rows: `C̃` row-major (n_y × n_s), `D̃` and `D_η̇` row-major (n_y × n_w).
-    pub(crate) c: Vec<f64>,
-    pub(crate) d_eta: Vec<f64>,
-    pub(crate) d_etad: Vec<f64>,
+    /// `H = Λ G1 + G0` in rows (`h[r·n_w + j]`: row r, wheelset j).
+    pub(crate) h: Vec<V2>,
+    /// The outputs' non-zero terms.
+    pub(crate) out: Vec<OutputTerms>,
     pub(crate) n_out: usize,
-    pub(crate) force: Option<ForceForm>,
     pub(crate) info: StepperInfo,
 }
 
-/// The force input in stepping coordinates.
+/// One output's non-zero terms: `C̃` by row, then `D̃` (η) and `D_η̇` (η̇) by wheelset, in
+/// the order they are summed.
 #[derive(Debug, Clone)]
-pub(crate) struct ForceForm {
-    pub(crate) nf: usize,
-    pub(crate) n_sense: usize,
-    /// `T⁻¹Γ_f`, column-major (n_s × n_f).
-    pub(crate) gf: Vec<f64>,
-    /// `S_x T`, row-major (n_sense × n_s).
-    pub(crate) sx: Vec<f64>,
-    /// `S_x T G1 + S_u[:, η]` and `S_u[:, η̇]`, row-major (n_sense × n_w).
-    pub(crate) s_eta: Vec<f64>,
-    pub(crate) s_etad: Vec<f64>,
+pub(crate) struct OutputTerms {
+    /// (row, its two coefficients), rows ascending.
+    pub(crate) states: Vec<(usize, V2)>,
+    /// (wheelset, whether of η̇, coefficient): per wheelset the η term, then the η̇ term.
+    pub(crate) inputs: Vec<(usize, bool, f64)>,
 }
 
 /// A run's stepping state and scratch, sized once.
 #[derive(Debug, Clone)]
 pub struct BlockWorkspace {
-    /// Shifted state `w̃` at the last step taken.
-    w: Vec<f64>,
+    /// Shifted state `w̃` at the last step taken, in rows.
+    w: Vec<V2>,
     /// `η`, `η̇` at the last step taken.
     eta_prev: Vec<f64>,
     etad_prev: Vec<f64>,
-    /// Input term, then the states of the block (n_s × L, state-major).
-    states: Vec<f64>,
-    /// Scratch state (dense recurrence, hook).
+    /// The block's inputs `η_{k−1}` in both lanes (n_w × L).
+    eb: Vec<V2>,
+    /// Input term, then the states of the block (R rows × L).
+    states: Vec<V2>,
+    /// Scratch state (dense recurrence).
     tmp: Vec<f64>,
-    sensed: Vec<f64>,
-    forces: Vec<f64>,
     /// Outputs of the block (n_y × L, output-major).
     y: Vec<f64>,
     /// Steps in the current block.
@@ -136,7 +115,9 @@ impl BlockWorkspace {
 
     /// True when every component of the current state is finite.
     pub fn is_finite(&self) -> bool {
-        self.w.iter().all(|v| v.is_finite())
+        self.w
+            .iter()
+            .all(|v| v.lanes().iter().all(|x| x.is_finite()))
     }
 }
 
@@ -178,54 +159,38 @@ impl BlockForm {
         };
         let d_eta = &c_w * &g1 + out_u.columns(0, nw);
         let d_etad = out_u.columns(nw, nw).into_owned();
+        let lanes = Lanes::new(&transition, ns);
+        let cols: Vec<Vec<V2>> = (0..nw).map(|j| lanes.spread(|i| h[(i, j)])).collect();
+        let h = (0..lanes.rows)
+            .flat_map(|r| cols.iter().map(move |c| c[r]))
+            .collect();
+        let out = (0..out_x.nrows())
+            .map(|o| OutputTerms {
+                states: lanes
+                    .spread(|i| c_w[(o, i)])
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(_, c)| !c.is_zero())
+                    .collect(),
+                inputs: (0..nw)
+                    .flat_map(|j| [(j, false, d_eta[(o, j)]), (j, true, d_etad[(o, j)])])
+                    .filter(|t| t.2 != 0.0)
+                    .collect(),
+            })
+            .collect();
         BlockForm {
             ns,
             nw,
             transition,
+            lanes,
             g1,
-            h: h.as_slice().to_vec(),
-            c: row_major(&c_w),
-            d_eta: row_major(&d_eta),
-            d_etad: row_major(&d_etad),
+            h,
+            out,
             n_out: out_x.nrows(),
             t,
             t_inv,
-            force: None,
             info,
         }
-    }
-
-    /// Adds the force input of non-linear elements (see [`ForceHook`]); `dt_s` is the step, `a`
-    /// the continuous state matrix the form was built from.
-    pub fn with_force_input(mut self, a: &DMatrix<f64>, input: &ForceInput, dt_s: f64) -> Self {
-        let ns = self.ns;
-        let nf = input.b.ncols();
-        // Zero-order hold: the block [Φ, Γ_f] of exp([[AΔt, B_fΔt], [0, 0]]).
-        let mut aug = DMatrix::zeros(ns + nf, ns + nf);
-        aug.view_mut((0, 0), (ns, ns)).copy_from(&(a * dt_s));
-        aug.view_mut((0, ns), (ns, nf))
-            .copy_from(&(&input.b * dt_s));
-        let gamma_f = aug.exp().view((0, ns), (ns, nf)).into_owned();
-        let gf = match &self.t_inv {
-            Some(ti) => ti * gamma_f,
-            None => gamma_f,
-        };
-        let sx = match &self.t {
-            Some(t) => &input.sense_x * t,
-            None => input.sense_x.clone(),
-        };
-        let nw = self.nw;
-        let s_eta = &sx * &self.g1 + input.sense_u.columns(0, nw);
-        let s_etad = input.sense_u.columns(nw, nw).into_owned();
-        self.force = Some(ForceForm {
-            nf,
-            n_sense: input.sense_x.nrows(),
-            gf: gf.as_slice().to_vec(),
-            sx: row_major(&sx),
-            s_eta: row_major(&s_eta),
-            s_etad: row_major(&s_etad),
-        });
-        self
     }
 
     /// Which stepper this is and why.
@@ -253,16 +218,14 @@ impl BlockForm {
 
     /// A workspace for one run, at rest with zero input.
     pub fn workspace(&self) -> BlockWorkspace {
-        let (ns, nw) = (self.ns, self.nw);
-        let (n_sense, nf) = self.force.as_ref().map_or((0, 0), |f| (f.n_sense, f.nf));
+        let (ns, nw, nr) = (self.ns, self.nw, self.lanes.rows);
         BlockWorkspace {
-            w: vec![0.0; ns],
+            w: vec![V2::ZERO; nr],
             eta_prev: vec![0.0; nw],
             etad_prev: vec![0.0; nw],
-            states: vec![0.0; ns * BLOCK_STEPS],
+            eb: vec![V2::ZERO; nw * BLOCK_STEPS],
+            states: vec![V2::ZERO; nr * BLOCK_STEPS],
             tmp: vec![0.0; ns],
-            sensed: vec![0.0; n_sense],
-            forces: vec![0.0; nf],
             y: vec![0.0; self.n_out * BLOCK_STEPS],
             count: 0,
         }
@@ -276,10 +239,10 @@ impl BlockForm {
             Some(ti) => ti * xv,
             None => xv,
         };
-        for i in 0..self.ns {
+        ws.w = self.lanes.spread(|i| {
             let shift: f64 = (0..self.nw).map(|j| self.g1[(i, j)] * eta[j]).sum();
-            ws.w[i] = w[i] - shift;
-        }
+            w[i] - shift
+        });
         ws.eta_prev.copy_from_slice(eta);
         ws.etad_prev.copy_from_slice(etad);
         ws.count = 0;
@@ -287,7 +250,8 @@ impl BlockForm {
 
     /// The physical state `x` at the last step taken (allocates: for tests and set-up).
     pub fn state(&self, ws: &BlockWorkspace) -> Vec<f64> {
-        let mut w = nalgebra::DVector::from_column_slice(&ws.w);
+        let mut w =
+            nalgebra::DVector::from_fn(self.ns, |i, _| lanes::get(&ws.w, 1, self.lanes.slot[i], 0));
         w += &self.g1 * nalgebra::DVector::from_column_slice(&ws.eta_prev);
         match &self.t {
             Some(t) => (t * w).iter().copied().collect(),
@@ -298,8 +262,7 @@ impl BlockForm {
     /// Advances `count` ≤ [`BLOCK_STEPS`] steps to the inputs `eta`, `etad` (state-major:
     /// `eta[j·L + k]` is wheelset j at the block's step k, L = [`BLOCK_STEPS`]); then computes
     /// the outputs `rows` (indices into the form's outputs) at each of those steps, slot `o`
-    /// for `rows[o]` (read them with [`BlockWorkspace::output`]). `hook` must be given exactly
-    /// when the form has a force input.
+    /// for `rows[o]` (read them with [`BlockWorkspace::output`]).
     pub fn advance(
         &self,
         ws: &mut BlockWorkspace,
@@ -307,23 +270,12 @@ impl BlockForm {
         etad: &[f64],
         count: usize,
         rows: &[usize],
-        hook: Option<&mut dyn ForceHook>,
     ) {
         assert!(count <= BLOCK_STEPS && rows.len() <= self.n_out);
         assert!(rows.iter().all(|&r| r < self.n_out));
         assert!(eta.len() >= self.nw * BLOCK_STEPS && etad.len() >= self.nw * BLOCK_STEPS);
-        assert_eq!(
-            hook.is_some(),
-            self.force.is_some(),
-            "force hook and force input"
-        );
         kernels::input_term(self, ws, eta, count);
-        match (hook, &self.force) {
-            (Some(hook), Some(force)) => {
-                kernels::recurrence_hooked(self, force, ws, eta, etad, count, hook)
-            }
-            _ => kernels::recurrence(self, ws, count),
-        }
+        kernels::recurrence(self, ws, count);
         let last = count.saturating_sub(1);
         if count > 0 {
             for j in 0..self.nw {
@@ -339,14 +291,13 @@ impl BlockForm {
     /// `etad` hold the current input in their column 0, as [`advance`](Self::advance) reads them).
     pub fn observe(&self, ws: &mut BlockWorkspace, eta: &[f64], etad: &[f64], rows: &[usize]) {
         assert!(rows.len() <= self.n_out && rows.iter().all(|&r| r < self.n_out));
-        for i in 0..self.ns {
-            ws.states[i * BLOCK_STEPS] = ws.w[i];
+        for r in 0..self.lanes.rows {
+            ws.states[r * BLOCK_STEPS] = ws.w[r];
         }
         ws.count = 1;
         kernels::outputs(self, ws, eta, etad, 1, rows);
     }
 }
 
-fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    m.transpose().as_slice().to_vec()
-}
+#[cfg(test)]
+mod tests;

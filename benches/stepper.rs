@@ -8,12 +8,16 @@
 //!   positions' accelerations only);
 //! - `block modal, all outputs` and `block dense, comfort outputs`: the two halves of the gain.
 //!
+//! `stepper batched`: B = 1, 2, 4, 8 runs of the 28-state modal form stepped together
+//! (`BlockForm::advance_batch`, comfort outputs), per run: what batching the runs of a sweep
+//! that share `Φ` would gain.
+//!
 //! Per 300-s run: 300 000 steps on a swept-sine input (the track sampling is not included).
 //! Short settings suffice: `cargo bench --bench stepper -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use railride::integrate::Integrator;
-use railride::integrate::block::{BLOCK_STEPS as L, BlockForm};
+use railride::integrate::block::{BLOCK_STEPS as L, BlockForm, Run};
 use railride::integrate::exact::{Discretisation, ExactIntegrator};
 use railride::integrate::modal::{FormChoice, block_form};
 use railride::integrate::state_space::StateSpace;
@@ -94,6 +98,36 @@ fn run_block(table: &Table, form: &BlockForm, nw: usize, rows: &[usize], steps: 
     acc
 }
 
+/// `batch` runs at once, run `r` on the input shifted by 37·r steps; returns a checksum.
+fn run_batched(table: &Table, form: &BlockForm, nw: usize, rows: &[usize], batch: usize) -> f64 {
+    let mut ws: Vec<_> = (0..batch).map(|_| form.workspace()).collect();
+    let mut eta = vec![vec![0.0; nw * L]; batch];
+    let mut etad = vec![vec![0.0; nw * L]; batch];
+    let mut acc = 0.0;
+    let mut k = 0;
+    while k < STEPS {
+        let count = (STEPS - k).min(L);
+        for r in 0..batch {
+            for j in 0..nw {
+                for b in 0..count {
+                    let (e, d) = input(table, k + 1 + b + 37 * r, j);
+                    eta[r][j * L + b] = e;
+                    etad[r][j * L + b] = d;
+                }
+            }
+        }
+        let mut runs: Vec<Run<'_>> = ws
+            .iter_mut()
+            .zip(eta.iter().zip(&etad))
+            .map(|(ws, (eta, etad))| Run { ws, eta, etad })
+            .collect();
+        form.advance_batch(&mut runs, count, rows);
+        acc += runs.iter().map(|r| r.ws.output(0)[0]).sum::<f64>();
+        k += count;
+    }
+    acc
+}
+
 fn bench(c: &mut Criterion) {
     let path = data("vehicles/coach.toml");
     let text = std::fs::read_to_string(&path).unwrap();
@@ -155,6 +189,31 @@ fn bench(c: &mut Criterion) {
         }
         group.finish();
     }
+    let v = VehicleModel::from_text(text.clone(), &path, Some("bars-12hz")).unwrap();
+    let outputs = v.outputs();
+    let comfort: Vec<usize> = outputs
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.group == ChannelGroup::CarbodyAcceleration)
+        .map(|(i, _)| i)
+        .take(v.positions().len())
+        .collect();
+    let ss = StateSpace::new(v.system(), &outputs).unwrap();
+    let disc = Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
+    let modal = block_form(&ss, &disc, FormChoice::Auto);
+    let nw = v.system().wheelsets();
+    let mut group = c.benchmark_group("stepper batched");
+    group.sample_size(10);
+    for batch in [1, 2, 4, 8] {
+        // Per run: criterion's time divided by the batch (elements = runs × steps).
+        group.throughput(Throughput::Elements((batch * STEPS) as u64));
+        group.bench_with_input(
+            BenchmarkId::new("block modal, comfort outputs, runs per batch", batch),
+            &batch,
+            |b, &batch| b.iter(|| run_batched(&table, &modal, nw, &comfort, batch)),
+        );
+    }
+    group.finish();
 }
 
 criterion_group!(benches, bench);

@@ -11,7 +11,7 @@
 //! else is streamed.
 
 use super::lanes::{self, LaneTransition, V2};
-use super::{BLOCK_STEPS as L, BlockForm, BlockWorkspace, Transition};
+use super::{BLOCK_STEPS as L, BlockForm, Run, Transition};
 use crate::integrate::modal::ModalBlocks;
 
 /// `out = Λ x` in the stepping coordinates (set-up and checks).
@@ -33,58 +33,64 @@ const T: usize = 8;
 
 /// `P[:, b] = H η_{k0+b}` for the block's steps (`η_{k0}` is the last input of the previous
 /// block), written into the state rows: per row a tile of steps at a time, summed over the
-/// wheelsets in order from 0. The inputs are first spread to both lanes.
-pub(super) fn input_term(form: &BlockForm, ws: &mut BlockWorkspace, eta: &[f64], count: usize) {
+/// wheelsets in order from 0. The inputs are first spread to both lanes. Row by row, each run
+/// of the batch in turn (the row's coefficients stay in registers).
+pub(super) fn input_term(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
     let nw = form.nw;
     if count == 0 {
         return;
     }
-    for j in 0..nw {
-        let eb = &mut ws.eb[j * L..j * L + count];
-        eb[0] = V2::splat(ws.eta_prev[j]);
-        for (e, &x) in eb[1..].iter_mut().zip(&eta[j * L..j * L + count - 1]) {
-            *e = V2::splat(x);
+    for run in runs.iter_mut() {
+        let ws = &mut *run.ws;
+        for j in 0..nw {
+            let eb = &mut ws.eb[j * L..j * L + count];
+            eb[0] = V2::splat(ws.eta_prev[j]);
+            for (e, &x) in eb[1..].iter_mut().zip(&run.eta[j * L..j * L + count - 1]) {
+                *e = V2::splat(x);
+            }
         }
     }
-    let eb = &ws.eb[..];
-    let states = &mut ws.states[..];
     // The common wheelset counts with the sum over them unrolled (the same order).
     match nw {
-        0 => states.fill(V2::ZERO),
-        1 => input_rows::<1>(&form.h, eb, states, count),
-        2 => input_rows::<2>(&form.h, eb, states, count),
-        4 => input_rows::<4>(&form.h, eb, states, count),
-        6 => input_rows::<6>(&form.h, eb, states, count),
-        8 => input_rows::<8>(&form.h, eb, states, count),
-        _ => input_rows_any(&form.h, nw, eb, states, count),
+        0 => runs.iter_mut().for_each(|r| r.ws.states.fill(V2::ZERO)),
+        1 => input_rows::<1>(&form.h, runs, count),
+        2 => input_rows::<2>(&form.h, runs, count),
+        4 => input_rows::<4>(&form.h, runs, count),
+        6 => input_rows::<6>(&form.h, runs, count),
+        8 => input_rows::<8>(&form.h, runs, count),
+        _ => {
+            for (r, h) in form.h.chunks_exact(nw).enumerate() {
+                for run in runs.iter_mut() {
+                    let ws = &mut *run.ws;
+                    input_tail(h, &ws.eb, &mut ws.states[r * L..r * L + count], 0);
+                }
+            }
+        }
     }
 }
 
 /// The input term on every row for `NW` wheelsets.
 #[inline(always)]
-fn input_rows<const NW: usize>(h: &[V2], eb: &[V2], states: &mut [V2], count: usize) {
-    for (h, row) in h.chunks_exact(NW).zip(states.chunks_exact_mut(L)) {
+fn input_rows<const NW: usize>(h: &[V2], runs: &mut [Run<'_>], count: usize) {
+    for (r, h) in h.chunks_exact(NW).enumerate() {
         let h: &[V2; NW] = h.try_into().expect("a row");
-        let mut b = 0;
-        while b + T <= count {
-            let mut acc = [V2::ZERO; T];
-            for (j, &hj) in h.iter().enumerate() {
-                let e: &[V2; T] = eb[j * L + b..j * L + b + T].try_into().expect("a tile");
-                for (a, &e) in acc.iter_mut().zip(e) {
-                    *a = *a + hj * e;
+        for run in runs.iter_mut() {
+            let ws = &mut *run.ws;
+            let (eb, row) = (&ws.eb[..], &mut ws.states[r * L..r * L + count]);
+            let mut b = 0;
+            while b + T <= count {
+                let mut acc = [V2::ZERO; T];
+                for (j, &hj) in h.iter().enumerate() {
+                    let e: &[V2; T] = eb[j * L + b..j * L + b + T].try_into().expect("a tile");
+                    for (a, &e) in acc.iter_mut().zip(e) {
+                        *a = *a + hj * e;
+                    }
                 }
+                row[b..b + T].copy_from_slice(&acc);
+                b += T;
             }
-            row[b..b + T].copy_from_slice(&acc);
-            b += T;
+            input_tail(h, eb, row, b);
         }
-        input_tail(h, eb, &mut row[..count], b);
-    }
-}
-
-/// The input term for any number of wheelsets.
-fn input_rows_any(h: &[V2], nw: usize, eb: &[V2], states: &mut [V2], count: usize) {
-    for (h, row) in h.chunks_exact(nw).zip(states.chunks_exact_mut(L)) {
-        input_tail(h, eb, &mut row[..count], 0);
     }
 }
 
@@ -105,10 +111,8 @@ fn input_tail(h: &[V2], eb: &[V2], row: &mut [V2], b0: usize) {
 /// block; four groups (eight pairs) advance side by side so that their independent chains
 /// overlap. Each lane computes `a·x0 + b·x1 + p` as [`modal_step`] does, so the bits are
 /// the same as one pair at a time.
-pub(super) fn recurrence(form: &BlockForm, ws: &mut BlockWorkspace, count: usize) {
+pub(super) fn recurrence(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
     assert!(count <= L);
-    let st = &mut ws.states[..];
-    let w = &mut ws.w[..];
     match &form.lanes.transition {
         LaneTransition::Modal {
             groups,
@@ -123,47 +127,71 @@ pub(super) fn recurrence(form: &BlockForm, ws: &mut BlockWorkspace, count: usize
             let coef = [&pa[..], pb, pc, pd];
             let mut g = 0;
             while g < *groups {
-                match groups - g {
-                    1 => pair_groups::<1>(coef, g, w, st, count),
-                    2 => pair_groups::<2>(coef, g, w, st, count),
-                    3 => pair_groups::<3>(coef, g, w, st, count),
-                    _ => pair_groups::<4>(coef, g, w, st, count),
+                for run in runs.iter_mut() {
+                    let (w, st) = (&mut run.ws.w[..], &mut run.ws.states[..]);
+                    match groups - g {
+                        1 => pair_groups::<1>(coef, g, w, st, count),
+                        2 => pair_groups::<2>(coef, g, w, st, count),
+                        3 => pair_groups::<3>(coef, g, w, st, count),
+                        _ => pair_groups::<4>(coef, g, w, st, count),
+                    }
                 }
                 g += 4;
             }
             let r0 = 2 * groups;
             let mut q = 0;
             while q < singles.len() {
-                match singles.len() - q {
-                    1 => single_rows::<1>(singles, r0, q, w, st, count),
-                    2 => single_rows::<2>(singles, r0, q, w, st, count),
-                    3 => single_rows::<3>(singles, r0, q, w, st, count),
-                    _ => single_rows::<4>(singles, r0, q, w, st, count),
+                for run in runs.iter_mut() {
+                    let (w, st) = (&mut run.ws.w[..], &mut run.ws.states[..]);
+                    match singles.len() - q {
+                        1 => single_rows::<1>(singles, r0, q, w, st, count),
+                        2 => single_rows::<2>(singles, r0, q, w, st, count),
+                        3 => single_rows::<3>(singles, r0, q, w, st, count),
+                        _ => single_rows::<4>(singles, r0, q, w, st, count),
+                    }
                 }
                 q += 4;
             }
-            let mut s0 = *cluster_slot;
-            for cl in clusters {
-                cluster(cl, s0, w, st, count);
-                s0 += cl.size;
+            for run in runs.iter_mut() {
+                let mut s0 = *cluster_slot;
+                for cl in clusters {
+                    cluster(cl, s0, &mut run.ws.w, &mut run.ws.states, count);
+                    s0 += cl.size;
+                }
             }
         }
         LaneTransition::Dense(phi) => {
             let n = form.ns;
-            let tmp = &mut ws.tmp;
-            for b in 0..count {
-                for (i, t) in tmp.iter_mut().enumerate() {
-                    *t = lanes::get(st, L, i, b);
+            for run in runs.iter_mut() {
+                let ws = &mut *run.ws;
+                let (w, st) = (&mut ws.w[..], &mut ws.states[..]);
+                let (x, tmp) = ws.tmp.split_at_mut(n);
+                unlane(w, 1, 0, x);
+                for b in 0..count {
+                    unlane(st, L, b, tmp);
+                    for (j, &xj) in x.iter().enumerate() {
+                        axpy(xj, &phi[j * n..(j + 1) * n], tmp);
+                    }
+                    x.copy_from_slice(tmp);
+                    for (r, p) in x.chunks(2).enumerate() {
+                        st[r * L + b] = V2::new(p[0], p.get(1).copied().unwrap_or(0.0));
+                    }
                 }
-                for j in 0..n {
-                    axpy(lanes::get(w, 1, j, 0), &phi[j * n..(j + 1) * n], tmp);
-                }
-                for (i, &t) in tmp.iter().enumerate() {
-                    lanes::set(w, 1, i, 0, t);
-                    lanes::set(st, L, i, b, t);
+                for (r, p) in x.chunks(2).enumerate() {
+                    w[r] = V2::new(p[0], p.get(1).copied().unwrap_or(0.0));
                 }
             }
         }
+    }
+}
+
+/// Entry `b` of every row of a lane buffer with `len` entries per row, in slot order (the
+/// natural order of the dense form).
+#[inline(always)]
+fn unlane(buf: &[V2], len: usize, b: usize, out: &mut [f64]) {
+    for (r, o) in out.chunks_mut(2).enumerate() {
+        let v = buf[r * len + b].lanes();
+        o.copy_from_slice(&v[..o.len()]);
     }
 }
 
@@ -272,50 +300,47 @@ fn modal_step(m: &ModalBlocks, x: &[f64], out: &mut [f64]) {
 /// `y_o = Σ_r (C̃[o, r]·w̃_r summed over lanes) + Σ_j (D̃[o,j] η_j + D_η̇[o,j] η̇_j)`: the rows
 /// with a non-zero coefficient summed in order from 0 in each lane, then the two lanes, then
 /// the inputs' non-zero terms in order, a tile of steps at a time.
-pub(super) fn outputs(
-    form: &BlockForm,
-    ws: &mut BlockWorkspace,
-    eta: &[f64],
-    etad: &[f64],
-    count: usize,
-    rows: &[usize],
-) {
-    let st = &ws.states;
+pub(super) fn outputs(form: &BlockForm, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
     for (slot, &o) in rows.iter().enumerate() {
-        let y = &mut ws.y[slot * L..slot * L + count];
         let out = &form.out[o];
-        let mut b = 0;
-        while b + T <= count {
-            let mut acc = [V2::ZERO; T];
-            for &(r, cr) in &out.states {
-                let s: &[V2; T] = st[r * L + b..r * L + b + T].try_into().expect("a tile");
-                for (a, &s) in acc.iter_mut().zip(s) {
-                    *a = *a + cr * s;
+        for run in runs.iter_mut() {
+            let ws = &mut *run.ws;
+            let (eta, etad) = (run.eta, run.etad);
+            let st = &ws.states;
+            let y = &mut ws.y[slot * L..slot * L + count];
+            let mut b = 0;
+            while b + T <= count {
+                let mut acc = [V2::ZERO; T];
+                for &(r, cr) in &out.states {
+                    let s: &[V2; T] = st[r * L + b..r * L + b + T].try_into().expect("a tile");
+                    for (a, &s) in acc.iter_mut().zip(s) {
+                        *a = *a + cr * s;
+                    }
                 }
+                let mut yt = [0.0; T];
+                for (y, a) in yt.iter_mut().zip(&acc) {
+                    *y = a.sum();
+                }
+                for &(j, is_rate, d) in &out.inputs {
+                    let u = if is_rate { etad } else { eta };
+                    tile_axpy(&mut yt, d, &u[j * L + b..j * L + b + T]);
+                }
+                y[b..b + T].copy_from_slice(&yt);
+                b += T;
             }
-            let mut yt = [0.0; T];
-            for (y, a) in yt.iter_mut().zip(&acc) {
-                *y = a.sum();
+            for (t, y) in y[b..].iter_mut().enumerate() {
+                let k = b + t;
+                let mut acc = V2::ZERO;
+                for &(r, cr) in &out.states {
+                    acc = acc + cr * st[r * L + k];
+                }
+                let mut v = acc.sum();
+                for &(j, is_rate, d) in &out.inputs {
+                    let u = if is_rate { etad } else { eta };
+                    v += d * u[j * L + k];
+                }
+                *y = v;
             }
-            for &(j, is_rate, d) in &out.inputs {
-                let u = if is_rate { etad } else { eta };
-                tile_axpy(&mut yt, d, &u[j * L + b..j * L + b + T]);
-            }
-            y[b..b + T].copy_from_slice(&yt);
-            b += T;
-        }
-        for (t, y) in y[b..].iter_mut().enumerate() {
-            let k = b + t;
-            let mut acc = V2::ZERO;
-            for &(r, cr) in &out.states {
-                acc = acc + cr * st[r * L + k];
-            }
-            let mut v = acc.sum();
-            for &(j, is_rate, d) in &out.inputs {
-                let u = if is_rate { etad } else { eta };
-                v += d * u[j * L + k];
-            }
-            *y = v;
         }
     }
 }

@@ -81,6 +81,17 @@ pub(crate) struct OutputTerms {
     pub(crate) inputs: Vec<(usize, bool, f64)>,
 }
 
+/// One run of a batch: its workspace and the block's inputs (as [`BlockForm::advance`] takes
+/// them).
+pub struct Run<'a> {
+    /// The run's state and scratch.
+    pub ws: &'a mut BlockWorkspace,
+    /// `η` per wheelset over the block (n_w × L).
+    pub eta: &'a [f64],
+    /// `η̇` per wheelset over the block (n_w × L).
+    pub etad: &'a [f64],
+}
+
 /// A run's stepping state and scratch, sized once.
 #[derive(Debug, Clone)]
 pub struct BlockWorkspace {
@@ -93,7 +104,7 @@ pub struct BlockWorkspace {
     eb: Vec<V2>,
     /// Input term, then the states of the block (R rows × L).
     states: Vec<V2>,
-    /// Scratch state (dense recurrence).
+    /// Scratch: the state and the next one (dense recurrence).
     tmp: Vec<f64>,
     /// Outputs of the block (n_y × L, output-major).
     y: Vec<f64>,
@@ -225,7 +236,7 @@ impl BlockForm {
             etad_prev: vec![0.0; nw],
             eb: vec![V2::ZERO; nw * BLOCK_STEPS],
             states: vec![V2::ZERO; nr * BLOCK_STEPS],
-            tmp: vec![0.0; ns],
+            tmp: vec![0.0; 2 * ns],
             y: vec![0.0; self.n_out * BLOCK_STEPS],
             count: 0,
         }
@@ -271,20 +282,34 @@ impl BlockForm {
         count: usize,
         rows: &[usize],
     ) {
+        self.advance_batch(&mut [Run { ws, eta, etad }], count, rows);
+    }
+
+    /// [`advance`](Self::advance) for several runs of this form at once, row by row, each
+    /// run in turn (the shared coefficients stay in registers and cache). Every run's
+    /// arithmetic is exactly that of `advance`: the same bits, batched or not.
+    pub fn advance_batch(&self, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
         assert!(count <= BLOCK_STEPS && rows.len() <= self.n_out);
         assert!(rows.iter().all(|&r| r < self.n_out));
-        assert!(eta.len() >= self.nw * BLOCK_STEPS && etad.len() >= self.nw * BLOCK_STEPS);
-        kernels::input_term(self, ws, eta, count);
-        kernels::recurrence(self, ws, count);
-        let last = count.saturating_sub(1);
+        let need = self.nw * BLOCK_STEPS;
+        assert!(
+            runs.iter()
+                .all(|r| r.eta.len() >= need && r.etad.len() >= need)
+        );
+        kernels::input_term(self, runs, count);
+        kernels::recurrence(self, runs, count);
         if count > 0 {
-            for j in 0..self.nw {
-                ws.eta_prev[j] = eta[j * BLOCK_STEPS + last];
-                ws.etad_prev[j] = etad[j * BLOCK_STEPS + last];
+            for run in runs.iter_mut() {
+                for j in 0..self.nw {
+                    run.ws.eta_prev[j] = run.eta[j * BLOCK_STEPS + count - 1];
+                    run.ws.etad_prev[j] = run.etad[j * BLOCK_STEPS + count - 1];
+                }
             }
         }
-        ws.count = count;
-        kernels::outputs(self, ws, eta, etad, count, rows);
+        for run in runs.iter_mut() {
+            run.ws.count = count;
+        }
+        kernels::outputs(self, runs, count, rows);
     }
 
     /// The outputs `rows` at the current state, without stepping, into slot column 0 (`eta`,
@@ -295,7 +320,7 @@ impl BlockForm {
             ws.states[r * BLOCK_STEPS] = ws.w[r];
         }
         ws.count = 1;
-        kernels::outputs(self, ws, eta, etad, 1, rows);
+        kernels::outputs(self, &mut [Run { ws, eta, etad }], 1, rows);
     }
 }
 

@@ -158,3 +158,55 @@ fn lane_kernels_equal_the_scalar_reference_on_every_shipped_vehicle_and_variant(
         }
     }
 }
+
+/// Three runs stepped as one batch give the bits each gives alone (the per-run arithmetic is
+/// the same), on the coach's modal form and on the dense one.
+#[test]
+fn a_batch_gives_each_run_its_own_bits() {
+    let model = VehicleModel::load(&data("vehicles/coach.toml"), None).unwrap();
+    let ss = StateSpace::new(model.system(), &model.outputs()).unwrap();
+    let disc = crate::integrate::exact::Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
+    for choice in [FormChoice::Auto, FormChoice::Dense] {
+        let form = block_form(&ss, &disc, choice);
+        let nw = form.nw;
+        let rows: Vec<usize> = (0..form.n_out).collect();
+        let input =
+            |r: usize, k: usize, j: usize| 1e-3 * ((k + 41 * r + 300 * j) as f64 * 0.013).sin();
+        let mut alone: Vec<_> = (0..3).map(|_| form.workspace()).collect();
+        let mut batched: Vec<_> = (0..3).map(|_| form.workspace()).collect();
+        let mut eta = vec![vec![0.0; nw * L]; 3];
+        let etad = vec![vec![0.0; nw * L]; 3];
+        for block in 0..20 {
+            let count = if block == 7 { 77 } else { L };
+            for (r, e) in eta.iter_mut().enumerate() {
+                for j in 0..nw {
+                    for b in 0..count {
+                        e[j * L + b] = input(r, block * L + b, j);
+                    }
+                }
+            }
+            for (r, ws) in alone.iter_mut().enumerate() {
+                form.advance(ws, &eta[r], &etad[r], count, &rows);
+            }
+            let mut runs: Vec<Run<'_>> = batched
+                .iter_mut()
+                .zip(eta.iter().zip(&etad))
+                .map(|(ws, (eta, etad))| Run { ws, eta, etad })
+                .collect();
+            form.advance_batch(&mut runs, count, &rows);
+            for (a, b) in alone.iter().zip(&batched) {
+                for o in 0..form.n_out {
+                    let bits = |ws: &BlockWorkspace| -> Vec<u64> {
+                        ws.output(o).iter().map(|v| v.to_bits()).collect()
+                    };
+                    assert_eq!(
+                        bits(a),
+                        bits(b),
+                        "{}: block {block}, output {o}",
+                        form.info().form
+                    );
+                }
+            }
+        }
+    }
+}

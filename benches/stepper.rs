@@ -53,6 +53,17 @@ fn input(table: &Table, k: usize, j: usize) -> (f64, f64) {
     table.0[(j % 4) * 1024 + k % 1024]
 }
 
+/// The rows of `v`'s outputs that are the comfort positions' accelerations.
+fn comfort_rows(v: &VehicleModel) -> Vec<usize> {
+    v.outputs()
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.group == ChannelGroup::CarbodyAcceleration)
+        .map(|(i, _)| i)
+        .take(v.positions().len())
+        .collect()
+}
+
 fn run_sample(
     table: &Table,
     integ: &mut ExactIntegrator,
@@ -145,14 +156,7 @@ fn bench(c: &mut Criterion) {
             let outputs = v.outputs();
             let n_out = outputs.len();
             let all: Vec<usize> = (0..outputs.len()).collect();
-            // The comfort positions' accelerations.
-            let comfort: Vec<usize> = outputs
-                .iter()
-                .enumerate()
-                .filter(|(_, o)| o.group == ChannelGroup::CarbodyAcceleration)
-                .map(|(i, _)| i)
-                .take(v.positions().len())
-                .collect();
+            let comfort = comfort_rows(&v);
             let nw = v.system().wheelsets();
             let ss = StateSpace::new(v.system(), &outputs).unwrap();
             let ns = ss.a.nrows();
@@ -191,13 +195,7 @@ fn bench(c: &mut Criterion) {
     }
     let v = VehicleModel::from_text(text.clone(), &path, Some("bars-12hz")).unwrap();
     let outputs = v.outputs();
-    let comfort: Vec<usize> = outputs
-        .iter()
-        .enumerate()
-        .filter(|(_, o)| o.group == ChannelGroup::CarbodyAcceleration)
-        .map(|(i, _)| i)
-        .take(v.positions().len())
-        .collect();
+    let comfort = comfort_rows(&v);
     let ss = StateSpace::new(v.system(), &outputs).unwrap();
     let disc = Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
     let modal = block_form(&ss, &disc, FormChoice::Auto);

@@ -89,14 +89,7 @@ fn modal_equals_dense_on_every_shipped_vehicle_and_variant() {
     let steps = 300_000;
     for file in ["vehicles/coach.toml", "vehicles/manchester.toml"] {
         let path = data(file);
-        let mut names = vec![None];
-        names.extend(
-            VehicleModel::variant_names(&path)
-                .unwrap()
-                .into_iter()
-                .map(Some),
-        );
-        for name in names {
+        for name in VehicleModel::base_and_variants(&path).unwrap() {
             let model = VehicleModel::load(&path, name.as_deref()).unwrap();
             let sys = model.system();
             let (modal, dense) = forms(sys, &model.outputs(), 1.0 / fs);

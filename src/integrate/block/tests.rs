@@ -135,14 +135,7 @@ fn data(rel: &str) -> std::path::PathBuf {
 fn lane_kernels_equal_the_scalar_reference_on_every_shipped_vehicle_and_variant() {
     for file in ["vehicles/coach.toml", "vehicles/manchester.toml"] {
         let path = data(file);
-        let mut names = vec![None];
-        names.extend(
-            VehicleModel::variant_names(&path)
-                .unwrap()
-                .into_iter()
-                .map(Some),
-        );
-        for name in names {
+        for name in VehicleModel::base_and_variants(&path).unwrap() {
             let model = VehicleModel::load(&path, name.as_deref()).unwrap();
             let ss = StateSpace::new(model.system(), &model.outputs()).unwrap();
             let disc =

@@ -101,6 +101,14 @@ impl VehicleModel {
         let (_, spec) = read_spec(path)?;
         Ok(spec.variant.iter().map(|v| v.name.clone()).collect())
     }
+
+    /// The base vehicle (`None`) and then every variant of the file at `path` by name, as
+    /// [`load`](Self::load) takes them: the list to run for "every shipped variant".
+    pub fn base_and_variants(path: &Path) -> Result<Vec<Option<String>>> {
+        let mut names = vec![None];
+        names.extend(Self::variant_names(path)?.into_iter().map(Some));
+        Ok(names)
+    }
 }
 
 /// The file's text, or an I/O error naming it.

@@ -59,6 +59,44 @@ fn simulate_rejects_bad_options() {
         &["no/such/vehicle.toml"],
     );
     fails_with(&["simulate", "--speed", "abc"], &["abc"]);
+    fails_with(
+        &["simulate", "--speed", "100", "--jobs", "0"],
+        &["--jobs", "0", "≥ 1"],
+    );
+    fails_with(
+        &["simulate", "--speed", "100", "--jobs", "100000"],
+        &["--jobs", "100000", "per core"],
+    );
+}
+
+/// `simulate --jobs 1` (one thread) and `--jobs 2` (synthesis shared out, comfort on a second
+/// thread) print the same JSON, bars variant included.
+#[test]
+fn simulate_gives_the_same_bytes_on_one_and_two_threads() {
+    for variant in ["base", "bars-12hz-steel"] {
+        let run = |jobs: &str| {
+            let args = [
+                "simulate",
+                "--speed",
+                "250",
+                "--duration",
+                "20",
+                "--variant",
+                variant,
+                "--json",
+                "--jobs",
+                jobs,
+            ];
+            let out = railride().args(args).output().unwrap();
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            out.stdout
+        };
+        assert_eq!(run("1"), run("2"), "{variant}");
+    }
 }
 
 /// Bad sweep options: empty speed range, step ≤ 0, speeds beyond 500 km/h, unknown variant,

@@ -63,6 +63,11 @@ pub struct Args {
     /// Sample rate of what is written to MCAP, Hz (anti-aliased decimation).
     #[arg(long, allow_negative_numbers = true)]
     pub mcap_rate: Option<f64>,
+    /// Threads (default: all cores): with two or more, the track synthesis shares its
+    /// transforms out and a run without a trace evaluates comfort on a second thread while
+    /// the first steps; 1 does everything on one. The results are the same bits.
+    #[arg(long, allow_negative_numbers = true, value_parser = super::whole_number::<usize>)]
+    pub jobs: Option<usize>,
 }
 
 /// Parses `--integrator`.
@@ -81,6 +86,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
     let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
     let integrator = integrator_kind(&args.integrator, args.hht_alpha)?;
+    let jobs = super::sweep::check_jobs(args.jobs)?;
     let mut options = RunOptions {
         speed_kmh: args.speed,
         duration_s: args.duration.unwrap_or(300.0),
@@ -115,7 +121,14 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         ],
         &super::input_files(&vehicle_path, &track),
     )?;
-    let sim = Simulator::new(&vehicle, options.sample_rate_hz, integrator)?;
+    // One process, one run: the global pool is this command's (`--jobs 1`: one thread).
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build_global()
+        .map_err(|e| Invalid::option("--jobs", jobs, format!("cannot start the threads: {e}")))?;
+    let threads = rayon::current_num_threads();
+    let sim =
+        Simulator::new(&vehicle, options.sample_rate_hz, integrator)?.with_pipeline(threads > 1);
 
     // Outputs are opened (and so checked writable) before the run starts.
     railride::io::mcap::check_rate(args.mcap_rate, options.sample_rate_hz)?;

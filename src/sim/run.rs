@@ -191,6 +191,8 @@ pub struct Simulator<'a> {
     integrator: IntegratorKind,
     sample_rate_hz: f64,
     slowest_decay_s: f64,
+    /// Whether a run without a trace evaluates comfort on a second thread.
+    pipeline: bool,
 }
 
 impl<'a> Simulator<'a> {
@@ -271,7 +273,17 @@ impl<'a> Simulator<'a> {
             integrator,
             sample_rate_hz,
             slowest_decay_s,
+            pipeline: false,
         })
+    }
+
+    /// Lets a run without a recording sink evaluate comfort (weighting filters, 5-s blocks,
+    /// Welch, the bars' monitor) on a second thread while this one steps: for a standalone run
+    /// on a machine with a core to spare. The results are the same bits either way; a sweep,
+    /// whose runs already fill the cores, leaves it off.
+    pub fn with_pipeline(mut self, on: bool) -> Self {
+        self.pipeline = on;
+        self
     }
 
     /// True when the vehicle has non-linear elements: its runs step one at a time through the
@@ -406,6 +418,7 @@ impl<'a> Simulator<'a> {
             offsets,
             n_settle,
             n_record,
+            pipeline: self.pipeline,
         };
         let mut eta0 = vec![0.0; nw];
         let mut etad0 = vec![0.0; nw];

@@ -6,6 +6,9 @@
 //! the HHT-α integrator steps sample by sample behind the same interface. Nothing allocates in
 //! the loop: every buffer is sized before the first block.
 
+use std::ops::ControlFlow;
+use std::sync::mpsc;
+
 use crate::comfort::{ComfortAccumulator, ComfortGroup};
 use crate::error::Result;
 use crate::integrate::Integrator;
@@ -138,6 +141,9 @@ pub(crate) struct Loop<'a> {
     pub n_settle: usize,
     /// Steps recorded.
     pub n_record: usize,
+    /// Whether a run without a recording sink may hand its comfort evaluation to a second
+    /// thread ([`run`](Self::run)); the same bits either way.
+    pub pipeline: bool,
 }
 
 impl Loop<'_> {
@@ -189,7 +195,10 @@ impl Loop<'_> {
     /// `n_settle … n_settle + n_record − 1` (the initial state too when there is no settling),
     /// sent to `comfort` (one accumulator per comfort position; `outputs.1[i]` is position i's
     /// acceleration among the `outputs.0` outputs) and, when it records, to `sink` in
-    /// `layout`'s channel order. Without a recording sink only the accelerations are computed.
+    /// `layout`'s channel order. Without a recording sink only the accelerations (and the bar
+    /// channels) are computed, and with [`pipeline`](Self::pipeline) the comfort side runs on a
+    /// second thread ([`run_pipelined`](Self::run_pipelined)): the same arithmetic in the same
+    /// order, so the same bits.
     #[allow(clippy::too_many_arguments)]
     pub fn run(
         &self,
@@ -215,7 +224,7 @@ impl Loop<'_> {
         } else {
             (0..np).collect()
         };
-        let mut bars = bars.map(|(monitor, outputs)| BarFeed {
+        let bars = bars.map(|(monitor, outputs)| BarFeed {
             monitor,
             slots: if records {
                 outputs.to_vec()
@@ -226,7 +235,6 @@ impl Loop<'_> {
         let mut buf = Buffers {
             eta: vec![0.0; nw * L],
             etad: vec![0.0; nw * L],
-            wb: vec![0.0; np * L],
             cc: vec![0.0; if records { np * L } else { 0 }],
             values: vec![0.0; layout.channels.len()],
             one_eta: vec![0.0; nw],
@@ -238,33 +246,134 @@ impl Loop<'_> {
         }
         // The positions' weighting filters run side by side; their state goes back to the
         // accumulators at the end.
-        let mut group = ComfortGroup::new(comfort, L);
-        let ran = self.blocks(
-            profile,
-            stepper,
-            (comfort, &mut group),
-            (n_out, rows, &acc_slot),
-            &mut buf,
-            layout,
-            sink,
-            &mut bars,
-        );
-        group.finish(comfort);
+        let mut side = ComfortSide {
+            group: ComfortGroup::new(comfort, L),
+            comfort,
+            bars,
+            wb: vec![0.0; np * L],
+        };
+        let ran = if self.pipeline && !records && np > 0 && self.n_record > CHUNK {
+            self.run_pipelined(
+                profile, stepper, &mut side, rows, &acc_slot, &mut buf, layout,
+            )
+        } else {
+            self.blocks(
+                profile,
+                stepper,
+                rows,
+                &mut buf,
+                &mut |stepper, first, count, buf| {
+                    let ctx = (n_out, layout);
+                    self.record(stepper, &mut side, &acc_slot, ctx, first, count, buf, sink)
+                        .map(|()| ControlFlow::Continue(()))
+                },
+            )
+        };
+        side.group.finish(side.comfort);
         ran
     }
 
-    /// The blocks of [`run`](Self::run).
+    /// The loop with the comfort side on a second thread. This thread steps and copies each
+    /// recorded block's computed rows into a chunk of up to [`CHUNK`] steps; the other takes
+    /// the full chunks in order and feeds `side` from them in sub-blocks of up to L steps (the
+    /// filters, 5-s blocks and Welch segments give the same bits whatever the block lengths),
+    /// then hands each chunk back. [`CHUNKS`] chunks circulate, allocated before the first
+    /// step, so the stepping runs at most that far ahead. A failure on the comfort side (a
+    /// non-finite sample) is the run's error, and the stepping stops at its next chunk.
     #[allow(clippy::too_many_arguments)]
+    fn run_pipelined(
+        &self,
+        profile: &mut ProfileStream,
+        stepper: &mut Stepper<'_>,
+        side: &mut ComfortSide<'_, '_>,
+        rows: &[usize],
+        acc_slot: &[usize],
+        buf: &mut Buffers,
+        layout: &TraceLayout,
+    ) -> Result<()> {
+        let channels = rows.len();
+        let (full_tx, full_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
+        let (empty_tx, empty_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
+        for _ in 0..CHUNKS {
+            let chunk = Chunk {
+                first: 0,
+                count: 0,
+                data: vec![0.0; channels * CHUNK],
+            };
+            empty_tx.send(chunk).expect("the channel holds every chunk");
+        }
+        std::thread::scope(|scope| {
+            let comfort = scope.spawn(move || -> Result<()> {
+                for mut chunk in full_rx {
+                    let mut off = 0;
+                    while off < chunk.count {
+                        let n = (chunk.count - off).min(L);
+                        let data = &chunk.data;
+                        let channel = |c: usize| &data[c * CHUNK + off..c * CHUNK + off + n];
+                        side.push(self, layout, chunk.first + off, n, acc_slot, channel, None)?;
+                        off += n;
+                    }
+                    chunk.count = 0;
+                    // Once the stepping has stopped nobody takes it back: dropped.
+                    let _ = empty_tx.send(chunk);
+                }
+                Ok(())
+            });
+            let mut current: Option<Chunk> = None;
+            let stepped = self.blocks(
+                profile,
+                stepper,
+                rows,
+                buf,
+                &mut |stepper, first, count, _| {
+                    let mut chunk = match current.take() {
+                        Some(c) if c.count + count <= CHUNK => c,
+                        full => {
+                            // The comfort side has stopped (its error is the run's) when a send
+                            // or a receive fails.
+                            if let Some(c) = full
+                                && full_tx.send(c).is_err()
+                            {
+                                return Ok(ControlFlow::Break(()));
+                            }
+                            match empty_rx.recv() {
+                                Ok(c) => c,
+                                Err(_) => return Ok(ControlFlow::Break(())),
+                            }
+                        }
+                    };
+                    if chunk.count == 0 {
+                        chunk.first = first;
+                    }
+                    for c in 0..channels {
+                        let at = c * CHUNK + chunk.count;
+                        chunk.data[at..at + count].copy_from_slice(&stepper.output(c)[..count]);
+                    }
+                    chunk.count += count;
+                    current = Some(chunk);
+                    Ok(ControlFlow::Continue(()))
+                },
+            );
+            if let Some(c) = current.take().filter(|c| c.count > 0) {
+                let _ = full_tx.send(c);
+            }
+            drop(full_tx);
+            let comforted = comfort
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            // The comfort side's error first: the stepping may have stopped because of it.
+            comforted.and(stepped)
+        })
+    }
+
+    /// The blocks of [`run`](Self::run), each recorded one handed to `record`.
     fn blocks(
         &self,
         profile: &mut ProfileStream,
         stepper: &mut Stepper<'_>,
-        (comfort, group): (&mut [ComfortAccumulator], &mut ComfortGroup),
-        (n_out, rows, acc_slot): (usize, &[usize], &[usize]),
+        rows: &[usize],
         buf: &mut Buffers,
-        layout: &TraceLayout,
-        sink: &mut dyn TraceSink,
-        bars: &mut Option<BarFeed<'_>>,
+        record: &mut RecordFn<'_>,
     ) -> Result<()> {
         let nw = self.offsets.len();
         let last = self.n_settle + self.n_record - 1;
@@ -279,9 +388,9 @@ impl Loop<'_> {
                 buf.etad[j * L] = buf.one_etad[j];
             }
             stepper.observe(&buf.eta, &buf.etad, rows);
-            self.record(
-                stepper, comfort, group, acc_slot, n_out, 0, 1, buf, layout, sink, bars,
-            )?;
+            if record(stepper, 0, 1, buf)?.is_break() {
+                return Ok(());
+            }
         }
         let mut k0 = 0; // the current state is step k0
         while k0 < last {
@@ -310,19 +419,9 @@ impl Loop<'_> {
                 }
                 continue;
             }
-            self.record(
-                stepper,
-                comfort,
-                group,
-                acc_slot,
-                n_out,
-                k0 + 1 - count,
-                count,
-                buf,
-                layout,
-                sink,
-                bars,
-            )?;
+            if record(stepper, k0 + 1 - count, count, buf)?.is_break() {
+                return Ok(());
+            }
         }
         Ok(())
     }
@@ -333,49 +432,32 @@ impl Loop<'_> {
     fn record(
         &self,
         stepper: &Stepper<'_>,
-        comfort: &mut [ComfortAccumulator],
-        group: &mut ComfortGroup,
+        side: &mut ComfortSide<'_, '_>,
         acc_slot: &[usize],
-        n_out: usize,
+        (n_out, layout): (usize, &TraceLayout),
         first: usize,
         count: usize,
         buf: &mut Buffers,
-        layout: &TraceLayout,
         sink: &mut dyn TraceSink,
-        bars: &mut Option<BarFeed<'_>>,
     ) -> Result<()> {
         let nw = self.offsets.len();
-        let np = comfort.len();
+        let np = side.comfort.len();
         let records = !buf.cc.is_empty() || (np == 0 && sink.records());
         let cc = if records { Some(&mut buf.cc[..]) } else { None };
-        group.push_block(
-            comfort,
-            |i| &stepper.output(acc_slot[i])[..count],
-            &mut buf.wb,
+        side.push(
+            self,
+            layout,
+            first,
+            count,
+            acc_slot,
+            |o| stepper.output(o),
             cc,
-            L,
-        );
+        )?;
+        if !records {
+            return Ok(());
+        }
         for b in 0..count {
             let k = first + b;
-            let bad = (0..np).find(|&i| {
-                !(stepper.output(acc_slot[i])[b].is_finite() && buf.wb[i * L + b].is_finite())
-            });
-            if let Some(i) = bad {
-                let channel = layout.acceleration_channel(i).unwrap_or(0);
-                return Err(SimError::NonFinite {
-                    time_s: self.record_time(k),
-                    quantity: layout.channels[channel].name.clone(),
-                }
-                .into());
-            }
-            if let Some(f) = bars.as_mut() {
-                let force = stepper.output(f.slots[0])[b];
-                let stress = f.slots.get(1).map(|&o| stepper.output(o)[b]);
-                f.monitor.push(force, stress);
-            }
-            if !records {
-                continue;
-            }
             let values = &mut buf.values;
             for (o, v) in values[..n_out].iter_mut().enumerate() {
                 *v = stepper.output(o)[b];
@@ -386,7 +468,7 @@ impl Loop<'_> {
             }
             let base = n_out + 2 * nw;
             for i in 0..np {
-                values[base + i] = buf.wb[i * L + b];
+                values[base + i] = side.wb[i * L + b];
                 values[base + np + i] = buf.cc[i * L + b];
             }
             if let Some(i) = values[..base + np].iter().position(|x| !x.is_finite()) {
@@ -402,23 +484,227 @@ impl Loop<'_> {
     }
 }
 
+/// What [`Loop::blocks`] hands each recorded block to: the stepper, the block's first step,
+/// its step count, the buffers with its inputs; it says whether to go on.
+type RecordFn<'r> =
+    dyn FnMut(&Stepper<'_>, usize, usize, &mut Buffers) -> Result<ControlFlow<()>> + 'r;
+
+/// Steps a chunk of [`Loop::run_pipelined`] holds: 16 blocks, so that the two threads meet
+/// once per 2048 steps rather than once per block.
+const CHUNK: usize = 16 * L;
+/// Chunks circulating between the two threads of [`Loop::run_pipelined`].
+const CHUNKS: usize = 3;
+
+/// Recorded steps on their way from the stepping thread to the comfort thread: `count` steps
+/// from step `first`, channel c (a computed row) at `data[c·CHUNK ..]`.
+struct Chunk {
+    first: usize,
+    count: usize,
+    data: Vec<f64>,
+}
+
+/// The comfort side of the loop: the positions' accumulators (their weighting filters side by
+/// side in `group`), the bars' monitor, and position i's Wb-weighted samples of the current
+/// block at `wb[i·L ..]`.
+struct ComfortSide<'c, 'm> {
+    comfort: &'c mut [ComfortAccumulator],
+    group: ComfortGroup,
+    bars: Option<BarFeed<'m>>,
+    wb: Vec<f64>,
+}
+
+impl ComfortSide<'_, '_> {
+    /// The `count` (≤ L) recorded steps from step `first`: `channel(c)` holds computed row c's
+    /// samples, position i's acceleration in row `acc_slot[i]`, the bars' in their slots;
+    /// `Cc(t)` into `cc` when given. The first non-finite sample (the earliest step, the first
+    /// position at it) is an error naming the position's acceleration.
+    #[allow(clippy::too_many_arguments)]
+    fn push<'s>(
+        &mut self,
+        lp: &Loop<'_>,
+        layout: &TraceLayout,
+        first: usize,
+        count: usize,
+        acc_slot: &[usize],
+        channel: impl Fn(usize) -> &'s [f64],
+        cc: Option<&mut [f64]>,
+    ) -> Result<()> {
+        let np = self.comfort.len();
+        let a = |i: usize| &channel(acc_slot[i])[..count];
+        self.group.push_block(self.comfort, a, &mut self.wb, cc, L);
+        // A weighted sample is NaN where its acceleration is not finite, so the weighted
+        // samples alone tell.
+        let wb = |i: usize| &self.wb[i * L..i * L + count];
+        if !(0..np).all(|i| wb(i).iter().all(|x| x.is_finite())) {
+            let (b, i) = (0..count)
+                .flat_map(|b| (0..np).map(move |i| (b, i)))
+                .find(|&(b, i)| !wb(i)[b].is_finite())
+                .expect("a non-finite weighted sample");
+            let channel = layout.acceleration_channel(i).unwrap_or(0);
+            return Err(SimError::NonFinite {
+                time_s: lp.record_time(first + b),
+                quantity: layout.channels[channel].name.clone(),
+            }
+            .into());
+        }
+        if let Some(f) = self.bars.as_mut() {
+            let force = &channel(f.slots[0])[..count];
+            match f.slots.get(1) {
+                Some(&s) => {
+                    for (&x, &y) in force.iter().zip(&channel(s)[..count]) {
+                        f.monitor.push(x, Some(y));
+                    }
+                }
+                None => force.iter().for_each(|&x| f.monitor.push(x, None)),
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The bars' monitor and the slots of its channels (force, then stress) among the rows computed.
 pub(crate) struct BarFeed<'m> {
     monitor: &'m mut BarMonitor,
     slots: Vec<usize>,
 }
 
-/// The loop's buffers, sized once: the block's inputs (wheelset-major), Wb-weighted samples and
-/// `Cc(t)` per position (position-major), one sample's trace values, one step's inputs, one
+/// The loop's buffers, sized once: the block's inputs (wheelset-major), `Cc(t)` per position
+/// (position-major) when the sink records, one sample's trace values, one step's inputs, one
 /// wheelset's distances.
 struct Buffers {
     eta: Vec<f64>,
     etad: Vec<f64>,
-    wb: Vec<f64>,
     cc: Vec<f64>,
     values: Vec<f64>,
     one_eta: Vec<f64>,
     one_etad: Vec<f64>,
     /// One wheelset's distances over the block.
     s: Vec<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::system::ChannelGroup;
+    use crate::sim::sweep::NullSink;
+    use crate::sim::trace::Channel;
+    use crate::track::TrackModel;
+
+    /// Outputs that depend on the step and the track input under the first wheelset, NaN at
+    /// output 1 of step `bad`.
+    struct Fake {
+        k: usize,
+        u: f64,
+        bad: Option<usize>,
+    }
+
+    impl Integrator for Fake {
+        fn set_state(&mut self, _: &[f64], _: &[f64], u: &[f64]) {
+            self.u = u[0];
+        }
+        fn step(&mut self, u: &[f64]) {
+            self.k += 1;
+            self.u = u[0];
+        }
+        fn outputs(&self, y: &mut [f64]) {
+            for (o, v) in y.iter_mut().enumerate() {
+                *v = (0.037 * self.k as f64 * (o + 1) as f64).sin() + 300.0 * self.u;
+            }
+            if self.bad == Some(self.k) {
+                y[1] = f64::NAN;
+            }
+        }
+        fn q(&self) -> Vec<f64> {
+            Vec::new()
+        }
+        fn qd(&self) -> Vec<f64> {
+            Vec::new()
+        }
+        fn is_finite(&self) -> bool {
+            true
+        }
+    }
+
+    /// The comfort results (or the error) of a loop over `n_settle` + `n_record` steps.
+    fn run(n_settle: usize, n_record: usize, bad: Option<usize>, pipeline: bool) -> String {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/fra-class-4.toml");
+        let track = TrackModel::load(&path).unwrap();
+        let offsets = [0.0, 2.5];
+        let lp = Loop {
+            dt: 1e-3,
+            v: 50.0,
+            offsets: &offsets,
+            n_settle,
+            n_record,
+            pipeline,
+        };
+        let length = lp.distance(n_settle + n_record) + 5.0;
+        let mut profile = track.stream(-3.0, length, 7, None, 2.5).unwrap();
+        let names = ["p0", "p1", "p2"];
+        let layout = TraceLayout {
+            channels: names
+                .iter()
+                .map(|n| Channel {
+                    name: format!("{n}_az_m_s2"),
+                    group: ChannelGroup::CarbodyAcceleration,
+                    field: n.to_string(),
+                    unit: "m/s^2",
+                })
+                .collect(),
+            positions: names.iter().map(|n| (n.to_string(), 0.0)).collect(),
+            sample_rate_hz: 1000.0,
+        };
+        let fake = Fake { k: 0, u: 0.0, bad };
+        let mut stepper = Stepper::sample(Box::new(fake), 3, offsets.len());
+        let mut comfort: Vec<_> = (0..3)
+            .map(|_| ComfortAccumulator::new(1000.0).unwrap())
+            .collect();
+        let ran = lp.run(
+            &mut profile,
+            &mut stepper,
+            &mut comfort,
+            (3, &[0, 1, 2]),
+            &layout,
+            &mut NullSink,
+            None,
+        );
+        match ran {
+            Err(e) => format!("error: {e}"),
+            Ok(()) => format!(
+                "{:?}",
+                comfort.iter().map(|c| c.finish()).collect::<Vec<_>>()
+            ),
+        }
+    }
+
+    /// The comfort side on a second thread gives the bits (and the errors) of the one-thread
+    /// loop: records that start with the initial state or after settling, end inside a chunk or
+    /// on its end, a non-finite sample in the first sample, inside a chunk, in the last one.
+    #[test]
+    fn pipelined_loop_gives_the_one_thread_bits_and_errors() {
+        let cases = [
+            (0, 3 * CHUNK, None),
+            (1, 3 * CHUNK + 1, None),
+            (100, 5 * CHUNK + 17, None),
+            (0, 3 * CHUNK, Some(0)),
+            (100, 5 * CHUNK + 17, Some(100 + 2 * CHUNK + 5)),
+            (100, 5 * CHUNK + 17, Some(100 + 5 * CHUNK + 16)),
+        ];
+        for (n_settle, n_record, bad) in cases {
+            let one = run(n_settle, n_record, bad, false);
+            let two = run(n_settle, n_record, bad, true);
+            assert_eq!(
+                one, two,
+                "settle {n_settle}, record {n_record}, bad {bad:?}"
+            );
+            assert_eq!(one.starts_with("error"), bad.is_some(), "{one}");
+            if let Some(k) = bad {
+                let t = (k as f64 - n_settle as f64) * 1e-3;
+                assert!(
+                    one.contains(&format!("t = {t:.6} s")) && one.contains("p1_az"),
+                    "{one}"
+                );
+            }
+        }
+    }
 }

@@ -41,6 +41,22 @@ fn bench(c: &mut Criterion) {
         };
         b.iter(|| sim.run(&track, &options, &mut NullSink).unwrap())
     });
+    // A/B in one group: the run on one thread against the comfort side on a second thread
+    // (`Simulator::with_pipeline`, what `railride simulate` does with two or more threads).
+    let pipelined = Simulator::new(&vehicle, 1000.0, IntegratorKind::Exact)
+        .unwrap()
+        .with_pipeline(true);
+    group.bench_function(
+        "simulate 300 s at 1 kHz, 300 km/h, exact (run only, comfort on a second thread)",
+        |b| {
+            let options = RunOptions {
+                speed_kmh: 300.0,
+                duration_s: 300.0,
+                ..RunOptions::default()
+            };
+            b.iter(|| pipelined.run(&track, &options, &mut NullSink).unwrap())
+        },
+    );
     group.bench_function("spectral method, one speed", |b| {
         b.iter(|| spectral_run(&vehicle, &track, 300.0, &SpectralGrid::default()).unwrap())
     });

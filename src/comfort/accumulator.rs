@@ -30,7 +30,9 @@ pub struct ComfortAccumulator {
     sum_sq_bs: f64,
     /// 5-s blocks and the `Cc(t)` window of the Wb-weighted signal.
     windows: FiveSecondWindows,
-    welch_raw: WelchAccumulator,
+    /// The raw acceleration's Welch PSD (`None` while another thread feeds it, see
+    /// [`take_raw_welch`](Self::take_raw_welch)).
+    welch_raw: Option<WelchAccumulator>,
     /// `None` when the Wb-weighted PSD is not asked for.
     welch_wb: Option<WelchAccumulator>,
     first_nonfinite: Option<(u64, f64)>,
@@ -85,7 +87,7 @@ impl ComfortAccumulator {
             sum_sq_wk: 0.0,
             sum_sq_bs: 0.0,
             windows: FiveSecondWindows::new(n_block),
-            welch_raw: WelchAccumulator::new(fs_hz, nperseg, noverlap)?,
+            welch_raw: Some(WelchAccumulator::new(fs_hz, nperseg, noverlap)?),
             welch_wb: Some(WelchAccumulator::new(fs_hz, nperseg, noverlap)?),
             first_nonfinite: None,
         })
@@ -153,6 +155,22 @@ impl ComfortAccumulator {
 
     /// The filters Wb, Wk, B_S (for a [`ComfortGroup`](super::ComfortGroup) that runs several
     /// positions' filters side by side).
+    /// Takes out the raw acceleration's Welch accumulator, for a caller that feeds it the same
+    /// samples in the same order (another thread of a pipelined run, which has them first);
+    /// until [`restore_raw_welch`](Self::restore_raw_welch) the accumulator does not feed it.
+    /// The same bits as leaving it in, for a record of finite samples (a non-finite one ends
+    /// a run in error, whatever the PSD holds).
+    pub(crate) fn take_raw_welch(&mut self) -> Option<WelchAccumulator> {
+        self.welch_raw.take()
+    }
+
+    /// Puts back what [`take_raw_welch`](Self::take_raw_welch) took out.
+    pub(crate) fn restore_raw_welch(&mut self, welch: Option<WelchAccumulator>) {
+        if welch.is_some() {
+            self.welch_raw = welch;
+        }
+    }
+
     pub(crate) fn filters(&self) -> [&SosFilter; 3] {
         [&self.wb, &self.wk, &self.bs]
     }
@@ -205,7 +223,9 @@ impl ComfortAccumulator {
         (self.sum_sq, self.sum_sq_wb, self.sum_sq_wk, self.sum_sq_bs) = (s, s_wb, s_wk, s_bs);
         self.n += n as u64;
         self.windows.push_slice(wb, cc);
-        self.welch_raw.push_slice(a);
+        if let Some(welch) = self.welch_raw.as_mut() {
+            welch.push_slice(a);
+        }
         if let Some(welch) = self.welch_wb.as_mut() {
             welch.push_slice(wb);
         }
@@ -220,7 +240,9 @@ impl ComfortAccumulator {
         self.sum_sq_wk += wk * wk;
         self.sum_sq_bs += bs * bs;
         self.windows.push(wb2);
-        self.welch_raw.push(a);
+        if let Some(welch) = self.welch_raw.as_mut() {
+            welch.push(a);
+        }
         if let Some(welch) = self.welch_wb.as_mut() {
             welch.push(wb);
         }
@@ -277,7 +299,11 @@ impl ComfortAccumulator {
         let p95 = quantile_linear(blocks, P95).expect("at least one block");
         let n_mvz = 6.0 * p95;
         let wz = sperling_wz_rms(rms_bs);
-        let psd = self.welch_raw.finish()?;
+        let psd = self
+            .welch_raw
+            .as_ref()
+            .expect("the raw Welch accumulator is back before finish")
+            .finish()?;
         let psd_wb = self.welch_wb.as_ref().map(|w| w.finish()).transpose()?;
         let (lo, hi) = SPECTRAL_BAND_HZ;
         let wz_lines = sperling_wz_lines(&psd.frequency_hz, &psd.density, lo, hi);

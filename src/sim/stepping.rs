@@ -292,6 +292,11 @@ impl Loop<'_> {
         layout: &TraceLayout,
     ) -> Result<()> {
         let channels = rows.len();
+        // Balance: the stepping thread also runs the first position's raw-acceleration Welch,
+        // fed each block as it is stepped. Measured on the coach (three positions, 300 km/h):
+        // stepping with the track and outputs ≈ 18 ms, the comfort side ≈ 26 ms of which each
+        // position's Welch ≈ 4.7 ms; one Welch moved makes the two ≈ 23 and 21 ms.
+        let mut welch = side.comfort[0].take_raw_welch();
         let (full_tx, full_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
         let (empty_tx, empty_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
         for _ in 0..CHUNKS {
@@ -302,7 +307,10 @@ impl Loop<'_> {
             };
             empty_tx.send(chunk).expect("the channel holds every chunk");
         }
-        std::thread::scope(|scope| {
+        let comfort_side = &mut *side;
+        let ran = std::thread::scope(|scope| {
+            // Moved in: when this thread ends, its ends of the channels close, and the
+            // stepping thread stops at its next send or receive.
             let comfort = scope.spawn(move || -> Result<()> {
                 for mut chunk in full_rx {
                     let mut off = 0;
@@ -310,7 +318,8 @@ impl Loop<'_> {
                         let n = (chunk.count - off).min(L);
                         let data = &chunk.data;
                         let channel = |c: usize| &data[c * CHUNK + off..c * CHUNK + off + n];
-                        side.push(self, layout, chunk.first + off, n, acc_slot, channel, None)?;
+                        let first = chunk.first + off;
+                        comfort_side.push(self, layout, first, n, acc_slot, channel, None)?;
                         off += n;
                     }
                     chunk.count = 0;
@@ -349,6 +358,9 @@ impl Loop<'_> {
                         let at = c * CHUNK + chunk.count;
                         chunk.data[at..at + count].copy_from_slice(&stepper.output(c)[..count]);
                     }
+                    if let Some(w) = welch.as_mut() {
+                        w.push_slice(&stepper.output(acc_slot[0])[..count]);
+                    }
                     chunk.count += count;
                     current = Some(chunk);
                     Ok(ControlFlow::Continue(()))
@@ -363,7 +375,9 @@ impl Loop<'_> {
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             // The comfort side's error first: the stepping may have stopped because of it.
             comforted.and(stepped)
-        })
+        });
+        side.comfort[0].restore_raw_welch(welch);
+        ran
     }
 
     /// The blocks of [`run`](Self::run), each recorded one handed to `record`.

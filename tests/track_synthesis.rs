@@ -129,8 +129,9 @@ fn welch_band_ratios_within_tolerance() {
 fn same_seed_same_bits() {
     let t = track(ORE_LOW, 1.0, 150.0);
     let a = t.synthesise(0.0, 1000.0, 42, None).unwrap();
-    // Pinned: ChaCha20 phases (seed 42), 15000-point grid, scalar FFT. A change here changes
-    // every published profile: only on purpose.
+    // Pinned: ChaCha20 phases (seed 42), 15000-point grid, scalar FFT decimated by D = 4 (four
+    // 3750-point sub-transforms). A change here changes every published profile: only on
+    // purpose (the decimated transform of issue #13 moved these by 1–2 units in the last place).
     let got: Vec<u64> = a.samples()[..4].iter().map(|v| v.to_bits()).collect();
     let pinned: Vec<u64> = PINNED_SEED_42.iter().map(|v| v.to_bits()).collect();
     assert_eq!(got, pinned, "first samples {:?}", &a.samples()[..4]);
@@ -163,10 +164,10 @@ fn same_seed_same_bits() {
 /// First four node elevations (m) of ORE low, 1–150 m, 1000 m, seed 42, default spacing 0.1 m
 /// (shortest round-trip decimal: the literal's bits are the sample's bits).
 const PINNED_SEED_42: [f64; 4] = [
-    -0.0026330090068940057,
-    -0.0026650989505017765,
-    -0.002700644404355256,
-    -0.0027349375347734744,
+    -0.002633009006894006,
+    -0.002665098950501776,
+    -0.0027006444043552566,
+    -0.0027349375347734736,
 ];
 
 /// The FFT equals the direct sum Σ a_k cos(Ω_k x + φ_k) of the random-phase series (a second

@@ -5,6 +5,12 @@
 //! algorithm every time), so reusing one changes no bit of any result. The cache holds the
 //! [`CAPACITY`] most recently used plans per thread (a synthesis size and a Welch size), so its
 //! memory stays bounded whatever the number of runs.
+//!
+//! The track synthesis ([`crate::track::synth`]) splits its inverse FFT into D sub-transforms
+//! of N/D points that run as rayon tasks, possibly on other worker threads; it takes the one
+//! N/D plan from the cache of the thread that calls it and hands that plan to its tasks, so the
+//! tasks never consult their own thread's cache: a sweep worker still holds one synthesis size
+//! (now N/D) and one Welch size, plans each once, and two entries still suffice.
 
 use std::cell::RefCell;
 use std::sync::Arc;

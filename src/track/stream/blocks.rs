@@ -2,10 +2,6 @@
 //! the cross-fade (the method is in the [parent module's docs](super)).
 
 use std::f64::consts::PI;
-use std::sync::Arc;
-
-use rustfft::Fft;
-use rustfft::num_complex::Complex64;
 
 use crate::track::profile::{Profile, hermite, periodic_block, periodic_cell};
 use crate::track::psd::Psd;
@@ -30,23 +26,23 @@ pub(super) struct Blocks {
     /// Whether block 0 is `first` (rather than a streamed block).
     pub(super) first_is_profile: bool,
     pub(super) slots: [Slot; 2],
-    /// Planned when the first streamed block is needed (its twiddles take N_B complex values).
-    pub(super) fft: Option<Arc<dyn Fft<f64>>>,
-    pub(super) scratch: Vec<Complex64>,
 }
 
 pub(super) struct Slot {
     /// Block index held, `None` when empty.
     pub(super) index: Option<u64>,
-    /// Node elevations (re, m) and slopes (im, m/m).
-    pub(super) data: Vec<Complex64>,
+    /// Node elevations, m.
+    pub(super) z: Vec<f64>,
+    /// Node slopes, m/m.
+    pub(super) slope: Vec<f64>,
 }
 
 impl Slot {
     pub(super) fn empty() -> Slot {
         Slot {
             index: None,
-            data: Vec::new(),
+            z: Vec::new(),
+            slope: Vec::new(),
         }
     }
 }
@@ -95,27 +91,23 @@ impl Blocks {
         }
     }
 
-    /// Synthesises block k into slot `i`.
+    /// Synthesises block k into slot `i`, by the one-shot synthesis' own routine
+    /// ([`synth::random_phase_nodes`]).
     fn synthesise_into(&mut self, i: usize, k: u64) {
         let slot = &mut self.slots[i];
-        slot.data.resize(self.n, Complex64::new(0.0, 0.0));
+        slot.z.resize(self.n, 0.0);
+        slot.slope.resize(self.n, 0.0);
         let mut rng = synth::phase_rng(self.seed);
         rng.set_stream(k);
         let psd = &self.psd;
-        synth::random_phase_spectrum(
+        synth::random_phase_nodes(
             |o| psd.spatial(o),
             self.band,
             self.spacing_m,
             &mut rng,
-            &mut slot.data,
+            &mut slot.z,
+            &mut slot.slope,
         );
-        let n = self.n;
-        let fft = self.fft.get_or_insert_with(|| {
-            crate::signal::plan::scalar_plan(n, rustfft::FftDirection::Inverse)
-        });
-        self.scratch
-            .resize(fft.get_inplace_scratch_len(), Complex64::new(0.0, 0.0));
-        fft.process_with_scratch(&mut slot.data, &mut self.scratch);
         slot.index = Some(k);
         if k >= 2 {
             // The one-shot first block is no longer needed once block 2 is reached.
@@ -137,8 +129,14 @@ impl Blocks {
             return (f64::NAN, f64::NAN);
         };
         let (i, j, t) = periodic_cell((s_m - self.block_start(k)) / self.spacing_m, self.n);
-        let (a, b) = (slot.data[i], slot.data[j]);
-        hermite(self.spacing_m, t, a.re, a.im, b.re, b.im)
+        hermite(
+            self.spacing_m,
+            t,
+            slot.z[i],
+            slot.slope[i],
+            slot.z[j],
+            slot.slope[j],
+        )
     }
 
     /// [`base`](Self::base) of block k at each of `s_m` (all in its owned range past the
@@ -148,12 +146,12 @@ impl Blocks {
         let Some(slot) = self.slots.iter().find(|s| s.index == Some(k)) else {
             return false;
         };
-        let d = &slot.data[..self.n];
+        let (zs, ms) = (&slot.z[..self.n], &slot.slope[..self.n]);
         periodic_block(
             self.block_start(k),
             self.spacing_m,
             self.n,
-            |i| (d[i].re, d[i].im),
+            |i| (zs[i], ms[i]),
             s_m,
             z,
             slope,

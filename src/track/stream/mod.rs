@@ -1,8 +1,8 @@
 //! A track profile read as a bounded-memory stream, for runs of any length.
 //!
 //! [`TrackModel::synthesise`] builds a run's whole profile at once: one random-phase period at
-//! least as long as the run, ≈ 47 bytes per grid point at its peak, so its memory grows with the
-//! run's duration. [`ProfileStream`] gives the same profile for a run that fits in one block and,
+//! least as long as the run, ≈ 40 bytes per grid point at its peak (16 once made, see
+//! [`synth`]), so its memory grows with the run's duration. [`ProfileStream`] gives the same profile for a run that fits in one block and,
 //! past it, a profile made of independent blocks, holding at most two of them.
 //!
 //! **First block.** A PSD track's first block is exactly `synthesise(start, length, seed,
@@ -44,10 +44,14 @@
 //!
 //! **Defects** are added analytically at their positions, after the blend, as in [`Profile`].
 //!
-//! **Memory.** Two blocks of N_B complex samples (elevation, slope), an FFT plan (N_B twiddles)
-//! and its scratch (N_B): ≈ 4·16·N_B bytes (17 MB at N_B = 2¹⁸) whatever the distance; the plan
-//! is made when the first streamed block is, so a one-shot run costs what it did before
-//! streaming. Nothing is allocated per call; a block's buffer is reused for the next block. The
+//! **Memory.** Two blocks of N_B nodes (elevation and slope, 16 bytes a node): 2·16·N_B bytes
+//! (8.4 MB at N_B = 2¹⁸) whatever the distance. Making a block ([`synth::random_phase_nodes`],
+//! the one-shot synthesis' own routine) takes working memory that is freed once the block is
+//! made: its k_hi ≈ N_B/10 lines (32 bytes each) and, per parallel task, two buffers of N_B/D
+//! complex values (D = 4 for the default band: 16·N_B bytes on two threads, at most 32·N_B), and
+//! a plan of N_B/D points from the thread's plan cache, made when the first streamed block is,
+//! so a one-shot run costs what it did before streaming. Nothing is allocated per read; a
+//! block's node buffers are reused for the next block. The
 //! stream is valid for `s ≥ (furthest s asked so far) − lookback`: a new block is synthesised
 //! when the leading point enters it, and the block before it is kept while trailing points may
 //! still read it (the lookback must be ≤ N_B·Δx − 2·O).
@@ -227,13 +231,11 @@ impl TrackModel {
                     first_is_profile: first.is_some(),
                     first,
                     slots: [Slot::empty(), Slot::empty()],
-                    scratch: Vec::new(),
-                    fft: None,
                 };
                 if !blocks.first_is_profile {
                     blocks.hold(0);
-                    let d = &blocks.slots[0].data;
-                    if d.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
+                    let s = &blocks.slots[0];
+                    if s.z.iter().chain(&s.slope).any(|v| !v.is_finite()) {
                         return Err(Invalid::new(
                             self.source_path().display().to_string(),
                             "psd",
@@ -343,15 +345,18 @@ impl ProfileStream {
         }
     }
 
-    /// Complex samples (elevation, slope pairs) the stream's buffers can hold, FFT scratch and
-    /// one-shot first block (3 values per node) included: constant once the stream has passed
-    /// its second block, whatever the distance.
+    /// Node samples (elevation, slope pairs) the stream's buffers hold, the one-shot first
+    /// block included: constant once the stream has passed its second block, whatever the
+    /// distance. (A block's synthesis also takes transient working memory, freed when the
+    /// block is made: see the [module docs](self).)
     pub fn capacity_samples(&self) -> usize {
         match &self.kind {
             Kind::Fixed(p) => p.samples().len(),
             Kind::Blocks(b) => {
-                b.slots.iter().map(|s| s.data.capacity()).sum::<usize>()
-                    + b.scratch.capacity()
+                b.slots
+                    .iter()
+                    .map(|s| s.z.capacity().max(s.slope.capacity()))
+                    .sum::<usize>()
                     + b.first.as_ref().map_or(0, |p| p.samples().len())
             }
         }

@@ -10,18 +10,50 @@
 //! transform: both real sequences are packed into one complex inverse FFT
 //! (`Y_k = X_k + i·D_k`, `D_k = iΩ_k·X_k`), so `Re y = z`, `Im y = dz/dx`.
 //!
+//! **Band-limited, decimated transform** ([`random_phase_nodes`]). `Y_k` is non-zero only for
+//! wrapped indices 1 ≤ |k| ≤ k_hi, the highest line whose cell reaches into the band:
+//! k_hi ≈ N·Δx/λ_min, N/10 at the default spacing λ_min/10. For a divisor D of N with
+//! 2·k_hi + 1 ≤ N/D, write node n = D·m + r (0 ≤ r < D, 0 ≤ m < N/D); then
+//! `y[D·m + r] = Σ_k (Y_k·e^{2πi·k·r/N})·e^{2πi·k·m/(N/D)}`: residue r is an inverse FFT of
+//! N/D points of the lines, each folded into bin k mod N/D (the 2·k_hi + 1 lines land in
+//! distinct bins) and multiplied by the twiddle e^{2πi·k·r/N}. D sub-transforms of N/D points
+//! cost less than one of N (N·log(N/D) against N·log N, plus D·2·k_hi twiddle products, and
+//! plans of N/D twiddles), they run in parallel, and no N-point spectrum is ever built: the
+//! lines are kept compactly (k_hi of them, drawn in order so the random stream is the full
+//! recipe's) and each result is written straight into the elevation and slope nodes.
+//!
+//! **Choice of D** ([`decimation`]). The largest divisor of N in 2 ..= [`MAX_DECIMATION`] = 8
+//! whose N/D bins hold the 2·k_hi + 1 lines, found from k_hi (the band and the grid), not from
+//! a table of sizes; D = 1, today's full transform, when none does. Largest, because the
+//! transforms shrink and the parallelism grows with D while the folding work (≈ D·2·k_hi ≤ N
+//! products) stays below one pass over the nodes; 8 bounds that folding work and the D passes
+//! of strided writes. For the default band (k_hi = N/10) on a 5-smooth grid D = 4 (5 needs
+//! 2·k_hi + 1 ≤ N/5, one line too many); for a power-of-two streamed block also D = 4. The
+//! twiddles are computed from the exact integer angle (k·r) mod N (`Roots` in `decimated.rs`), never by
+//! repeated multiplication, so their error is a few units in the last place at every k.
+//!
 //! **Portability.** Phases come from ChaCha20 (`rand_chacha`, a specified, value-stable stream),
 //! seeded with the little-endian bytes of the seed, converted to [0, 1) as `(u64 >> 11)·2⁻⁵³`
-//! by this code (not by a library whose conversion may change). The FFT is rustfft's *scalar*
+//! by this code (not by a library whose conversion may change). The FFTs are rustfft's *scalar*
 //! planner: realfft (and rustfft's default planner) pick AVX/SSE/NEON code paths at run time,
-//! whose rounding differs from machine to machine. Single-threaded: the thread count cannot
-//! change a bit.
+//! whose rounding differs from machine to machine. Every number is then a fixed sequence of
+//! IEEE-754 operations and of `sin_cos` (libm, as in rustfft's own twiddles and in
+//! `from_polar`), fixed by N, the band and the seed: D depends on N and k_hi only, and the
+//! arithmetic of sub-transform r on (N, D, r) only. The sub-transforms run as rayon tasks, but
+//! each node is written by exactly one of them and no sum crosses two, so the thread count,
+//! the scheduling and which task's buffers are used cannot change a bit (tested with 1, 2 and
+//! 3 threads). The numbers differ from the full N-point transform's in the last bits (≤ 2e-14
+//! of the rms; [`random_phase_series_full`] keeps that transform as the reference).
 
 use std::f64::consts::PI;
 
 use rand_chacha::ChaCha20Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rustfft::num_complex::Complex64;
+
+mod decimated;
+
+pub use decimated::{MAX_DECIMATION, decimation, random_phase_nodes};
 
 /// Most grid points a synthesis may use (2²⁵ ≈ 33.5 million, ≈ 1 GB of working memory).
 pub const MAX_POINTS: usize = 1 << 25;
@@ -67,9 +99,34 @@ pub fn grid_points(min_period_m: f64, spacing_m: f64) -> usize {
 
 /// Node elevations (m) and slopes (m/m) of one period of the random-phase series on `n` points
 /// (even) spaced `spacing_m`, for the one-sided PSD `psd` (m²/(rad/m) at Ω in rad/m) over the
-/// band `[omega_lo, omega_hi]` (rad/m). Phases are drawn for every line k = 1 … N/2−1 in order, in band or not, so a
-/// change of band keeps the phases of the lines it keeps.
+/// band `[omega_lo, omega_hi]` (rad/m), by the band-limited, decimated inverse transform
+/// ([`random_phase_nodes`]). Phases are drawn for every line k = 1 … N/2−1 in order, in band or
+/// not, so a change of band keeps the phases of the lines it keeps.
 pub fn random_phase_series(
+    psd: impl Fn(f64) -> f64,
+    band: (f64, f64),
+    n: usize,
+    spacing_m: f64,
+    seed: u64,
+) -> (Vec<f64>, Vec<f64>) {
+    debug_assert!(n >= 4 && n.is_multiple_of(2));
+    // Zeroed allocations: fresh zero pages, written once by the sub-transforms (no memset).
+    let (mut z, mut slope) = (vec![0.0; n], vec![0.0; n]);
+    random_phase_nodes(
+        psd,
+        band,
+        spacing_m,
+        &mut phase_rng(seed),
+        &mut z,
+        &mut slope,
+    );
+    (z, slope)
+}
+
+/// [`random_phase_series`] by one complex inverse FFT of all N points of the packed spectrum
+/// ([`random_phase_spectrum`]): the method before the decimated transform, kept as its
+/// reference (tests, benchmarks). The same series; the numbers differ in the last bits.
+pub fn random_phase_series_full(
     psd: impl Fn(f64) -> f64,
     band: (f64, f64),
     n: usize,

@@ -1,0 +1,246 @@
+//! The band-limited, decimated inverse transform of the [parent module's docs](super): the
+//! compact lines, the choice of D, the folded sub-spectra with their twiddles, and the
+//! sub-transforms running as rayon tasks that write the nodes directly.
+
+use std::f64::consts::PI;
+
+use rand_chacha::ChaCha20Rng;
+use rustfft::num_complex::Complex64;
+
+use super::unit_uniform;
+
+/// Largest decimation D considered: D sub-transforms of N/D points.
+pub const MAX_DECIMATION: usize = 8;
+
+/// The decimation D for a grid of `n` points whose spectrum is non-zero only at wrapped indices
+/// |k| ≤ `k_hi`: the largest divisor D of `n` in 2 ..= [`MAX_DECIMATION`] with
+/// 2·k_hi + 1 ≤ n/D (the 2·k_hi + 1 lines then fall in distinct bins of an n/D-point
+/// transform), 1 (the full transform) when none has.
+pub fn decimation(n: usize, k_hi: usize) -> usize {
+    (2..=MAX_DECIMATION)
+        .rev()
+        .find(|&d| n.is_multiple_of(d) && 2 * k_hi < n / d)
+        .unwrap_or(1)
+}
+
+/// Node elevations (m) into `z` and node slopes (m/m) into `slope` (same length N, even) of
+/// one period of the random-phase series (phases from `rng`, one per line k = 1 … N/2−1 in
+/// order; `psd`, `band` and `spacing_m` as in [`random_phase_series`](super::random_phase_series)),
+/// by the band-limited, decimated inverse transform of the [module docs](super). Every node is
+/// overwritten, so buffers can be reused from block to block; the D sub-transforms run as rayon
+/// tasks (on the caller's pool) and the result is the same, bit for bit, for any number of
+/// threads.
+pub fn random_phase_nodes(
+    psd: impl Fn(f64) -> f64,
+    band: (f64, f64),
+    spacing_m: f64,
+    rng: &mut ChaCha20Rng,
+    z: &mut [f64],
+    slope: &mut [f64],
+) {
+    let n = z.len();
+    assert_eq!(slope.len(), n, "elevation and slope buffers of one length");
+    debug_assert!(n >= 4 && n.is_multiple_of(2));
+    let lines = band_lines(psd, band, n, spacing_m, rng);
+    let d = decimation(n, lines.len().saturating_sub(1));
+    let m = n / d;
+    // One plan for all sub-transforms, from the calling thread's cache (a sweep worker plans
+    // each size once); the rayon tasks share it.
+    let plan = crate::signal::plan::scalar_plan(m, rustfft::FftDirection::Inverse);
+    let roots = (d > 1).then(|| Roots::new(n));
+    let nodes = Nodes::new(z, slope);
+    // Tasks, each with its own buffers for the residues r ≡ task (mod tasks): as many as the
+    // pool can run at once, at most D. Which task runs a residue, and in which buffers, changes
+    // no bit: each residue's arithmetic depends on (N, D, r) alone.
+    let tasks = d.min(rayon::current_num_threads()).max(1);
+    let task = |t: usize| {
+        let zero = Complex64::new(0.0, 0.0);
+        // The sub-spectrum (overwritten by the transform) and the sub-transform: out of place,
+        // so the result is not copied back into the input (rustfft's in-place transform is
+        // this one plus that copy); the scratch is empty for the 5-smooth and power-of-two
+        // sizes (mixed-radix and radix-4 plans).
+        let (mut spectrum, mut out) = (vec![zero; m], vec![zero; m]);
+        let mut scratch = vec![zero; plan.get_outofplace_scratch_len()];
+        for r in (t..d).step_by(tasks) {
+            fold(&lines, n, r, roots.as_ref(), &mut spectrum);
+            plan.process_outofplace_with_scratch(&mut spectrum, &mut out, &mut scratch);
+            // SAFETY: residue r is handled by this task alone (r ≡ t mod tasks, each r once),
+            // so no other task writes nodes D·j + r.
+            unsafe { nodes.write_residue(r, d, &out) };
+        }
+    };
+    if tasks == 1 {
+        task(0);
+    } else {
+        use rayon::prelude::*;
+        (0..tasks).into_par_iter().for_each(task);
+    }
+}
+
+/// The packed lines `[Y_k, Y_{−k}]` for k = 0 … k_hi (entry k; entry 0 and lines outside the
+/// band are zero), k_hi the highest non-zero line: `Y_k = X_k·(1 − Ω_k)`,
+/// `Y_{−k} = conj(X_k)·(1 + Ω_k)` with `X_k = (a_k/2)·e^{iφ_k}` (so that `Re y = z` and
+/// `Im y = dz/dx`). One phase per line k = 1 … N/2−1 is taken from `rng` in order; the lines
+/// above the band (where every weight is 0) are skipped by moving the generator past their
+/// phases, which leaves it where drawing them would.
+fn band_lines(
+    psd: impl Fn(f64) -> f64,
+    (omega_lo, omega_hi): (f64, f64),
+    n: usize,
+    spacing_m: f64,
+    rng: &mut ChaCha20Rng,
+) -> Vec<[Complex64; 2]> {
+    let half = n / 2;
+    let d_omega = 2.0 * PI / (n as f64 * spacing_m);
+    let zero = Complex64::new(0.0, 0.0);
+    let mut lines = Vec::with_capacity(((omega_hi / d_omega) as usize).saturating_add(2).min(half));
+    for k in 1..half {
+        let omega = k as f64 * d_omega;
+        if omega - 0.5 * d_omega >= omega_hi {
+            // This line's cell and all above lie past the band (weight 0). Each phase is one
+            // `u64`, two 32-bit words of the ChaCha stream.
+            rng.set_word_pos(rng.get_word_pos() + 2 * (half - k) as u128);
+            break;
+        }
+        let phi = 2.0 * PI * unit_uniform(rng);
+        let w = ((omega + 0.5 * d_omega).min(omega_hi) - (omega - 0.5 * d_omega).max(omega_lo))
+            .max(0.0);
+        let s = if w > 0.0 { psd(omega) } else { 0.0 };
+        if s > 0.0 {
+            let a = (2.0 * s * w).sqrt();
+            // Unnormalised inverse: X_k = (a_k/2)·e^{iφ_k} gives z_n = Σ a_k cos(2πkn/N + φ_k).
+            let x = Complex64::from_polar(0.5 * a, phi);
+            lines.resize(k, [zero; 2]);
+            lines.push([x * (1.0 - omega), x.conj() * (1.0 + omega)]);
+        }
+    }
+    lines
+}
+
+/// Sub-spectrum r of the decimated transform into `buf` (N/D points): line k at bin k and
+/// line −k at bin N/D − k, times the twiddle e^{±2πi·k·r/N} (none for r = 0), every other bin
+/// zero.
+fn fold(
+    lines: &[[Complex64; 2]],
+    n: usize,
+    r: usize,
+    roots: Option<&Roots>,
+    buf: &mut [Complex64],
+) {
+    let m = buf.len();
+    let zero = Complex64::new(0.0, 0.0);
+    let k_hi = lines.len().saturating_sub(1);
+    debug_assert!(2 * k_hi < m);
+    buf[0] = zero;
+    buf[k_hi + 1..m - k_hi].fill(zero);
+    match roots {
+        Some(roots) if r > 0 => {
+            // j = k·r mod N, exactly, in integers.
+            let mut j = 0;
+            for (k, [p, q]) in lines.iter().enumerate().skip(1) {
+                j += r;
+                if j >= n {
+                    j -= n;
+                }
+                let t = roots.get(j);
+                buf[k] = p * t;
+                buf[m - k] = q * t.conj();
+            }
+        }
+        _ => {
+            for (k, [p, q]) in lines.iter().enumerate().skip(1) {
+                buf[k] = *p;
+                buf[m - k] = *q;
+            }
+        }
+    }
+}
+
+/// The N-th roots of unity e^{2πi·j/N}, j ∈ [0, N), as the product of two entries of short
+/// tables (j = q·B + s, B = 2^⌈log₂N/2⌉ ≈ √N): each entry is `sin_cos` of its exact angle
+/// 2π·j/N (reduced to (−π, π]), so every root carries the error of one complex product of two
+/// correctly computed values (a few units in the last place), whatever j — no error builds up
+/// as it would by repeated multiplication.
+struct Roots {
+    shift: u32,
+    coarse: Vec<Complex64>,
+    fine: Vec<Complex64>,
+}
+
+impl Roots {
+    fn new(n: usize) -> Roots {
+        let shift = (usize::BITS - n.leading_zeros()).div_ceil(2);
+        let b = 1usize << shift;
+        Roots {
+            shift,
+            coarse: (0..n.div_ceil(b)).map(|q| root(n, q * b)).collect(),
+            fine: (0..b).map(|s| root(n, s)).collect(),
+        }
+    }
+
+    /// e^{2πi·j/N}, j < N.
+    #[inline]
+    fn get(&self, j: usize) -> Complex64 {
+        self.coarse[j >> self.shift] * self.fine[j & ((1 << self.shift) - 1)]
+    }
+}
+
+/// e^{2πi·j/N} from its angle, reduced to (−π, π].
+fn root(n: usize, j: usize) -> Complex64 {
+    let j = j % n;
+    let signed = if 2 * j > n {
+        j as f64 - n as f64
+    } else {
+        j as f64
+    };
+    let (sin, cos) = (2.0 * PI * signed / n as f64).sin_cos();
+    Complex64::new(cos, sin)
+}
+
+/// The node outputs of [`random_phase_nodes`], shared by its tasks: sub-transform r writes
+/// only the nodes D·j + r, so tasks handling different residues never touch one element.
+struct Nodes<'a> {
+    z: *mut f64,
+    slope: *mut f64,
+    n: usize,
+    _borrow: std::marker::PhantomData<&'a mut [f64]>,
+}
+
+// SAFETY: `Nodes` is two pointers into slices borrowed mutably for its lifetime; it is written
+// only through `write_residue`, whose callers write disjoint sets of nodes.
+unsafe impl Send for Nodes<'_> {}
+unsafe impl Sync for Nodes<'_> {}
+
+impl<'a> Nodes<'a> {
+    fn new(z: &'a mut [f64], slope: &'a mut [f64]) -> Nodes<'a> {
+        assert_eq!(z.len(), slope.len());
+        Nodes {
+            z: z.as_mut_ptr(),
+            slope: slope.as_mut_ptr(),
+            n: z.len(),
+            _borrow: std::marker::PhantomData,
+        }
+    }
+
+    /// Writes `Re y[j]` to elevation node D·j + r and `Im y[j]` to slope node D·j + r, for
+    /// D = `d`, j < N/D.
+    ///
+    /// # Safety
+    /// No other call with the same residue `r` may run at the same time.
+    unsafe fn write_residue(&self, r: usize, d: usize, y: &[Complex64]) {
+        assert!(
+            r < d && d * y.len() == self.n,
+            "residue {r} of {d}, {} values",
+            y.len()
+        );
+        for (j, c) in y.iter().enumerate() {
+            let i = d * j + r;
+            // SAFETY: i < d·(N/D) = N (asserted above): inside both slices; residue r's nodes
+            // are written by this call alone (the caller's contract).
+            unsafe {
+                *self.z.add(i) = c.re;
+                *self.slope.add(i) = c.im;
+            }
+        }
+    }
+}

@@ -37,8 +37,9 @@ pub struct Profile {
     base: Vec<f64>,
     /// Its slope at the nodes, m/m.
     base_slope: Vec<f64>,
-    /// Base plus defects at the nodes, m.
-    samples: Vec<f64>,
+    /// Base plus defects at the nodes, m; `None` when there are no defects (the samples are
+    /// the base itself, not a copy).
+    samples: Option<Vec<f64>>,
     defects: Vec<Defect>,
     extension: Extension,
 }
@@ -55,10 +56,8 @@ impl Profile {
     ) -> Profile {
         debug_assert_eq!(base.len(), base_slope.len());
         debug_assert!(base.len() >= 2 && spacing_m > 0.0);
-        let samples = if defects.is_empty() {
-            // z + (an empty sum) is z.
-            base.clone()
-        } else {
+        // Without defects z + (an empty sum) is z: the samples are the base.
+        let samples = (!defects.is_empty()).then(|| {
             base.iter()
                 .enumerate()
                 .map(|(i, z)| {
@@ -66,7 +65,7 @@ impl Profile {
                     z + defects.iter().map(|d| d.elevation(x)).sum::<f64>()
                 })
                 .collect()
-        };
+        });
         Profile {
             start_m,
             spacing_m,
@@ -100,7 +99,7 @@ impl Profile {
 
     /// Elevations at the nodes `x_i = start + i·Δx` (defects included), m.
     pub fn samples(&self) -> &[f64] {
-        &self.samples
+        self.samples.as_deref().unwrap_or(&self.base)
     }
 
     /// Elevations at the nodes without the isolated defects (the random or measured part), m.

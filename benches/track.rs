@@ -1,12 +1,16 @@
 //! Track synthesis: 10 km of ORE B176 low level at 0.05 m spacing (200 000 points; the grid is
-//! the smallest even 5-smooth size ≥ 200 000), and the evaluation of elevation and slope as the
-//! integrator reads them (1 kHz at 300 km/h over the same 10 km): per sample and, side by side,
-//! a block of steps at a time as the time loop reads them.
+//! the smallest even 5-smooth size ≥ 200 000); the random-phase series of `simulate --speed 300`
+//! (259 200 points at 0.1 m) by the full N-point inverse FFT (the reference) and by the
+//! decimated one (D = 4), on the default pool and on one thread, and the FFT plans each needs;
+//! and the evaluation of elevation and slope as the integrator reads them (1 kHz at 300 km/h
+//! over the same 10 km): per sample and, side by side, a block of steps at a time as the time
+//! loop reads them.
 
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railride::track::TrackModel;
+use railride::track::{TrackModel, synth};
+use rustfft::{FftDirection, FftPlannerScalar};
 
 fn ore_low() -> TrackModel {
     TrackModel::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/ore-b176-low.toml"))
@@ -18,6 +22,33 @@ fn synthesis(c: &mut Criterion) {
     c.bench_function("synthesise ORE low 10 km @ 0.05 m", |b| {
         b.iter(|| track.synthesise(0.0, 10_000.0, 1, Some(0.05)).unwrap())
     });
+    // The series of one `simulate --speed 300` (300 s at 83.3 m/s from −22.6 m: N = 259 200
+    // at 0.1 m), the two transforms side by side. Plans come from the per-thread cache after
+    // the first iteration (as on a sweep worker); the plans' cost is the last pair.
+    let mut group = c.benchmark_group("random-phase series, N = 259 200 (simulate --speed 300)");
+    let n = 259_200;
+    let psd = track.psd().expect("a PSD track");
+    let band = track.band_rad_per_m();
+    group.bench_function("full N-point transform (reference)", |b| {
+        b.iter(|| synth::random_phase_series_full(|o| psd.spatial(o), band, n, 0.1, 1))
+    });
+    group.bench_function("decimated, D = 4", |b| {
+        b.iter(|| synth::random_phase_series(|o| psd.spatial(o), band, n, 0.1, 1))
+    });
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    group.bench_function("decimated, D = 4, one thread", |b| {
+        b.iter(|| one.install(|| synth::random_phase_series(|o| psd.spatial(o), band, n, 0.1, 1)))
+    });
+    group.bench_function("plan N = 259 200", |b| {
+        b.iter(|| FftPlannerScalar::<f64>::new().plan_fft(n, FftDirection::Inverse))
+    });
+    group.bench_function("plan N/4 = 64 800", |b| {
+        b.iter(|| FftPlannerScalar::<f64>::new().plan_fft(n / 4, FftDirection::Inverse))
+    });
+    group.finish();
     let profile = track.synthesise(0.0, 10_000.0, 1, Some(0.05)).unwrap();
     let ds = 300.0 / 3.6 * 1e-3;
     let steps = (10_000.0 / ds) as usize;

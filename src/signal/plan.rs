@@ -7,10 +7,14 @@
 //! memory stays bounded whatever the number of runs.
 //!
 //! The track synthesis ([`crate::track::synth`]) splits its inverse FFT into D sub-transforms
-//! of N/D points that run as rayon tasks, possibly on other worker threads; it takes the one
-//! N/D plan from the cache of the thread that calls it and hands that plan to its tasks, so the
-//! tasks never consult their own thread's cache: a sweep worker still holds one synthesis size
-//! (now N/D) and one Welch size, plans each once, and two entries still suffice.
+//! of N/D points that run as rayon tasks, possibly on other worker threads. It fetches the one
+//! N/D plan once per synthesis and hands it to those tasks, which never consult a cache; with
+//! several threads that fetch is itself a rayon task (it overlaps the line spectrum), so it
+//! reads the cache of the calling thread or of a worker that stole it. In a sweep every worker
+//! synthesises runs of the same sizes, so each worker's cache holds the synthesis size (now N/D)
+//! and the Welch size after its first run, and two entries per thread still suffice: no sweep
+//! worker re-plans per run (a sweep over speeds has one grid per speed and plans per speed, as
+//! before).
 
 use std::cell::RefCell;
 use std::sync::Arc;

@@ -41,18 +41,34 @@ pub fn random_phase_nodes(
     let n = z.len();
     assert_eq!(slope.len(), n, "elevation and slope buffers of one length");
     debug_assert!(n >= 4 && n.is_multiple_of(2));
-    let lines = band_lines(psd, band, n, spacing_m, rng);
-    let d = decimation(n, lines.len().saturating_sub(1));
+    let d_omega = 2.0 * PI / (n as f64 * spacing_m);
+    let k_end = lines_end(n, d_omega, band.1);
+    // D from the band: lines k < k_end may be non-zero.
+    let d = decimation(n, k_end - 1);
     let m = n / d;
-    // One plan for all sub-transforms, from the calling thread's cache (a sweep worker plans
-    // each size once); the rayon tasks share it.
-    let plan = crate::signal::plan::scalar_plan(m, rustfft::FftDirection::Inverse);
-    let roots = (d > 1).then(|| Roots::new(n));
-    let nodes = Nodes::new(z, slope);
     // Tasks, each with its own buffers for the residues r ≡ task (mod tasks): as many as the
     // pool can run at once, at most D. Which task runs a residue, and in which buffers, changes
     // no bit: each residue's arithmetic depends on (N, D, r) alone.
     let tasks = d.min(rayon::current_num_threads()).max(1);
+    // One plan for all sub-transforms, from a thread's plan cache (see `signal::plan`), shared
+    // by the tasks; with several threads it is fetched (made, in a fresh process) while this
+    // thread draws the lines.
+    let setup = || {
+        let plan = crate::signal::plan::scalar_plan(m, rustfft::FftDirection::Inverse);
+        (plan, (d > 1).then(|| Roots::new(n)))
+    };
+    let (lines, (plan, roots)) = if tasks == 1 {
+        (band_lines(psd, band, n, d_omega, k_end, rng), setup())
+    } else {
+        let mut made = None;
+        let lines = rayon::in_place_scope(|scope| {
+            scope.spawn(|_| made = Some(setup()));
+            band_lines(psd, band, n, d_omega, k_end, rng)
+        });
+        (lines, made.expect("the scope ran its task"))
+    };
+    debug_assert!(lines.len() <= k_end);
+    let nodes = Nodes::new(z, slope);
     let task = |t: usize| {
         let zero = Complex64::new(0.0, 0.0);
         // The sub-spectrum (overwritten by the transform) and the sub-transform: out of place,
@@ -77,31 +93,42 @@ pub fn random_phase_nodes(
     }
 }
 
+/// The end of the band's lines on a grid of `n` points, ΔΩ = `d_omega` apart: the first line
+/// k ≥ 1 whose cell [Ω_k − ΔΩ/2, Ω_k + ΔΩ/2] lies wholly above `omega_hi` (its weight, and
+/// every later line's, is 0), N/2 when none does. Found by the very comparison the lines' loop
+/// used to stop at, from an estimate.
+fn lines_end(n: usize, d_omega: f64, omega_hi: f64) -> usize {
+    let half = n / 2;
+    let above = |k: usize| k as f64 * d_omega - 0.5 * d_omega >= omega_hi;
+    // Saturating conversion: a NaN estimate gives 0, an infinite one N/2.
+    let mut k = ((omega_hi / d_omega + 0.5) as usize).clamp(1, half);
+    while k > 1 && above(k - 1) {
+        k -= 1;
+    }
+    while k < half && !above(k) {
+        k += 1;
+    }
+    k
+}
+
 /// The packed lines `[Y_k, Y_{−k}]` for k = 0 … k_hi (entry k; entry 0 and lines outside the
-/// band are zero), k_hi the highest non-zero line: `Y_k = X_k·(1 − Ω_k)`,
-/// `Y_{−k} = conj(X_k)·(1 + Ω_k)` with `X_k = (a_k/2)·e^{iφ_k}` (so that `Re y = z` and
-/// `Im y = dz/dx`). One phase per line k = 1 … N/2−1 is taken from `rng` in order; the lines
-/// above the band (where every weight is 0) are skipped by moving the generator past their
-/// phases, which leaves it where drawing them would.
+/// band are zero), k_hi < `k_end` ([`lines_end`]) the highest non-zero line:
+/// `Y_k = X_k·(1 − Ω_k)`, `Y_{−k} = conj(X_k)·(1 + Ω_k)` with `X_k = (a_k/2)·e^{iφ_k}` (so
+/// that `Re y = z` and `Im y = dz/dx`). One phase per line k = 1 … N/2−1 is taken from `rng`
+/// in order; the lines from `k_end` on (above the band, where every weight is 0) are skipped
+/// by moving the generator past their phases, which leaves it where drawing them would.
 fn band_lines(
     psd: impl Fn(f64) -> f64,
     (omega_lo, omega_hi): (f64, f64),
     n: usize,
-    spacing_m: f64,
+    d_omega: f64,
+    k_end: usize,
     rng: &mut ChaCha20Rng,
 ) -> Vec<[Complex64; 2]> {
-    let half = n / 2;
-    let d_omega = 2.0 * PI / (n as f64 * spacing_m);
     let zero = Complex64::new(0.0, 0.0);
-    let mut lines = Vec::with_capacity(((omega_hi / d_omega) as usize).saturating_add(2).min(half));
-    for k in 1..half {
+    let mut lines = Vec::with_capacity(k_end);
+    for k in 1..k_end {
         let omega = k as f64 * d_omega;
-        if omega - 0.5 * d_omega >= omega_hi {
-            // This line's cell and all above lie past the band (weight 0). Each phase is one
-            // `u64`, two 32-bit words of the ChaCha stream.
-            rng.set_word_pos(rng.get_word_pos() + 2 * (half - k) as u128);
-            break;
-        }
         let phi = 2.0 * PI * unit_uniform(rng);
         let w = ((omega + 0.5 * d_omega).min(omega_hi) - (omega - 0.5 * d_omega).max(omega_lo))
             .max(0.0);
@@ -114,6 +141,8 @@ fn band_lines(
             lines.push([x * (1.0 - omega), x.conj() * (1.0 + omega)]);
         }
     }
+    // Each phase is one `u64`, two 32-bit words of the ChaCha stream.
+    rng.set_word_pos(rng.get_word_pos() + 2 * (n / 2 - k_end) as u128);
     lines
 }
 
@@ -240,6 +269,52 @@ impl<'a> Nodes<'a> {
             unsafe {
                 *self.z.add(i) = c.re;
                 *self.slope.add(i) = c.im;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The end of the band's lines is the first line whose cell lies above the band (brute
+    /// force over every line, the loop's own comparison), at and around band edges on and
+    /// between lines, for an infinite and a NaN edge too.
+    #[test]
+    fn lines_end_is_first_line_above_the_band() {
+        for n in [16usize, 1000, 15_000, 1 << 15] {
+            let d_omega = 2.0 * PI / (n as f64 * 0.1);
+            let brute = |hi: f64| {
+                (1..n / 2)
+                    .find(|&k| k as f64 * d_omega - 0.5 * d_omega >= hi)
+                    .unwrap_or(n / 2)
+            };
+            for x in [0.0, 0.2, 0.5, 0.51, 1.0, 7.5, 10.0, 99.5, 1e3, 1e9] {
+                for hi in [
+                    x * d_omega,
+                    (x * d_omega).next_up(),
+                    (x * d_omega).next_down(),
+                ] {
+                    assert_eq!(lines_end(n, d_omega, hi), brute(hi), "n {n}, hi {hi}");
+                }
+            }
+            assert_eq!(lines_end(n, d_omega, f64::INFINITY), n / 2);
+            assert_eq!(lines_end(n, d_omega, f64::NAN), n / 2);
+        }
+    }
+
+    /// Every root e^{2πi·j/N} from the two tables is within 4 units in the last place of one
+    /// `sin_cos` of its exact angle 2π·j/N, reduced to (−π, π] (unreduced, the angle's own
+    /// rounding, up to 2π·ε, would take most of that margin).
+    #[test]
+    fn roots_are_accurate_everywhere() {
+        for n in [16usize, 3750, 259_200, 1 << 18] {
+            let roots = Roots::new(n);
+            let step = (n / 5000).max(1);
+            for j in (0..n).step_by(step).chain([n - 1]) {
+                let e = (roots.get(j) - root(n, j)).norm();
+                assert!(e < 4.0 * f64::EPSILON, "n {n}, j {j}: {e}");
             }
         }
     }

@@ -23,14 +23,17 @@
 //! recipe's) and each result is written straight into the elevation and slope nodes.
 //!
 //! **Choice of D** ([`decimation`]). The largest divisor of N in 2 ..= [`MAX_DECIMATION`] = 8
-//! whose N/D bins hold the 2·k_hi + 1 lines, found from k_hi (the band and the grid), not from
-//! a table of sizes; D = 1, today's full transform, when none does. Largest, because the
-//! transforms shrink and the parallelism grows with D while the folding work (≈ D·2·k_hi ≤ N
-//! products) stays below one pass over the nodes; 8 bounds that folding work and the D passes
-//! of strided writes. For the default band (k_hi = N/10) on a 5-smooth grid D = 4 (5 needs
-//! 2·k_hi + 1 ≤ N/5, one line too many); for a power-of-two streamed block also D = 4. The
-//! twiddles are computed from the exact integer angle (k·r) mod N (`Roots` in `decimated.rs`), never by
-//! repeated multiplication, so their error is a few units in the last place at every k.
+//! whose N/D bins hold the 2·k_hi + 1 lines, k_hi found from the band's upper edge and the grid
+//! before any line is drawn (not from the PSD's values, nor from a table of sizes); D = 1, the
+//! full transform, when none does. Largest, because the transforms shrink and the parallelism
+//! grows with D while the folding work (≈ D·2·k_hi ≤ N products) stays below one pass over the
+//! nodes; 8 bounds that folding work and the D passes of strided writes. For the default band
+//! (k_hi = N/10) on a 5-smooth grid D = 4 (5 needs 2·k_hi + 1 ≤ N/5, one line too many); for a
+//! power-of-two streamed block also D = 4. The twiddles are computed from the exact integer
+//! angle (k·r) mod N (`Roots` in `decimated.rs`), never by repeated multiplication, so their
+//! error is a few units in the last place at every k. With more than one thread, the N/D plan
+//! is fetched (in a fresh process, made) by a rayon task while the calling thread draws the
+//! lines, which also wakes a worker for the sub-transforms.
 //!
 //! **Portability.** Phases come from ChaCha20 (`rand_chacha`, a specified, value-stable stream),
 //! seeded with the little-endian bytes of the seed, converted to [0, 1) as `(u64 >> 11)·2⁻⁵³`
@@ -38,8 +41,8 @@
 //! planner: realfft (and rustfft's default planner) pick AVX/SSE/NEON code paths at run time,
 //! whose rounding differs from machine to machine. Every number is then a fixed sequence of
 //! IEEE-754 operations and of `sin_cos` (libm, as in rustfft's own twiddles and in
-//! `from_polar`), fixed by N, the band and the seed: D depends on N and k_hi only, and the
-//! arithmetic of sub-transform r on (N, D, r) only. The sub-transforms run as rayon tasks, but
+//! `from_polar`), fixed by N, the band and the seed: D depends on N, Δx and the band only,
+//! the arithmetic of sub-transform r on (N, D, r) only. The sub-transforms run as rayon tasks, but
 //! each node is written by exactly one of them and no sum crosses two, so the thread count,
 //! the scheduling and which task's buffers are used cannot change a bit (tested with 1, 2 and
 //! 3 threads). The numbers differ from the full N-point transform's in the last bits (≤ 2e-14

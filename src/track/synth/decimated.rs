@@ -95,8 +95,9 @@ pub fn random_phase_nodes(
 
 /// The end of the band's lines on a grid of `n` points, ΔΩ = `d_omega` apart: the first line
 /// k ≥ 1 whose cell [Ω_k − ΔΩ/2, Ω_k + ΔΩ/2] lies wholly above `omega_hi` (its weight, and
-/// every later line's, is 0), N/2 when none does. Found by the very comparison the lines' loop
-/// used to stop at, from an estimate.
+/// every later line's, is 0), N/2 when none does: the first k with `Ω_k − ΔΩ/2 ≥ omega_hi`,
+/// evaluated as the weight in [`band_lines`] evaluates `Ω_k − ΔΩ/2` (so that weight is exactly
+/// 0 from there on), searched from an estimate.
 fn lines_end(n: usize, d_omega: f64, omega_hi: f64) -> usize {
     let half = n / 2;
     let above = |k: usize| k as f64 * d_omega - 0.5 * d_omega >= omega_hi;

@@ -87,6 +87,12 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
     let integrator = integrator_kind(&args.integrator, args.hht_alpha)?;
     let jobs = super::sweep::check_jobs(args.jobs)?;
+    // One process, one run: the global pool is this command's (`--jobs 1`: one thread), set
+    // up before anything (loading a vehicle, the synthesis) can start it with the default.
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build_global()
+        .map_err(|e| Invalid::option("--jobs", jobs, format!("cannot start the threads: {e}")))?;
     let mut options = RunOptions {
         speed_kmh: args.speed,
         duration_s: args.duration.unwrap_or(300.0),
@@ -121,11 +127,6 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         ],
         &super::input_files(&vehicle_path, &track),
     )?;
-    // One process, one run: the global pool is this command's (`--jobs 1`: one thread).
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build_global()
-        .map_err(|e| Invalid::option("--jobs", jobs, format!("cannot start the threads: {e}")))?;
     let threads = rayon::current_num_threads();
     let sim =
         Simulator::new(&vehicle, options.sample_rate_hz, integrator)?.with_pipeline(threads > 1);

@@ -509,9 +509,9 @@ impl<'a> Simulator<'a> {
         let np = positions.len();
         // The Wb-weighted PSDs only for a sink that takes the spectra.
         let spectra = sink.spectra();
-        let mut comfort: Vec<ComfortAccumulator> = (0..np)
-            .map(|_| ComfortAccumulator::new(fs).map(|a| a.with_wb_psd(spectra)))
-            .collect::<Result<_>>()?;
+        // Every position's accumulator starts the same: one designed (weighting filters,
+        // Welch windows and twiddles), the others its copies.
+        let mut comfort = vec![ComfortAccumulator::new(fs)?.with_wb_psd(spectra); np];
         let accelerations: Vec<usize> = (0..np)
             .map(|i| {
                 layout

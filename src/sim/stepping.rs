@@ -312,7 +312,7 @@ impl Loop<'_> {
             // Moved in: when this thread ends, its ends of the channels close, and the
             // stepping thread stops at its next send or receive.
             let comfort = scope.spawn(move || -> Result<()> {
-                for mut chunk in full_rx {
+                while let Some(mut chunk) = receive(&full_rx) {
                     let mut off = 0;
                     while off < chunk.count {
                         let n = (chunk.count - off).min(L);
@@ -345,9 +345,9 @@ impl Loop<'_> {
                             {
                                 return Ok(ControlFlow::Break(()));
                             }
-                            match empty_rx.recv() {
-                                Ok(c) => c,
-                                Err(_) => return Ok(ControlFlow::Break(())),
+                            match receive(&empty_rx) {
+                                Some(c) => c,
+                                None => return Ok(ControlFlow::Break(())),
                             }
                         }
                     };
@@ -495,6 +495,27 @@ impl Loop<'_> {
             sink.sample(self.record_time(k), values)?;
         }
         Ok(())
+    }
+}
+
+/// The next chunk from `rx`, `None` once its sender is gone: spun for first (up to 0.2 ms),
+/// so that a thread keeps its core through the short waits of a balanced pipeline. Measured on
+/// the coach at 300 km/h (20 runs): with a blocking receive each thread waited a median 8–9 ms
+/// of the ≈ 30-ms loop (a woken thread often shares the waker's core for a while); spinning
+/// first, 0.03 ms (stepping) and 2 ms (comfort, most of it the first chunk).
+fn receive(rx: &mpsc::Receiver<Chunk>) -> Option<Chunk> {
+    let start = std::time::Instant::now();
+    loop {
+        for _ in 0..64 {
+            match rx.try_recv() {
+                Ok(c) => return Some(c),
+                Err(mpsc::TryRecvError::Disconnected) => return None,
+                Err(mpsc::TryRecvError::Empty) => std::hint::spin_loop(),
+            }
+        }
+        if start.elapsed() > std::time::Duration::from_micros(200) {
+            return rx.recv().ok();
+        }
     }
 }
 

@@ -37,7 +37,7 @@ impl VehicleModel {
     /// Parses, validates and builds vehicle-file text as if read from `path` (which names the
     /// file in errors and gives the model its name).
     pub fn from_text(text: String, path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
-        File::parse(&text, path, &[variant])?.model(variant, text)
+        File::load_one(text, path, variant)
     }
 
     /// Builds a model from validated parameters (bars with a target frequency are sized first).
@@ -119,6 +119,13 @@ pub(super) fn read_text(path: &Path) -> Result<String> {
     })
 }
 
+/// Reachability checks still to make (parameters, target, field), and the first variant
+/// whose parameters did not resolve.
+struct Pending {
+    checks: Vec<(VehicleParams, f64, String)>,
+    bad: Option<Error>,
+}
+
 /// A parsed and validated vehicle file, and the evaluations made on its models.
 struct File<'a> {
     path: &'a Path,
@@ -133,12 +140,33 @@ impl<'a> File<'a> {
     /// variants in `built` are not checked for reachability here: their sizing refuses an
     /// unreachable target, naming `bars.target_bending_hz`.
     fn parse(text: &str, path: &'a Path, built: &[Option<&str>]) -> Result<File<'a>> {
+        let (file, pending) = File::parse_unchecked(text, path, built)?;
+        file.check(pending)?;
+        Ok(file)
+    }
+
+    /// [`parse`](Self::parse) without the reachability checks, which are returned: the
+    /// variants' parameters are resolved in file order up to the first that fails.
+    fn parse_unchecked(
+        text: &str,
+        path: &'a Path,
+        built: &[Option<&str>],
+    ) -> Result<(File<'a>, Pending)> {
         let source = path.display().to_string();
         let spec = parse_spec(text, &source)?;
-        let evaluations = Evaluations::new();
         params::resolve(&spec, None, &source)?;
+        let mut pending = Pending {
+            checks: Vec::new(),
+            bad: None,
+        };
         for (i, v) in spec.variant.iter().enumerate() {
-            let p = params::resolve(&spec, Some(&v.name), &source)?;
+            let p = match params::resolve(&spec, Some(&v.name), &source) {
+                Ok(p) => p,
+                Err(e) => {
+                    pending.bad = Some(e);
+                    break;
+                }
+            };
             if !built.iter().any(|b| b.unwrap_or("base") == v.name)
                 && let Some(target) = p.bars.as_ref().and_then(|b| b.target_bending_hz)
                 && matches!(p.carbody, CarbodyParams::Beam(_))
@@ -150,15 +178,46 @@ impl<'a> File<'a> {
                 } else {
                     format!("variant[{i}] (bars.target_bending_hz)")
                 };
-                design::check_reachable(&evaluations, &p, target, &source, &field)?;
+                pending.checks.push((p, target, field));
             }
         }
-        Ok(File {
+        let file = File {
             path,
             source,
             spec,
-            evaluations,
-        })
+            evaluations: Evaluations::new(),
+        };
+        Ok((file, pending))
+    }
+
+    /// The checks [`parse_unchecked`](Self::parse_unchecked) left, in file order, then its
+    /// parameter error if any: the first failure, as [`parse`](Self::parse) reports it.
+    fn check(&self, pending: Pending) -> Result<()> {
+        for (p, target, field) in &pending.checks {
+            design::check_reachable(&self.evaluations, p, *target, &self.source, field)?;
+        }
+        pending.bad.map_or(Ok(()), Err)
+    }
+
+    /// [`parse`](Self::parse) for one variant and [`model`](Self::model) of it, the other
+    /// variants' checks (model builds) on a second thread beside this one's build: the same
+    /// model, and the same error (a check's first, as [`parse`](Self::parse) would report it).
+    fn load_one(text: String, path: &'a Path, variant: Option<&str>) -> Result<VehicleModel> {
+        let (file, pending) = File::parse_unchecked(&text, path, &[variant])?;
+        if pending.checks.is_empty() {
+            file.check(pending)?;
+            return file.model(variant, text);
+        }
+        let (checked, model) = std::thread::scope(|scope| {
+            let checks = scope.spawn(|| file.check(pending));
+            let model = file.model(variant, text);
+            let checked = checks
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            (checked, model)
+        });
+        checked?;
+        model
     }
 
     /// Sizes and builds `variant`; `text` becomes the model's source text.

@@ -7,8 +7,6 @@ use std::f64::consts::PI;
 use rand_chacha::ChaCha20Rng;
 use rustfft::num_complex::Complex64;
 
-use super::unit_uniform;
-
 /// Largest decimation D considered: D sub-transforms of N/D points.
 pub const MAX_DECIMATION: usize = 8;
 
@@ -120,7 +118,7 @@ fn lines_end(n: usize, d_omega: f64, omega_hi: f64) -> usize {
 /// by moving the generator past their phases, which leaves it where drawing them would.
 fn band_lines(
     psd: impl Fn(f64) -> f64,
-    (omega_lo, omega_hi): (f64, f64),
+    band: (f64, f64),
     n: usize,
     d_omega: f64,
     k_end: usize,
@@ -129,17 +127,9 @@ fn band_lines(
     let zero = Complex64::new(0.0, 0.0);
     let mut lines = Vec::with_capacity(k_end);
     for k in 1..k_end {
-        let omega = k as f64 * d_omega;
-        let phi = 2.0 * PI * unit_uniform(rng);
-        let w = ((omega + 0.5 * d_omega).min(omega_hi) - (omega - 0.5 * d_omega).max(omega_lo))
-            .max(0.0);
-        let s = if w > 0.0 { psd(omega) } else { 0.0 };
-        if s > 0.0 {
-            let a = (2.0 * s * w).sqrt();
-            // Unnormalised inverse: X_k = (a_k/2)·e^{iφ_k} gives z_n = Σ a_k cos(2πkn/N + φ_k).
-            let x = Complex64::from_polar(0.5 * a, phi);
+        if let Some(line) = super::packed_line(&psd, band, k, d_omega, rng) {
             lines.resize(k, [zero; 2]);
-            lines.push([x * (1.0 - omega), x.conj() * (1.0 + omega)]);
+            lines.push(line);
         }
     }
     // Each phase is one `u64`, two 32-bit words of the ChaCha stream.

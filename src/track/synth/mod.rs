@@ -160,19 +160,35 @@ pub fn random_phase_spectrum(
     y.fill(Complex64::new(0.0, 0.0));
     let d_omega = 2.0 * PI / (n as f64 * spacing_m);
     for k in 1..n / 2 {
-        let phi = 2.0 * PI * unit_uniform(rng);
-        let omega = k as f64 * d_omega;
-        let w = ((omega + 0.5 * d_omega).min(omega_hi) - (omega - 0.5 * d_omega).max(omega_lo))
-            .max(0.0);
-        let s = if w > 0.0 { psd(omega) } else { 0.0 };
-        if s > 0.0 {
-            let a = (2.0 * s * w).sqrt();
-            // Unnormalised inverse: X_k = (a_k/2)·e^{iφ_k} gives z_n = Σ a_k cos(2πkn/N + φ_k).
-            let x = Complex64::from_polar(0.5 * a, phi);
-            y[k] = x * (1.0 - omega);
-            y[n - k] = x.conj() * (1.0 + omega);
+        if let Some([p, q]) = packed_line(&psd, (omega_lo, omega_hi), k, d_omega, rng) {
+            y[k] = p;
+            y[n - k] = q;
         }
     }
+}
+
+/// Line k's packed pair `[Y_k, Y_{−k}]` (`None` when it is zero: outside the band or where the
+/// PSD is 0), its phase drawn from `rng` whatever it is: `Y_k = X_k·(1 − Ω_k)`,
+/// `Y_{−k} = conj(X_k)·(1 + Ω_k)`, `X_k = (a_k/2)·e^{iφ_k}`, `a_k = sqrt(2·S(Ω_k)·w_k)`,
+/// Ω_k = k·ΔΩ (`d_omega`), w_k the part of the line's cell inside `[omega_lo, omega_hi]`.
+pub(super) fn packed_line(
+    psd: &impl Fn(f64) -> f64,
+    (omega_lo, omega_hi): (f64, f64),
+    k: usize,
+    d_omega: f64,
+    rng: &mut ChaCha20Rng,
+) -> Option<[Complex64; 2]> {
+    let phi = 2.0 * PI * unit_uniform(rng);
+    let omega = k as f64 * d_omega;
+    let w =
+        ((omega + 0.5 * d_omega).min(omega_hi) - (omega - 0.5 * d_omega).max(omega_lo)).max(0.0);
+    let s = if w > 0.0 { psd(omega) } else { 0.0 };
+    (s > 0.0).then(|| {
+        let a = (2.0 * s * w).sqrt();
+        // Unnormalised inverse: X_k = (a_k/2)·e^{iφ_k} gives z_n = Σ a_k cos(2πkn/N + φ_k).
+        let x = Complex64::from_polar(0.5 * a, phi);
+        [x * (1.0 - omega), x.conj() * (1.0 + omega)]
+    })
 }
 
 #[cfg(test)]

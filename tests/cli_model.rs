@@ -580,3 +580,26 @@ fn unreachable_bar_target_in_any_variant_fails_the_load() {
         &["variant[1]", "target_bending_hz", "40"],
     );
 }
+
+/// `simulate` checks the other variants while it prepares the run (`load_checking_aside`):
+/// the unreachable target is still its error, before a missing track file's or a bad output
+/// path's, and nothing runs.
+#[test]
+fn simulate_reports_an_unreachable_target_in_another_variant_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("unreachable.toml");
+    let text = replace(
+        "name = \"bars-12hz\"\n",
+        "name = \"bars-12hz\"\nbars_target_bending_hz = 40.0\n",
+    );
+    std::fs::write(&path, text).unwrap();
+    let vehicle = path.to_str().unwrap();
+    for track in ["tracks/ore-b176-low.toml", "no/such/track.toml"] {
+        let (code, out, err) = run(&["simulate", vehicle, track, "--speed", "200"]);
+        assert_eq!(code, 2, "{track}: {err}");
+        for e in ["unreachable.toml", "variant[1]", "target_bending_hz", "40"] {
+            assert!(err.contains(e), "{track}: message lacks {e:?}: {err}");
+        }
+        assert!(out.is_empty() && !err.contains("panicked"), "{out} {err}");
+    }
+}

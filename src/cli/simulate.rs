@@ -117,19 +117,27 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         }
         e
     })?;
-    let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
-    let track = TrackModel::load(&track_path)?;
-    super::check_paths(
-        &[
-            ("--csv", args.csv.as_deref()),
-            ("--mcap", args.mcap.as_deref()),
-            ("--psd-csv", args.psd_csv.as_deref()),
-        ],
-        &super::input_files(&vehicle_path, &track),
-    )?;
-    let threads = rayon::current_num_threads();
-    let sim =
-        Simulator::new(&vehicle, options.sample_rate_hz, integrator)?.with_pipeline(threads > 1);
+    let (vehicle, checks) =
+        VehicleModel::load_checking_aside(&vehicle_path, args.variant.as_deref())?;
+    // While the vehicle file's other variants are checked: the track, the output paths, the
+    // discretisation. A failed check is reported first, as a failed load would be.
+    let prepared = (|| {
+        let track = TrackModel::load(&track_path)?;
+        super::check_paths(
+            &[
+                ("--csv", args.csv.as_deref()),
+                ("--mcap", args.mcap.as_deref()),
+                ("--psd-csv", args.psd_csv.as_deref()),
+            ],
+            &super::input_files(&vehicle_path, &track),
+        )?;
+        let threads = rayon::current_num_threads();
+        let sim = Simulator::new(&vehicle, options.sample_rate_hz, integrator)?
+            .with_pipeline(threads > 1);
+        Ok::<_, railride::Error>((track, sim))
+    })();
+    checks.wait()?;
+    let (track, sim) = prepared?;
 
     // Outputs are opened (and so checked writable) before the run starts.
     railride::io::mcap::check_rate(args.mcap_rate, options.sample_rate_hz)?;

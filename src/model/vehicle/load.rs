@@ -4,6 +4,7 @@
 //! bracket and a sized variant reuses the builds its check made.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
@@ -19,6 +20,17 @@ impl VehicleModel {
     pub fn load(path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
         let text = read_text(path)?;
         VehicleModel::from_text(text, path, variant)
+    }
+
+    /// As [`load`](Self::load), returning while the reachability checks of the file's other
+    /// variants (model builds, milliseconds) still run on a second thread, so that the caller
+    /// can prepare meanwhile. The load has succeeded only once [`VariantChecks::wait`] says so;
+    /// report its error before any error of the preparation, as if `load` had failed.
+    pub fn load_checking_aside(
+        path: &Path,
+        variant: Option<&str>,
+    ) -> Result<(VehicleModel, VariantChecks)> {
+        File::load_aside(read_text(path)?, path, variant)
     }
 
     /// Reads the file once and builds each of `variants` (`None` or `base`: the base vehicle),
@@ -37,7 +49,9 @@ impl VehicleModel {
     /// Parses, validates and builds vehicle-file text as if read from `path` (which names the
     /// file in errors and gives the model its name).
     pub fn from_text(text: String, path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
-        File::load_one(text, path, variant)
+        let (model, checks) = File::load_aside(text, path, variant)?;
+        checks.wait()?;
+        Ok(model)
     }
 
     /// Builds a model from validated parameters (bars with a target frequency are sized first).
@@ -119,6 +133,24 @@ pub(super) fn read_text(path: &Path) -> Result<String> {
     })
 }
 
+/// The reachability checks of a vehicle file's other variants, running on their own thread
+/// ([`VehicleModel::load_checking_aside`]).
+#[must_use = "the vehicle file is valid only once the checks say so: wait for them"]
+pub struct VariantChecks(Option<std::thread::JoinHandle<Result<()>>>);
+
+impl VariantChecks {
+    /// The checks' verdict: the first failure in file order, as [`VehicleModel::load`]
+    /// reports it.
+    pub fn wait(self) -> Result<()> {
+        match self.0 {
+            None => Ok(()),
+            Some(h) => h
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+        }
+    }
+}
+
 /// Reachability checks still to make (parameters, target, field), and the first variant
 /// whose parameters did not resolve.
 struct Pending {
@@ -127,19 +159,19 @@ struct Pending {
 }
 
 /// A parsed and validated vehicle file, and the evaluations made on its models.
-struct File<'a> {
-    path: &'a Path,
+struct File {
+    path: std::path::PathBuf,
     source: String,
     spec: VehicleSpec,
     evaluations: Evaluations,
 }
 
-impl<'a> File<'a> {
+impl File {
     /// Parses `text` and validates every variant, whichever is built: its parameters, and
     /// whether a bar target frequency can be reached (two model builds each, no bisection). The
     /// variants in `built` are not checked for reachability here: their sizing refuses an
     /// unreachable target, naming `bars.target_bending_hz`.
-    fn parse(text: &str, path: &'a Path, built: &[Option<&str>]) -> Result<File<'a>> {
+    fn parse(text: &str, path: &Path, built: &[Option<&str>]) -> Result<File> {
         let (file, pending) = File::parse_unchecked(text, path, built)?;
         file.check(pending)?;
         Ok(file)
@@ -147,11 +179,7 @@ impl<'a> File<'a> {
 
     /// [`parse`](Self::parse) without the reachability checks, which are returned: the
     /// variants' parameters are resolved in file order up to the first that fails.
-    fn parse_unchecked(
-        text: &str,
-        path: &'a Path,
-        built: &[Option<&str>],
-    ) -> Result<(File<'a>, Pending)> {
+    fn parse_unchecked(text: &str, path: &Path, built: &[Option<&str>]) -> Result<(File, Pending)> {
         let source = path.display().to_string();
         let spec = parse_spec(text, &source)?;
         params::resolve(&spec, None, &source)?;
@@ -182,7 +210,7 @@ impl<'a> File<'a> {
             }
         }
         let file = File {
-            path,
+            path: path.to_path_buf(),
             source,
             spec,
             evaluations: Evaluations::new(),
@@ -199,25 +227,30 @@ impl<'a> File<'a> {
         pending.bad.map_or(Ok(()), Err)
     }
 
-    /// [`parse`](Self::parse) for one variant and [`model`](Self::model) of it, the other
-    /// variants' checks (model builds) on a second thread beside this one's build: the same
-    /// model, and the same error (a check's first, as [`parse`](Self::parse) would report it).
-    fn load_one(text: String, path: &'a Path, variant: Option<&str>) -> Result<VehicleModel> {
+    /// [`parse`](Self::parse) for one variant and [`model`](Self::model) of it, with the
+    /// other variants' checks (model builds) on a second thread, still running when this
+    /// returns; a failed build waits for them, so that a check's error comes first, as
+    /// [`parse`](Self::parse) would report it.
+    fn load_aside(
+        text: String,
+        path: &Path,
+        variant: Option<&str>,
+    ) -> Result<(VehicleModel, VariantChecks)> {
         let (file, pending) = File::parse_unchecked(&text, path, &[variant])?;
         if pending.checks.is_empty() {
             file.check(pending)?;
-            return file.model(variant, text);
+            return Ok((file.model(variant, text)?, VariantChecks(None)));
         }
-        let (checked, model) = std::thread::scope(|scope| {
-            let checks = scope.spawn(|| file.check(pending));
-            let model = file.model(variant, text);
-            let checked = checks
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-            (checked, model)
-        });
-        checked?;
-        model
+        let file = Arc::new(file);
+        let checking = Arc::clone(&file);
+        let checks = VariantChecks(Some(std::thread::spawn(move || checking.check(pending))));
+        match file.model(variant, text) {
+            Ok(model) => Ok((model, checks)),
+            Err(e) => {
+                checks.wait()?;
+                Err(e)
+            }
+        }
     }
 
     /// Sizes and builds `variant`; `text` becomes the model's source text.
@@ -233,7 +266,7 @@ impl<'a> File<'a> {
             p,
             name,
             variant.unwrap_or("base"),
-            self.path,
+            &self.path,
             text,
         )
     }

@@ -293,9 +293,11 @@ impl Loop<'_> {
     ) -> Result<()> {
         let channels = rows.len();
         // Balance: the stepping thread also runs the first position's raw-acceleration Welch,
-        // fed each block as it is stepped. Measured on the coach (three positions, 300 km/h):
-        // stepping with the track and outputs ≈ 18 ms, the comfort side ≈ 26 ms of which each
-        // position's Welch ≈ 4.7 ms; one Welch moved makes the two ≈ 23 and 21 ms.
+        // fed each block as it is stepped. On the coach (three positions, 300 km/h) the
+        // stepping with the track and outputs took ≈ 18 ms, the comfort side ≈ 26 ms of which
+        // a position's Welch is ≈ 4.7 ms (estimated from a profile); with one Welch moved the
+        // process went from 57 to 55 ms (A/B), and the comfort thread now waits ≈ 2 ms per
+        // run, the stepping one 0.03 ms (see `receive`).
         let mut welch = side.comfort[0].take_raw_welch();
         let (full_tx, full_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
         let (empty_tx, empty_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
@@ -328,48 +330,28 @@ impl Loop<'_> {
                 }
                 Ok(())
             });
-            let mut current: Option<Chunk> = None;
+            let mut feed = Feed {
+                current: None,
+                full: full_tx,
+                empty: empty_rx,
+                channels,
+            };
             let stepped = self.blocks(
                 profile,
                 stepper,
                 rows,
                 buf,
                 &mut |stepper, first, count, _| {
-                    let mut chunk = match current.take() {
-                        Some(c) if c.count + count <= CHUNK => c,
-                        full => {
-                            // The comfort side has stopped (its error is the run's) when a send
-                            // or a receive fails.
-                            if let Some(c) = full
-                                && full_tx.send(c).is_err()
-                            {
-                                return Ok(ControlFlow::Break(()));
-                            }
-                            match receive(&empty_rx) {
-                                Some(c) => c,
-                                None => return Ok(ControlFlow::Break(())),
-                            }
-                        }
-                    };
-                    if chunk.count == 0 {
-                        chunk.first = first;
-                    }
-                    for c in 0..channels {
-                        let at = c * CHUNK + chunk.count;
-                        chunk.data[at..at + count].copy_from_slice(&stepper.output(c)[..count]);
-                    }
-                    if let Some(w) = welch.as_mut() {
+                    let flow = feed.push(stepper, first, count);
+                    if flow.is_continue()
+                        && let Some(w) = welch.as_mut()
+                    {
                         w.push_slice(&stepper.output(acc_slot[0])[..count]);
                     }
-                    chunk.count += count;
-                    current = Some(chunk);
-                    Ok(ControlFlow::Continue(()))
+                    Ok(flow)
                 },
             );
-            if let Some(c) = current.take().filter(|c| c.count > 0) {
-                let _ = full_tx.send(c);
-            }
-            drop(full_tx);
+            feed.finish();
             let comforted = comfort
                 .join()
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
@@ -536,6 +518,54 @@ struct Chunk {
     first: usize,
     count: usize,
     data: Vec<f64>,
+}
+
+/// The stepping thread's end of [`Loop::run_pipelined`]: the chunk being filled with the
+/// computed rows `0 … channels`, the full chunks' way out and the empty chunks' way back.
+struct Feed {
+    current: Option<Chunk>,
+    full: mpsc::SyncSender<Chunk>,
+    empty: mpsc::Receiver<Chunk>,
+    channels: usize,
+}
+
+impl Feed {
+    /// The `count` steps from step `first` held in the stepper's output slots into the current
+    /// chunk, sending it first when they do not fit; `Break` once the comfort side has stopped
+    /// (its error is the run's), which a failed send or receive tells.
+    fn push(&mut self, stepper: &Stepper<'_>, first: usize, count: usize) -> ControlFlow<()> {
+        let mut chunk = match self.current.take() {
+            Some(c) if c.count + count <= CHUNK => c,
+            full => {
+                if let Some(c) = full
+                    && self.full.send(c).is_err()
+                {
+                    return ControlFlow::Break(());
+                }
+                match receive(&self.empty) {
+                    Some(c) => c,
+                    None => return ControlFlow::Break(()),
+                }
+            }
+        };
+        if chunk.count == 0 {
+            chunk.first = first;
+        }
+        for c in 0..self.channels {
+            let at = c * CHUNK + chunk.count;
+            chunk.data[at..at + count].copy_from_slice(&stepper.output(c)[..count]);
+        }
+        chunk.count += count;
+        self.current = Some(chunk);
+        ControlFlow::Continue(())
+    }
+
+    /// Sends the last, partly filled chunk and closes the way out.
+    fn finish(mut self) {
+        if let Some(c) = self.current.take().filter(|c| c.count > 0) {
+            let _ = self.full.send(c);
+        }
+    }
 }
 
 /// The comfort side of the loop: the positions' accumulators (their weighting filters side by

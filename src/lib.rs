@@ -32,6 +32,7 @@ pub mod comfort;
 pub mod error;
 pub mod integrate;
 pub mod io;
+mod lanes;
 pub mod linear;
 pub mod model;
 pub mod signal;

@@ -18,6 +18,7 @@
 //! zero there).
 
 use super::{Extension, Located, Profile, hold_cell, periodic_cell};
+use crate::lanes::{Lane, V2};
 use crate::track::defect::Defect;
 
 impl Profile {
@@ -62,6 +63,13 @@ impl Profile {
 /// Elevation (m) and slope (m/m) at each of `s_m` of the periodic cubic Hermite grid of `n`
 /// nodes from `start_m` (m), `spacing_m` (m) apart, whose node i has elevation and slope
 /// `node(i)`, into `z` and `slope` (same length as `s_m`).
+///
+/// Two samples at a time in the two lanes of a [`V2`] (their intervals found one by one): two
+/// independent cubics in one register issue half the arithmetic instructions (measured about
+/// 15 % faster a sample; a sample's division, interval search and cubic are one chain of
+/// dependent operations, which the processor overlaps between samples either way). Each lane
+/// performs exactly the scalar operations, so every sample has the bits of [`hermite_power`]
+/// on `f64` (an odd last sample takes that path).
 #[inline(always)]
 pub(crate) fn periodic_block(
     start_m: f64,
@@ -73,32 +81,49 @@ pub(crate) fn periodic_block(
     slope: &mut [f64],
 ) {
     let (h, inv_h) = (spacing_m, 1.0 / spacing_m);
-    for ((&s, z), m) in s_m.iter().zip(z.iter_mut()).zip(slope.iter_mut()) {
-        let (i, j, t) = periodic_cell((s - start_m) / h, n);
+    let pairs = s_m.len() / 2;
+    let (s2, z2, m2) = (
+        s_m[..2 * pairs].chunks_exact(2),
+        z[..2 * pairs].chunks_exact_mut(2),
+        slope[..2 * pairs].chunks_exact_mut(2),
+    );
+    for ((s, z), m) in s2.zip(z2).zip(m2) {
+        let u = (V2::new(s[0], s[1]) - V2::splat(start_m)) / V2::splat(h);
+        let [u0, u1] = u.lanes();
+        let ((i0, j0, t0), (i1, j1, t1)) = (periodic_cell(u0, n), periodic_cell(u1, n));
+        let ((z00, m00), (z10, m10)) = (node(i0), node(j0));
+        let ((z01, m01), (z11, m11)) = (node(i1), node(j1));
+        let (zv, mv) = hermite_power(
+            V2::splat(h),
+            V2::splat(inv_h),
+            V2::new(t0, t1),
+            V2::new(z00, z01),
+            V2::new(m00, m01),
+            V2::new(z10, z11),
+            V2::new(m10, m11),
+        );
+        [z[0], z[1]] = zv.lanes();
+        [m[0], m[1]] = mv.lanes();
+    }
+    if s_m.len() % 2 == 1 {
+        let last = s_m.len() - 1;
+        let (i, j, t) = periodic_cell((s_m[last] - start_m) / h, n);
         let ((z0, m0), (z1, m1)) = (node(i), node(j));
-        (*z, *m) = hermite_power(h, inv_h, t, z0, m0, z1, m1);
+        (z[last], slope[last]) = hermite_power(h, inv_h, t, z0, m0, z1, m1);
     }
 }
 
 /// The cubic Hermite of [`hermite`](super::hermite) in power form (see the
 /// [module docs](self)): interval length `h` (m) and its inverse `inv_h` (1/m), local
 /// coordinate `t` ∈ [0, 1], end values `z0`, `z1` (m) and slopes `m0`, `m1` (m/m):
-/// (elevation m, slope m/m).
+/// (elevation m, slope m/m). On `f64`, or on two samples at once in a [`V2`].
 #[inline(always)]
-pub(crate) fn hermite_power(
-    h: f64,
-    inv_h: f64,
-    t: f64,
-    z0: f64,
-    m0: f64,
-    z1: f64,
-    m1: f64,
-) -> (f64, f64) {
+pub(crate) fn hermite_power<T: Lane>(h: T, inv_h: T, t: T, z0: T, m0: T, z1: T, m1: T) -> (T, T) {
     let (a, b, d) = (h * m0, h * m1, z1 - z0);
     let c3 = (a + b) - (d + d);
     let c2 = (d - a) - c3; // = 3d − 2a − b
     let z = z0 + t * (a + t * (c2 + t * c3));
-    let m = (a + t * ((c2 + c2) + t * (3.0 * c3))) * inv_h;
+    let m = (a + t * ((c2 + c2) + t * (T::splat(3.0) * c3))) * inv_h;
     (z, m)
 }
 
@@ -145,6 +170,32 @@ pub(crate) fn overlay_defects(defects: &[Defect], s_m: &[f64], z: &mut [f64], sl
 mod tests {
     use super::super::hermite;
     use super::*;
+
+    /// Two samples in the lanes give the bits of one at a time on `f64` (the same IEEE
+    /// operations lane by lane), for even and odd lengths, across the period's end and for
+    /// distances before the start and past the end of the grid.
+    #[test]
+    fn lanes_give_the_scalar_bits() {
+        let n = 37;
+        let (start, h) = (-3.25, 0.1);
+        let zs: Vec<f64> = (0..n).map(|i| (0.37 * i as f64).sin() * 1e-3).collect();
+        let ms: Vec<f64> = (0..n).map(|i| (0.91 * i as f64).cos() * 1e-2).collect();
+        let node = |i: usize| (zs[i], ms[i]);
+        for len in [0usize, 1, 2, 7, 64, 101] {
+            let s: Vec<f64> = (0..len).map(|k| start - 0.5 + 0.0833 * k as f64).collect();
+            let (mut z, mut m) = (vec![f64::NAN; len], vec![f64::NAN; len]);
+            periodic_block(start, h, n, node, &s, &mut z, &mut m);
+            for (k, &s) in s.iter().enumerate() {
+                let (i, j, t) = periodic_cell((s - start) / h, n);
+                let (ze, me) = hermite_power(h, 1.0 / h, t, zs[i], ms[i], zs[j], ms[j]);
+                assert_eq!(
+                    (z[k].to_bits(), m[k].to_bits()),
+                    (ze.to_bits(), me.to_bits()),
+                    "len {len}, sample {k} at {s} m"
+                );
+            }
+        }
+    }
 
     /// The power form is the basis form's polynomial: over intervals with node values and
     /// slopes of mixed sizes and signs, elevation and slope (× h) agree to 32 ulps of the

@@ -1,0 +1,177 @@
+//! Two `f64` lanes computed together: an SSE2 register on x86_64 (the baseline: no run-time
+//! CPU-feature selection), an aligned pair elsewhere. Each lane gets exactly the IEEE operation
+//! a scalar `f64` would, so code written on [`V2`] gives the bits of the same code on `f64`,
+//! one value at a time, on every machine; it only lets the compiler keep two independent
+//! computations in one register. Used by the block stepping ([`crate::integrate::block`]) and
+//! the track under the wheelsets ([`crate::track::profile`]).
+
+use std::ops::{Add, Div, Mul, Sub};
+
+/// Two lanes. On x86_64 an SSE2 register (the baseline, no run-time selection), so that the
+/// compiler keeps the lanes together rather than pairing other values; elsewhere an aligned
+/// pair. Both compute each lane with the same IEEE operations, so the bits are the same.
+#[derive(Clone, Copy)]
+pub(crate) struct V2(imp::Raw);
+
+impl V2 {
+    pub(crate) const ZERO: V2 = V2(imp::ZERO);
+
+    #[inline(always)]
+    pub(crate) fn new(a: f64, b: f64) -> V2 {
+        V2(imp::new(a, b))
+    }
+
+    #[inline(always)]
+    pub(crate) fn splat(x: f64) -> V2 {
+        V2::new(x, x)
+    }
+
+    /// The two lanes.
+    #[inline(always)]
+    pub(crate) fn lanes(self) -> [f64; 2] {
+        imp::lanes(self.0)
+    }
+
+    /// Lane 0 + lane 1.
+    #[inline(always)]
+    pub(crate) fn sum(self) -> f64 {
+        let [a, b] = self.lanes();
+        a + b
+    }
+
+    /// True when both lanes are zero.
+    #[inline(always)]
+    pub(crate) fn is_zero(self) -> bool {
+        self.lanes() == [0.0; 2]
+    }
+}
+
+impl std::fmt::Debug for V2 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.lanes().fmt(f)
+    }
+}
+
+impl Add for V2 {
+    type Output = V2;
+    #[inline(always)]
+    fn add(self, o: V2) -> V2 {
+        V2(imp::add(self.0, o.0))
+    }
+}
+
+impl Sub for V2 {
+    type Output = V2;
+    #[inline(always)]
+    fn sub(self, o: V2) -> V2 {
+        V2(imp::sub(self.0, o.0))
+    }
+}
+
+impl Mul for V2 {
+    type Output = V2;
+    #[inline(always)]
+    fn mul(self, o: V2) -> V2 {
+        V2(imp::mul(self.0, o.0))
+    }
+}
+
+impl Div for V2 {
+    type Output = V2;
+    #[inline(always)]
+    fn div(self, o: V2) -> V2 {
+        V2(imp::div(self.0, o.0))
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod imp {
+    use std::arch::x86_64::{
+        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_div_pd, _mm_mul_pd, _mm_set_pd, _mm_sub_pd,
+        _mm_unpackhi_pd,
+    };
+    // SAFETY (every `unsafe` below): SSE2 is part of the x86_64 baseline, so these
+    // intrinsics are always available; they take and return values only (no memory access).
+    pub(super) type Raw = __m128d;
+    // SAFETY: `__m128d` is two `f64`s; any bit pattern is valid.
+    pub(super) const ZERO: Raw = unsafe { std::mem::transmute::<[f64; 2], __m128d>([0.0; 2]) };
+    #[inline(always)]
+    pub(super) fn new(a: f64, b: f64) -> Raw {
+        unsafe { _mm_set_pd(b, a) }
+    }
+    #[inline(always)]
+    pub(super) fn lanes(v: Raw) -> [f64; 2] {
+        unsafe { [_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))] }
+    }
+    #[inline(always)]
+    pub(super) fn add(a: Raw, b: Raw) -> Raw {
+        unsafe { _mm_add_pd(a, b) }
+    }
+    #[inline(always)]
+    pub(super) fn sub(a: Raw, b: Raw) -> Raw {
+        unsafe { _mm_sub_pd(a, b) }
+    }
+    #[inline(always)]
+    pub(super) fn mul(a: Raw, b: Raw) -> Raw {
+        unsafe { _mm_mul_pd(a, b) }
+    }
+    #[inline(always)]
+    pub(super) fn div(a: Raw, b: Raw) -> Raw {
+        unsafe { _mm_div_pd(a, b) }
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+mod imp {
+    #[derive(Clone, Copy)]
+    #[repr(C, align(16))]
+    pub(crate) struct Raw([f64; 2]);
+    pub(super) const ZERO: Raw = Raw([0.0; 2]);
+    #[inline(always)]
+    pub(super) fn new(a: f64, b: f64) -> Raw {
+        Raw([a, b])
+    }
+    #[inline(always)]
+    pub(super) fn lanes(v: Raw) -> [f64; 2] {
+        v.0
+    }
+    #[inline(always)]
+    pub(super) fn add(a: Raw, b: Raw) -> Raw {
+        Raw([a.0[0] + b.0[0], a.0[1] + b.0[1]])
+    }
+    #[inline(always)]
+    pub(super) fn sub(a: Raw, b: Raw) -> Raw {
+        Raw([a.0[0] - b.0[0], a.0[1] - b.0[1]])
+    }
+    #[inline(always)]
+    pub(super) fn mul(a: Raw, b: Raw) -> Raw {
+        Raw([a.0[0] * b.0[0], a.0[1] * b.0[1]])
+    }
+    #[inline(always)]
+    pub(super) fn div(a: Raw, b: Raw) -> Raw {
+        Raw([a.0[0] / b.0[0], a.0[1] / b.0[1]])
+    }
+}
+
+/// The arithmetic shared by [`f64`] and [`V2`]: code generic over it computes each lane of a
+/// [`V2`] with the operations it performs on one `f64`.
+pub(crate) trait Lane:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+{
+    /// `x` in every lane.
+    fn splat(x: f64) -> Self;
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> f64 {
+        x
+    }
+}
+
+impl Lane for V2 {
+    #[inline(always)]
+    fn splat(x: f64) -> V2 {
+        V2::splat(x)
+    }
+}

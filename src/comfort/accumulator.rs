@@ -75,6 +75,9 @@ impl ComfortAccumulator {
         let bs = Weighting::SperlingBs.digital_with(fs_hz, method)?;
         let n_block = block_len(fs_hz);
         let (nperseg, noverlap) = comfort_welch_segment(fs_hz);
+        // The two PSDs have one segmentation: the Wb one is a copy of the raw one before any
+        // sample (window, twiddles and plan made once).
+        let welch = WelchAccumulator::new(fs_hz, nperseg, noverlap)?;
         Ok(ComfortAccumulator {
             fs_hz,
             source,
@@ -87,8 +90,8 @@ impl ComfortAccumulator {
             sum_sq_wk: 0.0,
             sum_sq_bs: 0.0,
             windows: FiveSecondWindows::new(n_block),
-            welch_raw: Some(WelchAccumulator::new(fs_hz, nperseg, noverlap)?),
-            welch_wb: Some(WelchAccumulator::new(fs_hz, nperseg, noverlap)?),
+            welch_wb: Some(welch.clone()),
+            welch_raw: Some(welch),
             first_nonfinite: None,
         })
     }

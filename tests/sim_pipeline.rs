@@ -86,3 +86,49 @@ fn pipelined_runs_give_the_one_thread_bits_with_hht_and_without_settling() {
         }
     }
 }
+
+/// A profile made ahead (`Simulator::track_profile`, what `railride simulate` does while the
+/// vehicle file's other variants are checked) gives the bits of `run`; one made for another
+/// seed, speed or settling time is refused, not read.
+#[test]
+fn a_profile_made_ahead_gives_the_run_and_must_match_its_options() {
+    let track = TrackModel::load(&data("tracks/ore-b176-low.toml")).unwrap();
+    let vehicle = VehicleModel::load(&data("vehicles/coach.toml"), None).unwrap();
+    let options = RunOptions {
+        speed_kmh: 200.0,
+        duration_s: 12.0,
+        ..RunOptions::default()
+    };
+    let sim = Simulator::new(&vehicle, options.sample_rate_hz, options.integrator)
+        .unwrap()
+        .with_pipeline(true);
+    let profile = sim.track_profile(&track, &options).unwrap();
+    let ahead = sim
+        .run_on(&track, &options, profile, &mut NullSink)
+        .unwrap();
+    assert_eq!(
+        serde_json::to_string(&ahead).unwrap(),
+        result(&vehicle, &track, &options, false)
+    );
+    for other in [
+        RunOptions {
+            seed: options.seed + 1,
+            ..options.clone()
+        },
+        RunOptions {
+            speed_kmh: 201.0,
+            ..options.clone()
+        },
+        RunOptions {
+            settle_s: Some(4.0),
+            ..options.clone()
+        },
+    ] {
+        let profile = sim.track_profile(&track, &other).unwrap();
+        let err = sim
+            .run_on(&track, &options, profile, &mut NullSink)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("track_profile"), "{err}");
+    }
+}

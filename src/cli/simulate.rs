@@ -120,7 +120,8 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let (vehicle, checks) =
         VehicleModel::load_checking_aside(&vehicle_path, args.variant.as_deref())?;
     // While the vehicle file's other variants are checked: the track, the output paths, the
-    // discretisation. A failed check is reported first, as a failed load would be.
+    // discretisation, the track synthesis. A failed check is reported first, as a failed load
+    // would be.
     let prepared = (|| {
         let track = TrackModel::load(&track_path)?;
         super::check_paths(
@@ -136,8 +137,14 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             .with_pipeline(threads > 1);
         Ok::<_, railride::Error>((track, sim))
     })();
+    // The track synthesis too (on the pool), before the checks' result is needed.
+    let profile = prepared
+        .as_ref()
+        .ok()
+        .map(|(track, sim)| sim.track_profile(track, &options));
     checks.wait()?;
     let (track, sim) = prepared?;
+    let profile = profile.expect("made when the preparation succeeded")?;
 
     // Outputs are opened (and so checked writable) before the run starts.
     railride::io::mcap::check_rate(args.mcap_rate, options.sample_rate_hz)?;
@@ -189,7 +196,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         sinks.push(&mut spectra_sink);
     }
     let mut tee = railride::sim::trace::Tee::new(sinks);
-    let result = sim.run(&track, &options, &mut tee)?;
+    let result = sim.run_on(&track, &options, profile, &mut tee)?;
     drop(tee);
     // The CSV sink renames its file into place at the end of the run; MCAP on close.
     drop(csv);

@@ -195,6 +195,26 @@ pub struct Simulator<'a> {
     pipeline: bool,
 }
 
+/// A run's track profile, made ahead of the run by [`Simulator::track_profile`] and read by
+/// [`Simulator::run_on`].
+pub struct RunTrack {
+    profile: crate::track::ProfileStream,
+    /// Track name, seed and span it was made for.
+    made_for: (String, u64, Span),
+}
+
+/// The steps of a run and the stretch of track under its wheelsets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Span {
+    n_settle: usize,
+    n_record: usize,
+    /// Profile start and length, m.
+    start_m: f64,
+    length_m: f64,
+    /// Largest wheelset offset behind the leading one, m (the stream's lookback).
+    max_offset_m: f64,
+}
+
 impl<'a> Simulator<'a> {
     /// Prepares `vehicle` for runs at `sample_rate_hz` with `integrator` (the exact one in
     /// modal form where it is well conditioned).
@@ -382,13 +402,40 @@ impl<'a> Simulator<'a> {
         }
     }
 
-    /// Runs over `track` with `options`, sending every recorded sample to `sink`.
+    /// Runs over `track` with `options`, sending every recorded sample to `sink`: the track
+    /// profile ([`track_profile`](Self::track_profile)), then the run on it
+    /// ([`run_on`](Self::run_on)).
     pub fn run(
         &self,
         track: &TrackModel,
         options: &RunOptions,
         sink: &mut dyn TraceSink,
     ) -> Result<RunResult> {
+        let profile = self.track_profile(track, options)?;
+        self.run_on(track, options, profile, sink)
+    }
+
+    /// The track profile a run over `track` with `options` reads (synthesised, for a random
+    /// track): made ahead of [`run_on`](Self::run_on), so that a caller can do other work (on
+    /// this thread, or on another while the synthesis uses the pool) before the run starts.
+    pub fn track_profile(&self, track: &TrackModel, options: &RunOptions) -> Result<RunTrack> {
+        let span = self.span(options)?;
+        check_run_memory(options.duration_s, self.vehicle.positions().len())?;
+        let profile = track.stream(
+            span.start_m,
+            span.length_m,
+            options.seed,
+            None,
+            span.max_offset_m,
+        )?;
+        Ok(RunTrack {
+            profile,
+            made_for: (track.name().to_string(), options.seed, span),
+        })
+    }
+
+    /// The steps and the stretch of track of a run with `options` (checked).
+    fn span(&self, options: &RunOptions) -> Result<Span> {
         options.validate()?;
         if options.sample_rate_hz != self.sample_rate_hz || options.integrator != self.integrator {
             return Err(Invalid::option(
@@ -405,13 +452,48 @@ impl<'a> Simulator<'a> {
         let n_settle = (settle_s * fs).ceil() as usize;
         let n_record = (options.duration_s * fs).round() as usize;
         let offsets = &self.vehicle.system().wheelset_offsets_m;
-        let nw = offsets.len();
         let max_offset = offsets.iter().copied().fold(0.0, f64::max);
         let travel = v * (n_settle + n_record) as f64 * dt;
-        let start = -max_offset - 1.0;
-        let length = travel + max_offset + 2.0;
-        check_run_memory(options.duration_s, self.vehicle.positions().len())?;
-        let mut profile = track.stream(start, length, options.seed, None, max_offset)?;
+        Ok(Span {
+            n_settle,
+            n_record,
+            start_m: -max_offset - 1.0,
+            length_m: travel + max_offset + 2.0,
+            max_offset_m: max_offset,
+        })
+    }
+
+    /// Runs over `track` with `options` on `track_profile`, made by
+    /// [`track_profile`](Self::track_profile) for the same track and options (refused
+    /// otherwise), sending every recorded sample to `sink`.
+    pub fn run_on(
+        &self,
+        track: &TrackModel,
+        options: &RunOptions,
+        track_profile: RunTrack,
+        sink: &mut dyn TraceSink,
+    ) -> Result<RunResult> {
+        let span = self.span(options)?;
+        let RunTrack {
+            mut profile,
+            made_for,
+        } = track_profile;
+        if made_for != (track.name().to_string(), options.seed, span) {
+            return Err(Invalid::option(
+                "track_profile",
+                format!("{} seed {}", made_for.0, made_for.1),
+                "was made for another track, seed, speed, duration or settling time",
+            )
+            .into());
+        }
+        let Span {
+            n_settle, n_record, ..
+        } = span;
+        let fs = self.sample_rate_hz;
+        let dt = 1.0 / fs;
+        let v = options.speed_m_s();
+        let offsets = &self.vehicle.system().wheelset_offsets_m;
+        let nw = offsets.len();
         let lp = Loop {
             dt,
             v,

@@ -656,11 +656,12 @@ mod tests {
     use crate::track::TrackModel;
 
     /// Outputs that depend on the step and the track input under the first wheelset, NaN at
-    /// output 1 of step `bad`.
+    /// output 1 of step `bad`; the state non-finite from step `diverge` on.
     struct Fake {
         k: usize,
         u: f64,
         bad: Option<usize>,
+        diverge: Option<usize>,
     }
 
     impl Integrator for Fake {
@@ -686,12 +687,17 @@ mod tests {
             Vec::new()
         }
         fn is_finite(&self) -> bool {
-            true
+            self.diverge.is_none_or(|d| self.k < d)
         }
     }
 
     /// The comfort results (or the error) of a loop over `n_settle` + `n_record` steps.
-    fn run(n_settle: usize, n_record: usize, bad: Option<usize>, pipeline: bool) -> String {
+    fn run(
+        n_settle: usize,
+        n_record: usize,
+        (bad, diverge): (Option<usize>, Option<usize>),
+        pipeline: bool,
+    ) -> String {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/fra-class-4.toml");
         let track = TrackModel::load(&path).unwrap();
         let offsets = [0.0, 2.5];
@@ -719,7 +725,12 @@ mod tests {
             positions: names.iter().map(|n| (n.to_string(), 0.0)).collect(),
             sample_rate_hz: 1000.0,
         };
-        let fake = Fake { k: 0, u: 0.0, bad };
+        let fake = Fake {
+            k: 0,
+            u: 0.0,
+            bad,
+            diverge,
+        };
         let mut stepper = Stepper::sample(Box::new(fake), 3, offsets.len());
         let mut comfort: Vec<_> = (0..3)
             .map(|_| ComfortAccumulator::new(1000.0).unwrap())
@@ -743,8 +754,9 @@ mod tests {
     }
 
     /// The comfort side on a second thread gives the bits (and the errors) of the one-thread
-    /// loop: records that start with the initial state or after settling, end inside a chunk or
-    /// on its end, a non-finite sample in the first sample, inside a chunk, in the last one.
+    /// loop: records that start with the initial state or after settling (a few steps, or
+    /// over several chunks' worth), end inside a chunk or on its end, a non-finite sample in
+    /// the first sample, inside a chunk, in the last one; a state that diverges while settling.
     #[test]
     fn pipelined_loop_gives_the_one_thread_bits_and_errors() {
         let cases = [
@@ -756,8 +768,8 @@ mod tests {
             (100, 5 * CHUNK + 17, Some(100 + 5 * CHUNK + 16)),
         ];
         for (n_settle, n_record, bad) in cases {
-            let one = run(n_settle, n_record, bad, false);
-            let two = run(n_settle, n_record, bad, true);
+            let one = run(n_settle, n_record, (bad, None), false);
+            let two = run(n_settle, n_record, (bad, None), true);
             assert_eq!(
                 one, two,
                 "settle {n_settle}, record {n_record}, bad {bad:?}"
@@ -771,5 +783,15 @@ mod tests {
                 );
             }
         }
+        // Settling for more than three chunks' worth of steps: then the record, or the state
+        // diverging while settling (the error at the end of that block, on either path).
+        let n_settle = 3 * CHUNK + 50;
+        let fine = run(n_settle, 2 * CHUNK + 3, (None, None), false);
+        assert!(!fine.starts_with("error"), "{fine}");
+        assert_eq!(fine, run(n_settle, 2 * CHUNK + 3, (None, None), true));
+        let diverge = Some(2 * CHUNK + 7);
+        let one = run(n_settle, 2 * CHUNK + 3, (None, diverge), false);
+        assert!(one.starts_with("error") && one.contains("state"), "{one}");
+        assert_eq!(one, run(n_settle, 2 * CHUNK + 3, (None, diverge), true));
     }
 }

@@ -83,16 +83,26 @@ pub fn integrator_kind(name: &str, alpha: f64) -> Result<IntegratorKind> {
 
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
+    let jobs = super::sweep::check_jobs(args.jobs)?;
+    // One process, one run: this command's pool (`--jobs 1`: one thread), and the command runs
+    // on one of its threads, so that the work it hands the pool (the track synthesis' parts)
+    // is taken back by this thread when the other is slow to wake (1–2 ms on a virtual
+    // machine), rather than waited for. The text goes to `out` once the run is done.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| Invalid::option("--jobs", jobs, format!("cannot start the threads: {e}")))?;
+    let mut text = Vec::new();
+    let ran = pool.install(|| run_in_pool(args, json, &mut text));
+    super::emit(out, &String::from_utf8_lossy(&text))?;
+    ran
+}
+
+/// [`run`] on a thread of its pool, the text into `out`.
+fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
     let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
     let integrator = integrator_kind(&args.integrator, args.hht_alpha)?;
-    let jobs = super::sweep::check_jobs(args.jobs)?;
-    // One process, one run: the global pool is this command's (`--jobs 1`: one thread), set
-    // up before anything (loading a vehicle, the synthesis) can start it with the default.
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build_global()
-        .map_err(|e| Invalid::option("--jobs", jobs, format!("cannot start the threads: {e}")))?;
     let mut options = RunOptions {
         speed_kmh: args.speed,
         duration_s: args.duration.unwrap_or(300.0),

@@ -52,37 +52,20 @@ impl std::fmt::Debug for V2 {
     }
 }
 
-impl Add for V2 {
-    type Output = V2;
-    #[inline(always)]
-    fn add(self, o: V2) -> V2 {
-        V2(imp::add(self.0, o.0))
-    }
+/// The four arithmetic operators, lane by lane (`imp`'s function of the same name).
+macro_rules! lane_operators {
+    ($($op:ident $f:ident),*) => {$(
+        impl $op for V2 {
+            type Output = V2;
+            #[inline(always)]
+            fn $f(self, o: V2) -> V2 {
+                V2(imp::$f(self.0, o.0))
+            }
+        }
+    )*};
 }
 
-impl Sub for V2 {
-    type Output = V2;
-    #[inline(always)]
-    fn sub(self, o: V2) -> V2 {
-        V2(imp::sub(self.0, o.0))
-    }
-}
-
-impl Mul for V2 {
-    type Output = V2;
-    #[inline(always)]
-    fn mul(self, o: V2) -> V2 {
-        V2(imp::mul(self.0, o.0))
-    }
-}
-
-impl Div for V2 {
-    type Output = V2;
-    #[inline(always)]
-    fn div(self, o: V2) -> V2 {
-        V2(imp::div(self.0, o.0))
-    }
-}
+lane_operators!(Add add, Sub sub, Mul mul, Div div);
 
 #[cfg(target_arch = "x86_64")]
 mod imp {
@@ -103,22 +86,15 @@ mod imp {
     pub(super) fn lanes(v: Raw) -> [f64; 2] {
         unsafe { [_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))] }
     }
-    #[inline(always)]
-    pub(super) fn add(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_add_pd(a, b) }
+    macro_rules! op {
+        ($($f:ident $intrinsic:ident),*) => {$(
+            #[inline(always)]
+            pub(super) fn $f(a: Raw, b: Raw) -> Raw {
+                unsafe { $intrinsic(a, b) }
+            }
+        )*};
     }
-    #[inline(always)]
-    pub(super) fn sub(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_sub_pd(a, b) }
-    }
-    #[inline(always)]
-    pub(super) fn mul(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_mul_pd(a, b) }
-    }
-    #[inline(always)]
-    pub(super) fn div(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_div_pd(a, b) }
-    }
+    op!(add _mm_add_pd, sub _mm_sub_pd, mul _mm_mul_pd, div _mm_div_pd);
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -135,22 +111,15 @@ mod imp {
     pub(super) fn lanes(v: Raw) -> [f64; 2] {
         v.0
     }
-    #[inline(always)]
-    pub(super) fn add(a: Raw, b: Raw) -> Raw {
-        Raw([a.0[0] + b.0[0], a.0[1] + b.0[1]])
+    macro_rules! op {
+        ($($f:ident $op:tt),*) => {$(
+            #[inline(always)]
+            pub(super) fn $f(a: Raw, b: Raw) -> Raw {
+                Raw([a.0[0] $op b.0[0], a.0[1] $op b.0[1]])
+            }
+        )*};
     }
-    #[inline(always)]
-    pub(super) fn sub(a: Raw, b: Raw) -> Raw {
-        Raw([a.0[0] - b.0[0], a.0[1] - b.0[1]])
-    }
-    #[inline(always)]
-    pub(super) fn mul(a: Raw, b: Raw) -> Raw {
-        Raw([a.0[0] * b.0[0], a.0[1] * b.0[1]])
-    }
-    #[inline(always)]
-    pub(super) fn div(a: Raw, b: Raw) -> Raw {
-        Raw([a.0[0] / b.0[0], a.0[1] / b.0[1]])
-    }
+    op!(add +, sub -, mul *, div /);
 }
 
 /// The arithmetic shared by [`f64`] and [`V2`]: code generic over it computes each lane of a

@@ -581,9 +581,9 @@ fn unreachable_bar_target_in_any_variant_fails_the_load() {
     );
 }
 
-/// `simulate` checks the other variants while it prepares the run (`load_checking_aside`):
-/// the unreachable target is still its error, before a missing track file's or a bad output
-/// path's, and nothing runs.
+/// `simulate` checks the other variants while it prepares the run (`load_checking_aside`;
+/// with `--jobs 1` in the load itself): the unreachable target is still its error, before a
+/// missing track file's or a bad output path's, and nothing runs.
 #[test]
 fn simulate_reports_an_unreachable_target_in_another_variant_first() {
     let dir = tempfile::tempdir().unwrap();
@@ -594,8 +594,9 @@ fn simulate_reports_an_unreachable_target_in_another_variant_first() {
     );
     std::fs::write(&path, text).unwrap();
     let vehicle = path.to_str().unwrap();
-    for track in ["tracks/ore-b176-low.toml", "no/such/track.toml"] {
-        let (code, out, err) = run(&["simulate", vehicle, track, "--speed", "200"]);
+    let tracks = ["tracks/ore-b176-low.toml", "no/such/track.toml"];
+    for (track, jobs) in tracks.iter().flat_map(|t| [(*t, "2"), (*t, "1")]) {
+        let (code, out, err) = run(&["simulate", vehicle, track, "--speed", "200", "--jobs", jobs]);
         assert_eq!(code, 2, "{track}: {err}");
         for e in ["unreachable.toml", "variant[1]", "target_bending_hz", "40"] {
             assert!(err.contains(e), "{track}: message lacks {e:?}: {err}");

@@ -63,9 +63,10 @@ pub struct Args {
     /// Sample rate of what is written to MCAP, Hz (anti-aliased decimation).
     #[arg(long, allow_negative_numbers = true)]
     pub mcap_rate: Option<f64>,
-    /// Threads (default: all cores): with two or more, the track synthesis shares its
-    /// transforms out and a run without a trace evaluates comfort on a second thread while
-    /// the first steps; 1 does everything on one. The results are the same bits.
+    /// Threads (default: all cores): with two or more, the vehicle file's other variants are
+    /// checked beside the load, the track synthesis shares its transforms out, and a run
+    /// without a trace evaluates comfort on a second thread while the first steps; 1 does
+    /// everything on one. The results are the same bits.
     #[arg(long, allow_negative_numbers = true, value_parser = super::whole_number::<usize>)]
     pub jobs: Option<usize>,
 }
@@ -127,8 +128,17 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         }
         e
     })?;
-    let (vehicle, checks) =
-        VehicleModel::load_checking_aside(&vehicle_path, args.variant.as_deref())?;
+    // With threads to spare the file's other variants are checked on a thread of their own;
+    // with one (`--jobs 1`) before the vehicle is returned, as `load` does.
+    let (vehicle, checks) = if rayon::current_num_threads() > 1 {
+        let (v, c) = VehicleModel::load_checking_aside(&vehicle_path, args.variant.as_deref())?;
+        (v, Some(c))
+    } else {
+        (
+            VehicleModel::load(&vehicle_path, args.variant.as_deref())?,
+            None,
+        )
+    };
     // While the vehicle file's other variants are checked: the track, the output paths, the
     // discretisation, the track synthesis. A failed check is reported first, as a failed load
     // would be.
@@ -152,7 +162,7 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         .as_ref()
         .ok()
         .map(|(track, sim)| sim.track_profile(track, &options));
-    checks.wait()?;
+    checks.map_or(Ok(()), |c| c.wait())?;
     let (track, sim) = prepared?;
     let profile = profile.expect("made when the preparation succeeded")?;
 

@@ -128,17 +128,9 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         }
         e
     })?;
-    // With threads to spare the file's other variants are checked on a thread of their own;
-    // with one (`--jobs 1`) before the vehicle is returned, as `load` does.
-    let (vehicle, checks) = if rayon::current_num_threads() > 1 {
-        let (v, c) = VehicleModel::load_checking_aside(&vehicle_path, args.variant.as_deref())?;
-        (v, Some(c))
-    } else {
-        (
-            VehicleModel::load(&vehicle_path, args.variant.as_deref())?,
-            None,
-        )
-    };
+    // With `--jobs 1` the checks are made in the load, on this thread.
+    let (vehicle, checks) =
+        VehicleModel::load_checking_aside(&vehicle_path, args.variant.as_deref())?;
     // While the vehicle file's other variants are checked: the track, the output paths, the
     // discretisation, the track synthesis. A failed check is reported first, as a failed load
     // would be.
@@ -162,7 +154,7 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         .as_ref()
         .ok()
         .map(|(track, sim)| sim.track_profile(track, &options));
-    checks.map_or(Ok(()), |c| c.wait())?;
+    checks.wait()?;
     let (track, sim) = prepared?;
     let profile = profile.expect("made when the preparation succeeded")?;
 

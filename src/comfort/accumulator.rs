@@ -156,8 +156,6 @@ impl ComfortAccumulator {
         }
     }
 
-    /// The filters Wb, Wk, B_S (for a [`ComfortGroup`](super::ComfortGroup) that runs several
-    /// positions' filters side by side).
     /// Takes out the raw acceleration's Welch accumulator, for a caller that feeds it the same
     /// samples in the same order (another thread of a pipelined run, which has them first);
     /// until [`restore_raw_welch`](Self::restore_raw_welch) the accumulator does not feed it.
@@ -169,11 +167,11 @@ impl ComfortAccumulator {
 
     /// Puts back what [`take_raw_welch`](Self::take_raw_welch) took out.
     pub(crate) fn restore_raw_welch(&mut self, welch: Option<WelchAccumulator>) {
-        if welch.is_some() {
-            self.welch_raw = welch;
-        }
+        self.welch_raw = welch;
     }
 
+    /// The filters Wb, Wk, B_S (for a [`ComfortGroup`](super::ComfortGroup) that runs several
+    /// positions' filters side by side).
     pub(crate) fn filters(&self) -> [&SosFilter; 3] {
         [&self.wb, &self.wk, &self.bs]
     }

@@ -296,8 +296,11 @@ impl Loop<'_> {
         // fed each block as it is stepped. On the coach (three positions, 300 km/h) the
         // stepping with the track and outputs took ≈ 18 ms, the comfort side ≈ 26 ms of which
         // a position's Welch is ≈ 4.7 ms (estimated from a profile); with one Welch moved the
-        // process went from 57 to 55 ms (A/B), and the comfort thread now waits ≈ 2 ms per
-        // run, the stepping one 0.03 ms (see `receive`).
+        // process went from 57 to 55 ms (A/B), and the comfort thread now waits 2–3.6 ms per
+        // run (most of it while this one settles), this one 0.03–0.4 ms (see `receive`).
+        // Sampling the track on the comfort thread instead (the inputs sent over in the
+        // chunks), with one, two or three Welch moved here, measured no faster: the inputs
+        // crossing cores cost what the move saved.
         let mut welch = side.comfort[0].take_raw_welch();
         let (full_tx, full_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
         let (empty_tx, empty_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);

@@ -24,7 +24,8 @@ impl VehicleModel {
 
     /// As [`load`](Self::load), returning while the reachability checks of the file's other
     /// variants (model builds, milliseconds) still run on a second thread, so that the caller
-    /// can prepare meanwhile. The load has succeeded only once [`VariantChecks::wait`] says so;
+    /// can prepare meanwhile (in a one-thread rayon pool, e.g. `--jobs 1`, they are made before
+    /// this returns, on this thread). The load has succeeded only once [`VariantChecks::wait`] says so;
     /// report its error before any error of the preparation, as if `load` had failed.
     pub fn load_checking_aside(
         path: &Path,
@@ -230,14 +231,15 @@ impl File {
     /// [`parse`](Self::parse) for one variant and [`model`](Self::model) of it, with the
     /// other variants' checks (model builds) on a second thread, still running when this
     /// returns; a failed build waits for them, so that a check's error comes first, as
-    /// [`parse`](Self::parse) would report it.
+    /// [`parse`](Self::parse) would report it. In a one-thread rayon pool (`--jobs 1`) the
+    /// checks are made first, on this thread, as `parse` makes them.
     fn load_aside(
         text: String,
         path: &Path,
         variant: Option<&str>,
     ) -> Result<(VehicleModel, VariantChecks)> {
         let (file, pending) = File::parse_unchecked(&text, path, &[variant])?;
-        if pending.checks.is_empty() {
+        if pending.checks.is_empty() || rayon::current_num_threads() == 1 {
             file.check(pending)?;
             return Ok((file.model(variant, text)?, VariantChecks(None)));
         }

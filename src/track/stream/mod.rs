@@ -2,8 +2,9 @@
 //!
 //! [`TrackModel::synthesise`] builds a run's whole profile at once: one random-phase period at
 //! least as long as the run, ≈ 40 bytes per grid point at its peak (16 once made, see
-//! [`synth`]), so its memory grows with the run's duration. [`ProfileStream`] gives the same profile for a run that fits in one block and,
-//! past it, a profile made of independent blocks, holding at most two of them.
+//! [`synth`]), so its memory grows with the run's duration. [`ProfileStream`] gives the same
+//! profile for a run that fits in one block and, past it, a profile made of independent
+//! blocks, holding at most two of them.
 //!
 //! **First block.** A PSD track's first block is exactly `synthesise(start, length, seed,
 //! spacing)` whenever its grid (`synth::grid_points(max(length, 10·λ_max), Δx)`) has at most

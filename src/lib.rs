@@ -34,6 +34,7 @@ pub mod integrate;
 pub mod io;
 mod lanes;
 pub mod linear;
+pub mod memory;
 pub mod model;
 pub mod signal;
 pub mod sim;

@@ -382,7 +382,7 @@ impl TrackModel {
                     spacing,
                     seed,
                 );
-                if z.iter().chain(&m).any(|v| !v.is_finite()) {
+                if z.iter().chain(m.iter()).any(|v| !v.is_finite()) {
                     return Err(Invalid::new(
                         self.source_path.display().to_string(),
                         "psd",

@@ -18,6 +18,7 @@ mod block;
 pub(crate) use block::{overlay_defects, periodic_block};
 
 use super::defect::Defect;
+use crate::memory::PageBuffer;
 
 /// How the profile continues outside its grid.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,9 +35,9 @@ pub struct Profile {
     start_m: f64,
     spacing_m: f64,
     /// Random (or measured) part at the nodes, m.
-    base: Vec<f64>,
+    base: PageBuffer,
     /// Its slope at the nodes, m/m.
-    base_slope: Vec<f64>,
+    base_slope: PageBuffer,
     /// Base plus defects at the nodes, m; `None` when there are no defects (the samples are
     /// the base itself, not a copy).
     samples: Option<Vec<f64>>,
@@ -49,11 +50,12 @@ impl Profile {
     pub(crate) fn new(
         start_m: f64,
         spacing_m: f64,
-        base: Vec<f64>,
-        base_slope: Vec<f64>,
+        base: impl Into<PageBuffer>,
+        base_slope: impl Into<PageBuffer>,
         defects: Vec<Defect>,
         extension: Extension,
     ) -> Profile {
+        let (base, base_slope) = (base.into(), base_slope.into());
         debug_assert_eq!(base.len(), base_slope.len());
         debug_assert!(base.len() >= 2 && spacing_m > 0.0);
         // Without defects z + (an empty sum) is z: the samples are the base.

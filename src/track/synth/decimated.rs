@@ -7,6 +7,8 @@ use std::f64::consts::PI;
 use rand_chacha::ChaCha20Rng;
 use rustfft::num_complex::Complex64;
 
+use crate::memory::PageBuffer;
+
 /// Largest decimation D considered: D sub-transforms of N/D points.
 pub const MAX_DECIMATION: usize = 8;
 
@@ -73,14 +75,18 @@ pub fn random_phase_nodes(
         // so the result is not copied back into the input (rustfft's in-place transform is
         // this one plus that copy); the scratch is empty for the 5-smooth and power-of-two
         // sizes (mixed-radix and radix-4 plans).
-        let (mut spectrum, mut out) = (vec![zero; m], vec![zero; m]);
+        // One buffer for both, of fresh pages (2 MB at 300 km/h: a huge page, see `memory`)
+        // written first by the fold and the transform.
+        let mut buffers = PageBuffer::zeroed(4 * m);
+        let (spectrum, out) = buffers.split_at_mut(2 * m);
+        let (spectrum, out) = (as_complex(spectrum), as_complex(out));
         let mut scratch = vec![zero; plan.get_outofplace_scratch_len()];
         for r in (t..d).step_by(tasks) {
-            fold(&lines, n, r, roots.as_ref(), &mut spectrum);
-            plan.process_outofplace_with_scratch(&mut spectrum, &mut out, &mut scratch);
+            fold(&lines, n, r, roots.as_ref(), spectrum);
+            plan.process_outofplace_with_scratch(spectrum, out, &mut scratch);
             // SAFETY: residue r is handled by this task alone (r ≡ t mod tasks, each r once),
             // so no other task writes nodes D·j + r.
-            unsafe { nodes.write_residue(r, d, &out) };
+            unsafe { nodes.write_residue(r, d, out) };
         }
     };
     if tasks == 1 {
@@ -135,6 +141,15 @@ fn band_lines(
     // Each phase is one `u64`, two 32-bit words of the ChaCha stream.
     rng.set_word_pos(rng.get_word_pos() + 2 * (n / 2 - k_end) as u128);
     lines
+}
+
+/// The complex numbers `x[2i] + i·x[2i+1]` of `x` (even length), in place.
+fn as_complex(x: &mut [f64]) -> &mut [Complex64] {
+    assert!(x.len().is_multiple_of(2));
+    // SAFETY: `Complex<f64>` is `#[repr(C)]` with fields `re`, `im`: two `f64`s, aligned as
+    // `f64`, every bit pattern valid; the slice covers exactly `x`, borrowed mutably for the
+    // result's lifetime.
+    unsafe { std::slice::from_raw_parts_mut(x.as_mut_ptr().cast::<Complex64>(), x.len() / 2) }
 }
 
 /// Sub-spectrum r of the decimated transform into `buf` (N/D points): line k at bin k and

@@ -54,6 +54,8 @@ use rand_chacha::ChaCha20Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rustfft::num_complex::Complex64;
 
+use crate::memory::PageBuffer;
+
 mod decimated;
 
 pub use decimated::{MAX_DECIMATION, decimation, random_phase_nodes};
@@ -111,10 +113,11 @@ pub fn random_phase_series(
     n: usize,
     spacing_m: f64,
     seed: u64,
-) -> (Vec<f64>, Vec<f64>) {
+) -> (PageBuffer, PageBuffer) {
     debug_assert!(n >= 4 && n.is_multiple_of(2));
-    // Zeroed allocations: fresh zero pages, written once by the sub-transforms (no memset).
-    let (mut z, mut slope) = (vec![0.0; n], vec![0.0; n]);
+    // Fresh zero pages (huge pages when large, see `memory`), written once by the
+    // sub-transforms.
+    let (mut z, mut slope) = (PageBuffer::zeroed(n), PageBuffer::zeroed(n));
     random_phase_nodes(
         psd,
         band,

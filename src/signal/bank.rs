@@ -5,26 +5,41 @@
 //! filters one by one.
 //!
 //! Layout, near what the arithmetic needs: the lanes are sorted by their number of sections and
-//! paired into chunks of [`W`] = 2 (one SSE2 register of the x86-64 baseline, or one NEON
-//! register); a chunk has the sections of its longer lane, the shorter lane padded with identity
-//! sections (`b = [1, 0, 0]`, `a = [0, 0]`: `y = 1·y + 0` leaves a finite `y` exact). The
-//! comfort bank (Wb, Wk: 5 sections; B_S: 3; three positions) runs 21 chunk-sections per sample,
-//! 42 lane-sections for the 39 of the filters. A chunk runs the whole block before the next, its
-//! sections' state held in locals (registers) over the block; the section count is a
-//! compile-time constant for 1 … [`MAX_UNROLLED`] sections (the loop over sections unrolled)
-//! and a loop beyond. No run-time CPU-feature selection: the same instructions on every machine.
+//! grouped into chunks of [`W`] = 4; a chunk has the sections of its longest lane, shorter lanes
+//! padded with identity sections (`b = [1, 0, 0]`, `a = [0, 0]`: `y = 1·y + 0` leaves a finite
+//! `y` exact) and missing lanes with identity lanes. The comfort bank (Wb, Wk: 5 sections; B_S:
+//! 3; three positions) runs 13 chunk-sections per sample, 52 lane-sections for the 39 of the
+//! filters. A chunk runs the whole block before the next, its sections' state held in locals
+//! (registers) over the block; the section count is a compile-time constant for
+//! 1 … [`MAX_UNROLLED`] sections (the loop over sections unrolled) and a loop beyond.
+//!
+//! **Instructions.** A block is compiled twice: for the x86-64 baseline (a chunk is two SSE2
+//! registers) and with AVX enabled (one 256-bit register), chosen at run time when the CPU has
+//! AVX. The choice changes only how many lanes one instruction carries: each lane performs the
+//! same IEEE-754 multiplications and additions in the same order (Rust never contracts them into
+//! fused multiply–adds), so both give the same bits, on every machine (tested). Measured with
+//! criterion (`--bench comfort -- filter-bank/bank`), the 9 comfort filters over 300 s: 9.1–9.4 ms
+//! with W = 2 (SSE2), 6.7–7.0 ms with W = 4 and AVX, the same with W = 4 and no AVX as W = 2.
+//!
+//! **Order of a section.** `s1 ← (b1·x + s2) − a1·y` rather than scipy's `b1·x − a1·y + s2`:
+//! the sum is the same, and the recurrence through `y` is one addition shorter
+//! (`y → a1·y → − → y' = b0·x' + s1`), which the bank's speed is bound by at W = 4 (measured:
+//! W = 4 with AVX and scipy's order was no faster than W = 2). [`Biquad::process`] has the same
+//! order, so the bank still gives its bits.
+//!
+//! [`Biquad::process`]: crate::signal::Biquad::process
 
 use crate::signal::SosFilter;
 
 /// Lanes per chunk.
-const W: usize = 2;
+const W: usize = 4;
 
 /// Section counts up to which a chunk's block loop is specialised (unrolled).
 const MAX_UNROLLED: usize = 6;
 
-/// W lanes' values, aligned so that SSE2 can take them as memory operands.
+/// W lanes' values, aligned so that SSE2 and AVX can take them as memory operands.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(16))]
+#[repr(C, align(32))]
 struct V([f64; W]);
 
 /// One section's coefficients for the W lanes of a chunk.
@@ -62,7 +77,7 @@ fn section(e: &Coef, s: &mut (V, V), v: &mut V) {
     for k in 0..W {
         let x = v.0[k];
         let y = e.b0.0[k] * x + s.0.0[k];
-        s.0.0[k] = e.b1.0[k] * x - e.a1.0[k] * y + s.1.0[k];
+        s.0.0[k] = (e.b1.0[k] * x + s.1.0[k]) - e.a1.0[k] * y;
         s.1.0[k] = e.b2.0[k] * x - e.a2.0[k] * y;
         v.0[k] = y;
     }
@@ -77,6 +92,7 @@ fn gain(g: &V, v: &mut V) {
 
 impl Chunk {
     /// The block `x` through the chunk, in place, with `S` sections known at compile time.
+    #[inline(always)]
     fn run<const S: usize>(&mut self, x: &mut [V]) {
         let coef: &[Coef; S] = self.coef[..].try_into().expect("S sections");
         let state: &mut [(V, V); S] = (&mut self.state[..]).try_into().expect("S sections");
@@ -92,6 +108,7 @@ impl Chunk {
     }
 
     /// As [`run`](Self::run) for any number of sections.
+    #[inline(always)]
     fn run_any(&mut self, x: &mut [V]) {
         for v in x {
             gain(&self.gain, v);
@@ -101,6 +118,7 @@ impl Chunk {
         }
     }
 
+    #[inline(always)]
     fn process(&mut self, x: &mut [V]) {
         match self.coef.len() {
             0 => self.run::<0>(x),
@@ -216,8 +234,28 @@ impl FilterBank {
         }
     }
 
-    /// Filters the first `count` samples of every lane's input, in place.
+    /// Filters the first `count` samples of every lane's input, in place (compiled with AVX
+    /// where the CPU has it: the same bits, see the module docs).
     pub fn process_block(&mut self, count: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: AVX is present.
+            unsafe { self.process_block_avx(count) };
+            return;
+        }
+        self.process_block_any(count);
+    }
+
+    /// [`process_block_any`](Self::process_block_any) compiled with AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn process_block_avx(&mut self, count: usize) {
+        self.process_block_any(count);
+    }
+
+    /// The block through every chunk, for whatever instructions the caller is compiled with.
+    #[inline(always)]
+    fn process_block_any(&mut self, count: usize) {
         assert!(count <= self.max_block);
         let m = self.max_block;
         for (chunk, x) in self.chunks.iter_mut().zip(self.buf.chunks_exact_mut(m)) {
@@ -297,6 +335,41 @@ mod tests {
         }
     }
 
+    /// The block compiled with AVX (where the CPU has it) and for the baseline give the same
+    /// bits: the comfort bank over uneven blocks, with a long cascade.
+    #[test]
+    fn run_time_instruction_choice_keeps_the_bits() {
+        let fs = 1000.0;
+        let filters: Vec<SosFilter> = (0..3)
+            .flat_map(|_| [Weighting::EnWb, Weighting::IsoWk, Weighting::SperlingBs])
+            .map(|w| w.digital_with(fs, Discretisation::Matched).unwrap())
+            .collect();
+        let max_block = 128;
+        let mut chosen = FilterBank::new(&filters.iter().collect::<Vec<_>>(), max_block);
+        let mut baseline = chosen.clone();
+        let (mut y1, mut y2) = (vec![0.0; max_block], vec![0.0; max_block]);
+        let mut k0 = 0;
+        while k0 < 30_000 {
+            let count = max_block - (k0 / 11) % 60;
+            for l in 0..filters.len() {
+                let x: Vec<f64> = (k0..k0 + count)
+                    .map(|k| ((k * 7919 + l * 104_729) % 1000) as f64 / 500.0 - 1.0)
+                    .collect();
+                chosen.set_input(l, &x);
+                baseline.set_input(l, &x);
+            }
+            chosen.process_block(count);
+            baseline.process_block_any(count);
+            for l in 0..filters.len() {
+                chosen.output(l, &mut y1[..count]);
+                baseline.output(l, &mut y2[..count]);
+                let bits = |y: &[f64]| y.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&y1[..count]), bits(&y2[..count]), "lane {l} from {k0}");
+            }
+            k0 += count;
+        }
+    }
+
     /// The comfort bank (Wb, Wk, B_S of three positions) a block at a time, blocks of uneven
     /// length, against each filter alone sample by sample: the same bits; and its padding is
     /// at most one lane per chunk of fewer sections.
@@ -323,11 +396,11 @@ mod tests {
         let max_block = 96;
         let mut bank = FilterBank::new(&alone.iter().collect::<Vec<_>>(), max_block);
         assert!(bank.lane_sections() >= sections);
-        assert!(
-            bank.lane_sections() <= sections + 5,
-            "{} for {sections}",
-            bank.lane_sections()
-        );
+        // Chunks of W lanes in decreasing section count, each as long as its first lane.
+        let mut counts: Vec<usize> = alone.iter().map(|f| f.sections().len()).collect();
+        counts.sort_unstable_by(|a, b| b.cmp(a));
+        let padded: usize = counts.chunks(W).map(|c| W * c[0]).sum();
+        assert_eq!(bank.lane_sections(), padded, "for {sections}");
         let signal = |l: usize, k: usize| {
             let t = k as f64 / fs;
             (2.0 * std::f64::consts::PI * (1.0 + l as f64) * t).sin()

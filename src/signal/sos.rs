@@ -253,11 +253,13 @@ impl Biquad {
         Biquad::new([nb[0] / n, nb[1] / n, nb[2] / n], [na[1] / n, na[2] / n])
     }
 
-    /// One sample through the section.
+    /// One sample through the section, transposed direct form II: `y = b0·x + s1`,
+    /// `s1 ← (b1·x + s2) − a1·y`, `s2 ← b2·x − a2·y` (scipy's `sosfilt` adds `s2` last; this
+    /// order keeps the recurrence through `y` one addition shorter, see `signal::bank`).
     #[inline]
     pub fn process(&mut self, x: f64) -> f64 {
         let y = self.b[0] * x + self.s1;
-        self.s1 = self.b[1] * x - self.a[0] * y + self.s2;
+        self.s1 = (self.b[1] * x + self.s2) - self.a[0] * y;
         self.s2 = self.b[2] * x - self.a[1] * y;
         y
     }

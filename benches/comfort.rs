@@ -72,7 +72,7 @@ fn grouped(x: &[Vec<f64>], wb_psd: bool) -> f64 {
         .map(|_| ComfortAccumulator::new(FS).unwrap().with_wb_psd(wb_psd))
         .collect();
     let l = BLOCK_STEPS;
-    let mut group = ComfortGroup::new(&accs, l);
+    let mut group = ComfortGroup::new(&mut accs, l);
     let mut wb = vec![0.0; x.len() * l];
     let n = x[0].len();
     let mut k = 0;
@@ -158,5 +158,42 @@ fn run_path(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, run_path);
+/// The Welch transform (2500 complex points, the half-length transform of a 5-s segment at
+/// 1 kHz): rustfft's scalar plan against `signal::fft` on one sequence and on four in lockstep.
+fn fft(c: &mut Criterion) {
+    use railride::signal::fft::{Cx, L4, LaneFft};
+    use rustfft::num_complex::Complex64;
+    let n = 2500;
+    let mut g = c.benchmark_group("fft");
+    let x: Vec<(f64, f64)> = (0..n)
+        .map(|i| ((i as f64 * 0.37).sin(), (i as f64 * 0.11).cos()))
+        .collect();
+    let plan = railride::signal::plan::scalar_plan(n, rustfft::FftDirection::Forward);
+    let mut buf: Vec<Complex64> = x.iter().map(|&(a, b)| Complex64::new(a, b)).collect();
+    let mut scratch = vec![Complex64::new(0.0, 0.0); plan.get_inplace_scratch_len()];
+    g.bench_function("rustfft scalar, 2500 points, one sequence", |b| {
+        b.iter(|| plan.process_with_scratch(black_box(&mut buf), &mut scratch))
+    });
+    let lane = LaneFft::new(n).unwrap();
+    let mut one: Vec<Cx<f64>> = x.iter().map(|&(re, im)| Cx { re, im }).collect();
+    let mut work1 = one.clone();
+    g.bench_function("signal::fft, 2500 points, one sequence", |b| {
+        b.iter(|| lane.process1(black_box(&mut one), &mut work1))
+    });
+    let mut four: Vec<Cx<L4>> = x
+        .iter()
+        .map(|&(re, im)| Cx {
+            re: L4([re; 4]),
+            im: L4([im; 4]),
+        })
+        .collect();
+    let mut work4 = four.clone();
+    g.bench_function(
+        "signal::fft, 2500 points, four sequences in lockstep",
+        |b| b.iter(|| lane.process4(black_box(&mut four), &mut work4)),
+    );
+    g.finish();
+}
+
+criterion_group!(benches, bench, run_path, fft);
 criterion_main!(benches);

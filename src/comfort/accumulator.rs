@@ -157,10 +157,9 @@ impl ComfortAccumulator {
     }
 
     /// Takes out the raw acceleration's Welch accumulator, for a caller that feeds it the same
-    /// samples in the same order (another thread of a pipelined run, which has them first);
-    /// until [`restore_raw_welch`](Self::restore_raw_welch) the accumulator does not feed it.
-    /// The same bits as leaving it in, for a record of finite samples (a non-finite one ends
-    /// a run in error, whatever the PSD holds).
+    /// samples in the same order (a [`ComfortGroup`](super::ComfortGroup), which transforms
+    /// the positions' segments together); until [`restore_raw_welch`](Self::restore_raw_welch)
+    /// the accumulator does not feed it. The same bits as leaving it in.
     pub(crate) fn take_raw_welch(&mut self) -> Option<WelchAccumulator> {
         self.welch_raw.take()
     }

@@ -1,10 +1,12 @@
 //! The comfort positions of a run evaluated together: their weighting filters (Wb, Wk, B_S of
 //! every position) run side by side in one [`FilterBank`], a block of samples at a time, then
-//! each position's accumulator takes its block of weighted samples. The same bits as pushing
-//! each position's samples into its own [`ComfortAccumulator`] one by one.
+//! each position's accumulator takes its block of weighted samples, and the positions' raw
+//! Welch segments are transformed together, four lanes at a time
+//! ([`push_slices_together`]). The same bits as pushing each position's samples into its own
+//! [`ComfortAccumulator`] one by one.
 
 use crate::comfort::ComfortAccumulator;
-use crate::signal::FilterBank;
+use crate::signal::{FilterBank, WelchAccumulator, WelchLanes, push_slices_together};
 
 /// Filters of several [`ComfortAccumulator`]s side by side, with the scratch for one block of
 /// up to `max_block` samples (sized once; `push_block` allocates nothing).
@@ -15,18 +17,36 @@ pub struct ComfortGroup {
     max_block: usize,
     /// Weighted samples of the block, lane-major (`lanes × max_block`).
     weighted: Vec<f64>,
+    /// The positions' raw-acceleration Welch accumulators, taken out of the accumulators
+    /// while the group runs (`None` when one had none to give).
+    welch: Option<(Vec<WelchAccumulator>, WelchLanes)>,
 }
 
 impl ComfortGroup {
-    /// A group taking over the filters (and their current state) of `accs`, for blocks of up
-    /// to `max_block` samples.
-    pub fn new(accs: &[ComfortAccumulator], max_block: usize) -> ComfortGroup {
+    /// A group taking over the filters (and their current state) and the raw-acceleration
+    /// Welch accumulators of `accs`, for blocks of up to `max_block` samples; until
+    /// [`finish`](Self::finish) the accumulators are fed only through the group.
+    pub fn new(accs: &mut [ComfortAccumulator], max_block: usize) -> ComfortGroup {
         let filters: Vec<_> = accs.iter().flat_map(|a| a.filters()).collect();
         let bank = FilterBank::new(&filters, max_block);
+        let mut taken: Vec<Option<WelchAccumulator>> =
+            accs.iter_mut().map(|a| a.take_raw_welch()).collect();
+        let welch = if taken.iter().all(Option::is_some) && !taken.is_empty() {
+            let welch: Vec<WelchAccumulator> = taken.drain(..).flatten().collect();
+            let lanes = WelchLanes::new(&welch[0]);
+            Some((welch, lanes))
+        } else {
+            // Not all to take: each stays with its accumulator.
+            for (a, w) in accs.iter_mut().zip(taken) {
+                a.restore_raw_welch(w);
+            }
+            None
+        };
         ComfortGroup {
             weighted: vec![0.0; bank.lanes() * max_block],
             bank,
             max_block,
+            welch,
         }
     }
 
@@ -75,13 +95,21 @@ impl ComfortGroup {
                 *v = if x.is_finite() { y } else { f64::NAN };
             }
         }
+        if let Some((welch, lanes)) = self.welch.as_mut() {
+            push_slices_together(welch, &a, lanes);
+        }
     }
 
     /// Hands the filters' state back to `accs` (the accumulators that built the group), so
     /// that they continue where the group stopped.
-    pub fn finish(&self, accs: &mut [ComfortAccumulator]) {
+    pub fn finish(&mut self, accs: &mut [ComfortAccumulator]) {
         let mut filters: Vec<_> = accs.iter_mut().flat_map(|a| a.filters_mut()).collect();
         self.bank.store_state(&mut filters);
+        if let Some((welch, _)) = self.welch.take() {
+            for (a, w) in accs.iter_mut().zip(welch) {
+                a.restore_raw_welch(Some(w));
+            }
+        }
     }
 }
 
@@ -98,7 +126,7 @@ mod tests {
             .collect();
         let mut grouped = alone.clone();
         let l = 128;
-        let mut group = ComfortGroup::new(&grouped, l);
+        let mut group = ComfortGroup::new(&mut grouped, l);
         let signal = |i: usize, k: usize| {
             let t = k as f64 / fs;
             (2.0 * std::f64::consts::PI * (1.0 + i as f64) * t).sin()

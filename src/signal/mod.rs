@@ -12,6 +12,7 @@
 
 mod bank;
 mod error;
+pub mod fft;
 mod matched;
 pub mod plan;
 mod sos;
@@ -22,4 +23,4 @@ pub use bank::FilterBank;
 pub use error::SignalError;
 pub use sos::{AnalogSection, AnalogSos, Biquad, Discretisation, SosFilter};
 pub use weighting::Weighting;
-pub use welch::{Psd, WelchAccumulator, welch};
+pub use welch::{Psd, WelchAccumulator, WelchLanes, push_slices_together, welch};

@@ -9,10 +9,16 @@
 //! averaged over segments; bins `1 .. nperseg/2 − 1` are doubled (all bins above DC when
 //! `nperseg` is odd). [`WelchAccumulator`] does this while samples arrive, holding only one
 //! segment of samples and the running sum; [`welch`] runs the accumulator over a slice, so the
-//! two give bit-identical numbers.
+//! two give bit-identical numbers. [`push_slices_together`] feeds several accumulators in step
+//! and transforms their segments four at a time, each lane with the operations of one
+//! accumulator alone (the same bits): on the coach's three comfort positions one lockstep
+//! transform costs about two single ones (criterion `--bench comfort -- fft`: 2500 points,
+//! 24.6 µs one sequence, 45 µs four; rustfft's scalar plan 22 µs).
 //!
 //! **Real FFT.** For an even `nperseg = 2h` the segment's transform is a half-length complex FFT
-//! of `z_m = x_{2m} + i·x_{2m+1}` (rustfft's scalar plan, no run-time SIMD selection) and the
+//! of `z_m = x_{2m} + i·x_{2m+1}` ([`crate::signal::fft`] when `h` is 2-, 3-, 5-smooth, as the
+//! comfort segments are; rustfft's scalar plan otherwise; no run-time choice that changes a
+//! bit) and the
 //! split `X_k = E_k + e^{−2πik/n}·O_k`, `E_k = (Z_k + Z̄_{h−k})/2`, `O_k = (Z_k − Z̄_{h−k})/(2i)`
 //! (`Z_h = Z_0`) for `k = 0 … h`: half the transform's work and memory. An odd `nperseg` uses
 //! the full-length complex transform.
@@ -25,6 +31,7 @@ use rustfft::num_complex::Complex64;
 
 use crate::error::Invalid;
 use crate::signal::SignalError;
+use crate::signal::fft::{Cx, L4, LaneFft};
 
 /// A one-sided power spectral density.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -73,13 +80,21 @@ pub struct WelchAccumulator {
     to_next: usize,
     n_segments: u64,
     sum: Vec<f64>,
-    /// Scalar (no run-time SIMD selection) so that results are bit-identical on every machine.
-    fft: Arc<dyn Fft<f64>>,
+    /// The transform: [`LaneFft`] for a 2-, 3-, 5-smooth length (so that several accumulators
+    /// can transform together, see [`push_slices_together`]), rustfft's scalar plan otherwise;
+    /// both without run-time SIMD selection, so results are bit-identical on every machine.
+    fft: Transform,
     output: Vec<Complex64>,
     scratch: Vec<Complex64>,
     /// `e^{−2πik/n}`, k = 0 … n/2, for the real-FFT split (empty when `nperseg` is odd).
     twiddles: Vec<Complex64>,
     first_nonfinite: Option<(u64, f64)>,
+}
+
+#[derive(Clone)]
+enum Transform {
+    Lanes(Arc<LaneFft>),
+    Rust(Arc<dyn Fft<f64>>),
 }
 
 impl fmt::Debug for WelchAccumulator {
@@ -129,7 +144,13 @@ impl WelchAccumulator {
         let sum_w2: f64 = window.iter().map(|w| w * w).sum();
         let even = nperseg.is_multiple_of(2);
         let len = if even { nperseg / 2 } else { nperseg };
-        let fft = crate::signal::plan::scalar_plan(len, rustfft::FftDirection::Forward);
+        let fft = match LaneFft::new(len) {
+            Some(plan) => Transform::Lanes(Arc::new(plan)),
+            None => Transform::Rust(crate::signal::plan::scalar_plan(
+                len,
+                rustfft::FftDirection::Forward,
+            )),
+        };
         let twiddles = if even {
             (0..=nperseg / 2)
                 .map(|k| {
@@ -142,7 +163,11 @@ impl WelchAccumulator {
             Vec::new()
         };
         let output = vec![Complex64::new(0.0, 0.0); len];
-        let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+        let scratch_len = match &fft {
+            Transform::Lanes(_) => len,
+            Transform::Rust(f) => f.get_inplace_scratch_len(),
+        };
+        let scratch = vec![Complex64::new(0.0, 0.0); scratch_len];
         let nbins = nperseg / 2 + 1;
         Ok(WelchAccumulator {
             fs_hz,
@@ -219,16 +244,24 @@ impl WelchAccumulator {
     /// Periodogram of the segment in `buf` (full), added to the running sum; then the last
     /// `noverlap` samples move to the front for the next segment.
     fn segment(&mut self) {
+        self.window_segment();
+        match &self.fft {
+            Transform::Lanes(plan) => {
+                plan.process1(as_cx(&mut self.output), as_cx(&mut self.scratch))
+            }
+            Transform::Rust(f) => f.process_with_scratch(&mut self.output, &mut self.scratch),
+        }
+        self.add_periodogram();
+    }
+
+    /// The segment in `buf`, mean removed and windowed, into `output` (packed in pairs when
+    /// `nperseg` is even).
+    fn window_segment(&mut self) {
         let x = &self.buf[..];
         let mean = x.iter().sum::<f64>() / self.nperseg as f64;
         if self.twiddles.is_empty() {
             for ((o, &v), w) in self.output.iter_mut().zip(x).zip(&self.window) {
                 *o = Complex64::new((v - mean) * w, 0.0);
-            }
-            self.fft
-                .process_with_scratch(&mut self.output, &mut self.scratch);
-            for (s, c) in self.sum.iter_mut().zip(&self.output) {
-                *s += c.norm_sqr();
             }
         } else {
             for ((o, p), w) in self
@@ -239,8 +272,17 @@ impl WelchAccumulator {
             {
                 *o = Complex64::new((p[0] - mean) * w[0], (p[1] - mean) * w[1]);
             }
-            self.fft
-                .process_with_scratch(&mut self.output, &mut self.scratch);
+        }
+    }
+
+    /// `|X|²` of the transformed segment in `output` added to the sum; the overlap moves to
+    /// the front of `buf`.
+    fn add_periodogram(&mut self) {
+        if self.twiddles.is_empty() {
+            for (s, c) in self.sum.iter_mut().zip(&self.output) {
+                *s += c.norm_sqr();
+            }
+        } else {
             split_into(&self.output, &self.twiddles, &mut self.sum);
         }
         let keep = self.nperseg - self.hop;
@@ -248,6 +290,33 @@ impl WelchAccumulator {
         self.fill = keep;
         self.to_next = self.hop;
         self.n_segments += 1;
+    }
+
+    /// Appends finite samples `x` (at most `to_next` of them) to the segment buffer.
+    fn append(&mut self, x: &[f64]) {
+        let take = x.len();
+        debug_assert!(take <= self.to_next);
+        self.buf[self.fill..self.fill + take].copy_from_slice(x);
+        self.fill += take;
+        self.count += take as u64;
+        self.to_next -= take;
+    }
+
+    /// Whether `self` and `other` take their next samples in step: the same segmentation and
+    /// transform (a [`LaneFft`] is a function of its length), as far into the current
+    /// segment, no non-finite sample noted.
+    fn in_step(&self, other: &WelchAccumulator) -> bool {
+        let lanes = |a: &WelchAccumulator| match &a.fft {
+            Transform::Lanes(p) => Some(p.len()),
+            Transform::Rust(_) => None,
+        };
+        lanes(self).is_some()
+            && lanes(self) == lanes(other)
+            && (self.nperseg, self.hop, self.fill, self.to_next)
+                == (other.nperseg, other.hop, other.fill, other.to_next)
+            && self.fs_hz == other.fs_hz
+            && self.first_nonfinite.is_none()
+            && other.first_nonfinite.is_none()
     }
 
     /// The averaged one-sided density so far, (unit of x)²/Hz.
@@ -293,6 +362,105 @@ impl WelchAccumulator {
     }
 }
 
+/// The lockstep buffers of [`push_slices_together`]: four segments' transforms side by side.
+#[derive(Debug, Clone)]
+pub struct WelchLanes {
+    data: Vec<Cx<L4>>,
+    work: Vec<Cx<L4>>,
+}
+
+impl WelchLanes {
+    /// Buffers for accumulators like `like` (empty when it cannot transform in lanes).
+    pub fn new(like: &WelchAccumulator) -> WelchLanes {
+        let n = match &like.fft {
+            Transform::Lanes(p) => p.len(),
+            Transform::Rust(_) => 0,
+        };
+        let zero = Cx {
+            re: L4([0.0; 4]),
+            im: L4([0.0; 4]),
+        };
+        WelchLanes {
+            data: vec![zero; n],
+            work: vec![zero; n],
+        }
+    }
+
+    /// The complete segments of up to four accumulators in step, transformed together, each
+    /// lane with the operations of [`WelchAccumulator::segment`] (the same bits).
+    fn segments(&mut self, group: &mut [WelchAccumulator]) {
+        debug_assert!(!group.is_empty() && group.len() <= 4);
+        let Transform::Lanes(plan) = group[0].fft.clone() else {
+            unreachable!("accumulators in step transform in lanes")
+        };
+        for a in group.iter_mut() {
+            a.window_segment();
+        }
+        for (m, d) in self.data.iter_mut().enumerate() {
+            for (l, a) in group.iter().enumerate() {
+                d.re.0[l] = a.output[m].re;
+                d.im.0[l] = a.output[m].im;
+            }
+        }
+        plan.process4(&mut self.data, &mut self.work);
+        for (l, a) in group.iter_mut().enumerate() {
+            for (o, d) in a.output.iter_mut().zip(&self.data) {
+                *o = Complex64::new(d.re.0[l], d.im.0[l]);
+            }
+            a.add_periodogram();
+        }
+    }
+}
+
+/// Adds `x(i)` to `accs[i]` for every i, as [`WelchAccumulator::push_slice`] on each (the same
+/// bits). When the accumulators are in step (one segmentation and transform, equally far into
+/// their segments, every sample finite, all `x(i)` of one length) their segments are
+/// transformed four at a time in `lanes` (the comfort positions of a run: one lockstep
+/// transform for three positions costs about two single ones).
+pub fn push_slices_together<'x>(
+    accs: &mut [WelchAccumulator],
+    x: impl Fn(usize) -> &'x [f64],
+    lanes: &mut WelchLanes,
+) {
+    let n = accs.len();
+    let len = if n == 0 { 0 } else { x(0).len() };
+    let together = n > 1
+        && lanes.data.len() == accs[0].output.len()
+        && accs.iter().all(|a| accs[0].in_step(a))
+        && (0..n).all(|i| x(i).len() == len && x(i).iter().all(|v| v.is_finite()));
+    if !together {
+        for (i, a) in accs.iter_mut().enumerate() {
+            a.push_slice(x(i));
+        }
+        return;
+    }
+    let mut off = 0;
+    while off < len {
+        let take = (len - off).min(accs[0].to_next);
+        for (i, a) in accs.iter_mut().enumerate() {
+            a.append(&x(i)[off..off + take]);
+        }
+        if accs[0].to_next == 0 {
+            for group in accs.chunks_mut(4) {
+                if group.len() == 1 {
+                    group[0].segment();
+                } else {
+                    lanes.segments(group);
+                }
+            }
+        }
+        off += take;
+    }
+}
+
+/// `z` as [`Cx`] values, in place.
+fn as_cx(z: &mut [Complex64]) -> &mut [Cx<f64>] {
+    // SAFETY: `Complex<f64>` and `Cx<f64>` are both `#[repr(C)]` structs of two `f64` fields
+    // (real, imaginary), so they have one layout; the slice covers exactly `z`, borrowed
+    // mutably for the result's lifetime.
+    unsafe { std::slice::from_raw_parts_mut(z.as_mut_ptr().cast::<Cx<f64>>(), z.len()) }
+}
+
 /// Adds `|X_k|²`, k = 0 … h, of the real segment whose packed half-length transform is `z`
 /// (`h = z.len()`, `tw[k] = e^{−2πik/2h}`) to `sum`: `X_k = E_k + tw_k·O_k` with
 /// `E_k = (Z_k + Z̄_{h−k})/2`, `O_k = (Z_k − Z̄_{h−k})/(2i)`, `Z_h = Z_0`.
@@ -336,4 +504,69 @@ pub fn welch(x: &[f64], fs_hz: f64, nperseg: usize, noverlap: usize) -> crate::R
         acc.push(v);
     }
     acc.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn signal(i: usize, k: usize) -> f64 {
+        let t = k as f64 / 1000.0;
+        (2.0 * std::f64::consts::PI * (1.0 + i as f64) * t).sin()
+            + ((k * 7919 + i * 104_729) % 1000) as f64 / 1000.0
+    }
+
+    /// Five accumulators fed together (one transform of four lanes and one alone per
+    /// segment), in blocks of uneven length, give the bits of each fed alone; so do
+    /// accumulators that cannot go in step (another segment length, a non-smooth one).
+    #[test]
+    fn accumulators_fed_together_give_the_bits_of_each_alone() {
+        for (nperseg, noverlap) in [
+            (5000usize, 2500usize),
+            (1200, 300),
+            (1001, 500),
+            (2 * 7 * 11, 40),
+        ] {
+            let fresh = WelchAccumulator::new(1000.0, nperseg, noverlap).unwrap();
+            let mut together = vec![fresh.clone(); 5];
+            let mut alone = together.clone();
+            let mut lanes = WelchLanes::new(&fresh);
+            let (total, mut k0) = (23_456, 0);
+            while k0 < total {
+                let count = (total - k0).min(97 + (k0 / 13) % 211);
+                let block: Vec<Vec<f64>> = (0..5)
+                    .map(|i| (k0..k0 + count).map(|k| signal(i, k)).collect())
+                    .collect();
+                push_slices_together(&mut together, |i| &block[i], &mut lanes);
+                for (a, x) in alone.iter_mut().zip(&block) {
+                    a.push_slice(x);
+                }
+                k0 += count;
+            }
+            for (t, a) in together.iter().zip(&alone) {
+                assert!(t.n_segments() > 0);
+                assert_eq!(
+                    t.finish().unwrap(),
+                    a.finish().unwrap(),
+                    "nperseg {nperseg}"
+                );
+            }
+        }
+        // Out of step (one accumulator a sample ahead): each on its own, still its bits.
+        let fresh = WelchAccumulator::new(1000.0, 500, 250).unwrap();
+        let mut together = vec![fresh.clone(); 3];
+        together[1].push(0.5);
+        let mut alone = together.clone();
+        let mut lanes = WelchLanes::new(&fresh);
+        let block: Vec<Vec<f64>> = (0..3)
+            .map(|i| (0..3000).map(|k| signal(i, k)).collect())
+            .collect();
+        push_slices_together(&mut together, |i| &block[i], &mut lanes);
+        for (a, x) in alone.iter_mut().zip(&block) {
+            a.push_slice(x);
+        }
+        for (t, a) in together.iter().zip(&alone) {
+            assert_eq!(t.finish().unwrap(), a.finish().unwrap());
+        }
+    }
 }

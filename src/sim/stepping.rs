@@ -247,7 +247,7 @@ impl Loop<'_> {
         // The positions' weighting filters run side by side; their state goes back to the
         // accumulators at the end.
         let mut side = ComfortSide {
-            group: ComfortGroup::new(comfort, L),
+            group: ComfortGroup::new(&mut *comfort, L),
             comfort,
             bars,
             wb: vec![0.0; np * L],
@@ -292,16 +292,12 @@ impl Loop<'_> {
         layout: &TraceLayout,
     ) -> Result<()> {
         let channels = rows.len();
-        // Balance: the stepping thread also runs the first position's raw-acceleration Welch,
-        // fed each block as it is stepped. On the coach (three positions, 300 km/h) the
-        // stepping with the track and outputs took ≈ 18 ms, the comfort side ≈ 26 ms of which
-        // a position's Welch is ≈ 4.7 ms (estimated from a profile); with one Welch moved the
-        // process went from 57 to 55 ms (A/B), and the comfort thread now waits 2–3.6 ms per
-        // run (most of it while this one settles), this one 0.03–0.4 ms (see `receive`).
-        // Sampling the track on the comfort thread instead (the inputs sent over in the
-        // chunks), with one, two or three Welch moved here, measured no faster: the inputs
-        // crossing cores cost what the move saved.
-        let mut welch = side.comfort[0].take_raw_welch();
+        // Balance: the comfort thread runs every position's Welch (transformed together, see
+        // `ComfortGroup`). Before the four-lane filter bank and the lockstep Welch, the
+        // stepping thread ran the first position's Welch (the comfort side was ≈ 26 ms of work
+        // against ≈ 18); sampling the track on the comfort thread instead (the inputs sent
+        // over in the chunks) measured no faster: the inputs crossing cores cost what the move
+        // saved.
         let (full_tx, full_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
         let (empty_tx, empty_rx) = mpsc::sync_channel::<Chunk>(CHUNKS);
         for _ in 0..CHUNKS {
@@ -313,7 +309,7 @@ impl Loop<'_> {
             empty_tx.send(chunk).expect("the channel holds every chunk");
         }
         let comfort_side = &mut *side;
-        let ran = std::thread::scope(|scope| {
+        std::thread::scope(|scope| {
             // Moved in: when this thread ends, its ends of the channels close, and the
             // stepping thread stops at its next send or receive.
             let comfort = scope.spawn(move || -> Result<()> {
@@ -344,15 +340,7 @@ impl Loop<'_> {
                 stepper,
                 rows,
                 buf,
-                &mut |stepper, first, count, _| {
-                    let flow = feed.push(stepper, first, count);
-                    if flow.is_continue()
-                        && let Some(w) = welch.as_mut()
-                    {
-                        w.push_slice(&stepper.output(acc_slot[0])[..count]);
-                    }
-                    Ok(flow)
-                },
+                &mut |stepper, first, count, _| Ok(feed.push(stepper, first, count)),
             );
             feed.finish();
             let comforted = comfort
@@ -360,9 +348,7 @@ impl Loop<'_> {
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             // The comfort side's error first: the stepping may have stopped because of it.
             comforted.and(stepped)
-        });
-        side.comfort[0].restore_raw_welch(welch);
-        ran
+        })
     }
 
     /// The blocks of [`run`](Self::run), each recorded one handed to `record`.

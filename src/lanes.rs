@@ -3,7 +3,9 @@
 //! a scalar `f64` would, so code written on [`V2`] gives the bits of the same code on `f64`,
 //! one value at a time, on every machine; it only lets the compiler keep two independent
 //! computations in one register. Used by the block stepping ([`crate::integrate::block`]) and
-//! the track under the wheelsets ([`crate::track::profile`]).
+//! the track under the wheelsets ([`crate::track::profile`]). [`L4`], four lanes as a plain
+//! array, is the same idea for code that is also compiled with AVX (the filter bank, the
+//! lockstep FFT).
 
 use std::ops::{Add, Div, Mul, Sub};
 
@@ -122,8 +124,8 @@ mod imp {
     op!(add +, sub -, mul *, div /);
 }
 
-/// The arithmetic shared by [`f64`] and [`V2`]: code generic over it computes each lane of a
-/// [`V2`] with the operations it performs on one `f64`.
+/// The arithmetic shared by [`f64`], [`V2`] and [`L4`]: code generic over it computes each
+/// lane with the operations it performs on one `f64`.
 pub(crate) trait Lane:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
 {
@@ -142,5 +144,34 @@ impl Lane for V2 {
     #[inline(always)]
     fn splat(x: f64) -> V2 {
         V2::splat(x)
+    }
+}
+
+/// Four `f64` lanes, one operation per lane: the compiler keeps them in one AVX register in
+/// code compiled with AVX, in two SSE2 registers otherwise (the same bits either way). Used by
+/// the filter bank ([`crate::signal::FilterBank`]) and the lockstep FFT ([`crate::signal::fft`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(32))]
+pub struct L4(pub [f64; 4]);
+
+macro_rules! l4_operators {
+    ($($op:ident $f:ident $sym:tt),*) => {$(
+        impl $op for L4 {
+            type Output = L4;
+            #[inline(always)]
+            fn $f(self, o: L4) -> L4 {
+                let (a, b) = (self.0, o.0);
+                L4([a[0] $sym b[0], a[1] $sym b[1], a[2] $sym b[2], a[3] $sym b[3]])
+            }
+        }
+    )*};
+}
+
+l4_operators!(Add add +, Sub sub -, Mul mul *, Div div /);
+
+impl Lane for L4 {
+    #[inline(always)]
+    fn splat(x: f64) -> L4 {
+        L4([x; 4])
     }
 }

@@ -31,16 +31,14 @@
 
 use crate::signal::SosFilter;
 
-/// Lanes per chunk.
+/// Lanes per chunk: those of [`V`].
 const W: usize = 4;
 
 /// Section counts up to which a chunk's block loop is specialised (unrolled).
 const MAX_UNROLLED: usize = 6;
 
-/// W lanes' values, aligned so that SSE2 and AVX can take them as memory operands.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(32))]
-struct V([f64; W]);
+// W lanes' values: the crate's four-lane type (aligned for SSE2 and AVX memory operands).
+use crate::lanes::L4 as V;
 
 /// One section's coefficients for the W lanes of a chunk.
 #[derive(Debug, Clone, Copy)]

@@ -16,47 +16,9 @@
 //! Measured against rustfft's scalar plan for the Welch length of the comfort evaluation (2500
 //! points), see `benches/comfort.rs` (`fft` group).
 
-use std::f64::consts::PI;
-use std::ops::{Add, Mul, Sub};
-
+pub use crate::lanes::L4;
 use crate::lanes::Lane;
-
-/// Four `f64` lanes, one operation per lane: the compiler keeps them in one AVX register in
-/// code compiled with AVX, in two SSE2 registers otherwise.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(32))]
-pub struct L4(pub [f64; 4]);
-
-macro_rules! l4_operators {
-    ($($op:ident $f:ident $sym:tt),*) => {$(
-        impl $op for L4 {
-            type Output = L4;
-            #[inline(always)]
-            fn $f(self, o: L4) -> L4 {
-                let (a, b) = (self.0, o.0);
-                L4([a[0] $sym b[0], a[1] $sym b[1], a[2] $sym b[2], a[3] $sym b[3]])
-            }
-        }
-    )*};
-}
-
-l4_operators!(Add add +, Sub sub -, Mul mul *);
-
-impl std::ops::Div for L4 {
-    type Output = L4;
-    #[inline(always)]
-    fn div(self, o: L4) -> L4 {
-        let (a, b) = (self.0, o.0);
-        L4([a[0] / b[0], a[1] / b[1], a[2] / b[2], a[3] / b[3]])
-    }
-}
-
-impl Lane for L4 {
-    #[inline(always)]
-    fn splat(x: f64) -> L4 {
-        L4([x; 4])
-    }
-}
+use std::f64::consts::PI;
 
 /// A complex number of lanes (`#[repr(C)]`: on `f64`, the layout of rustfft's `Complex64`).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -144,8 +144,8 @@ impl WelchAccumulator {
         let sum_w2: f64 = window.iter().map(|w| w * w).sum();
         let even = nperseg.is_multiple_of(2);
         let len = if even { nperseg / 2 } else { nperseg };
-        let fft = match LaneFft::new(len) {
-            Some(plan) => Transform::Lanes(Arc::new(plan)),
+        let fft = match crate::signal::plan::lane_plan(len) {
+            Some(plan) => Transform::Lanes(plan),
             None => Transform::Rust(crate::signal::plan::scalar_plan(
                 len,
                 rustfft::FftDirection::Forward,
@@ -230,10 +230,7 @@ impl WelchAccumulator {
             {
                 self.first_nonfinite = Some((self.count + i as u64, now[i]));
             }
-            self.buf[self.fill..self.fill + take].copy_from_slice(now);
-            self.fill += take;
-            self.count += take as u64;
-            self.to_next -= take;
+            self.append(now);
             if self.to_next == 0 {
                 self.segment();
             }
@@ -292,7 +289,7 @@ impl WelchAccumulator {
         self.n_segments += 1;
     }
 
-    /// Appends finite samples `x` (at most `to_next` of them) to the segment buffer.
+    /// Appends samples `x` (at most `to_next` of them) to the segment buffer.
     fn append(&mut self, x: &[f64]) {
         let take = x.len();
         debug_assert!(take <= self.to_next);

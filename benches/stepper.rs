@@ -87,7 +87,16 @@ fn run_sample(
     acc
 }
 
-fn run_block(table: &Table, form: &BlockForm, nw: usize, rows: &[usize], steps: usize) -> f64 {
+/// The steps through `advance` (the instructions chosen at run time: AVX where present), or
+/// with `baseline` through the baseline compilation of the same code.
+fn run_block_with(
+    table: &Table,
+    form: &BlockForm,
+    nw: usize,
+    rows: &[usize],
+    steps: usize,
+    baseline: bool,
+) -> f64 {
     let mut ws = form.workspace();
     let mut eta = vec![0.0; nw * L];
     let mut etad = vec![0.0; nw * L];
@@ -102,11 +111,24 @@ fn run_block(table: &Table, form: &BlockForm, nw: usize, rows: &[usize], steps: 
                 etad[j * L + b] = d;
             }
         }
-        form.advance(&mut ws, &eta, &etad, count, rows);
+        if baseline {
+            let run = Run {
+                ws: &mut ws,
+                eta: &eta,
+                etad: &etad,
+            };
+            form.advance_batch_baseline(&mut [run], count, rows);
+        } else {
+            form.advance(&mut ws, &eta, &etad, count, rows);
+        }
         acc += ws.output(0)[0];
         k += count;
     }
     acc
+}
+
+fn run_block(table: &Table, form: &BlockForm, nw: usize, rows: &[usize], steps: usize) -> f64 {
+    run_block_with(table, form, nw, rows, steps, false)
 }
 
 /// `batch` runs at once, run `r` on the input shifted by 37·r steps; returns a checksum.
@@ -189,6 +211,11 @@ fn bench(c: &mut Criterion) {
                 BenchmarkId::new("block modal, comfort outputs", ns),
                 &ns,
                 |b, _| b.iter(|| run_block(&table, &modal, nw, &comfort, steps)),
+            );
+            group.bench_with_input(
+                BenchmarkId::new("block modal, comfort outputs, baseline instructions", ns),
+                &ns,
+                |b, _| b.iter(|| run_block_with(&table, &modal, nw, &comfort, steps, true)),
             );
         }
         group.finish();

@@ -13,6 +13,7 @@ use std::ops::{Add, Div, Mul, Sub};
 /// compiler keeps the lanes together rather than pairing other values; elsewhere an aligned
 /// pair. Both compute each lane with the same IEEE operations, so the bits are the same.
 #[derive(Clone, Copy)]
+#[repr(transparent)]
 pub(crate) struct V2(imp::Raw);
 
 impl V2 {
@@ -174,4 +175,39 @@ impl Lane for L4 {
     fn splat(x: f64) -> L4 {
         L4([x; 4])
     }
+}
+
+impl L4 {
+    /// `v`'s two lanes, twice: `[v₀, v₁, v₀, v₁]`, the coefficient of a [`V2`] row for two
+    /// consecutive entries of the row seen through [`halves`].
+    #[inline(always)]
+    pub(crate) fn twice(v: V2) -> L4 {
+        let [a, b] = v.lanes();
+        L4([a, b, a, b])
+    }
+
+    /// The first two lanes.
+    #[inline(always)]
+    pub(crate) fn low(self) -> V2 {
+        V2::new(self.0[0], self.0[1])
+    }
+}
+
+/// `v` as twice as many [`V2`]s, each `L4` its lanes 0–1 then 2–3 (a view, no copy): a
+/// buffer of two-lane rows stored as `L4`s, so that a loop along a row can take two of its
+/// entries a vector operation where it has four lanes.
+#[inline(always)]
+pub(crate) fn halves(v: &[L4]) -> &[V2] {
+    // SAFETY: an `L4` is four `f64`s (`repr(C)`, 32 bytes, aligned to 32) and a `V2` two
+    // (`repr(transparent)` over `__m128d` or a `repr(C, align(16))` pair: 16 bytes, aligned to
+    // 16, every bit pattern valid), so the memory of `n` `L4`s is that of `2n` `V2`s, suitably
+    // aligned; the lifetime and the borrow are `v`'s.
+    unsafe { std::slice::from_raw_parts(v.as_ptr().cast::<V2>(), 2 * v.len()) }
+}
+
+/// [`halves`], mutable.
+#[inline(always)]
+pub(crate) fn halves_mut(v: &mut [L4]) -> &mut [V2] {
+    // SAFETY: as in `halves`; the exclusive borrow of `v` is handed on.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<V2>(), 2 * v.len()) }
 }

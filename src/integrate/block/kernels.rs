@@ -1,7 +1,13 @@
 //! The loops of a block: input term, recurrence, outputs. Each has a fixed order of
 //! operations (bit-reproducible), works on buffers sized once, and runs on two-lane rows
 //! ([`super::lanes`]) along the block, so that every product is a vector operation on two
-//! slots (SSE2) with the same scalar operations in each lane.
+//! slots with the same scalar operations in each lane.
+//!
+//! The products (input term, outputs) are independent along the block, so they take two
+//! entries of a row at once, four lanes ([`L4`]; the rows are stored as `L4`s and seen as
+//! two-lane entries through [`halves`]): one AVX instruction where the block is compiled with
+//! it ([`BlockForm::advance_batch`]), two SSE2 ones otherwise, with the operations of one
+//! entry in each lane. The recurrence is a chain along the block and stays on two lanes.
 //!
 //! What the arithmetic needs per step (n_s states in R = n_s/2 rows, n_w wheelsets, n_y
 //! outputs): the input term n_s·n_w multiply-adds, the recurrence 4 multiplies and 4 adds per
@@ -13,6 +19,7 @@
 use super::lanes::{self, LaneTransition, V2};
 use super::{BLOCK_STEPS as L, BlockForm, Run, Transition};
 use crate::integrate::modal::ModalBlocks;
+use crate::lanes::{L4, halves, halves_mut};
 
 /// `out = Λ x` in the stepping coordinates (set-up and checks).
 pub(super) fn apply_transition(t: &Transition, x: &[f64], out: &mut [f64]) {
@@ -28,13 +35,16 @@ pub(super) fn apply_transition(t: &Transition, x: &[f64], out: &mut [f64]) {
     }
 }
 
-/// Steps per tile of the block products: the tile's partial sums are `T` registers.
-const T: usize = 8;
+/// Steps per tile of the block products: the tile's partial sums are `T / 2` four-lane
+/// registers (even).
+const T: usize = 16;
+const T2: usize = T / 2;
 
 /// `P[:, b] = H η_{k0+b}` for the block's steps (`η_{k0}` is the last input of the previous
 /// block), written into the state rows: per row a tile of steps at a time, summed over the
 /// wheelsets in order from 0. The inputs are first spread to both lanes. Row by row, each run
 /// of the batch in turn (the row's coefficients stay in registers).
+#[inline(always)]
 pub(super) fn input_term(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
     let nw = form.nw;
     if count == 0 {
@@ -42,8 +52,9 @@ pub(super) fn input_term(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
     }
     for run in runs.iter_mut() {
         let ws = &mut *run.ws;
+        let eb = halves_mut(&mut ws.eb);
         for j in 0..nw {
-            let eb = &mut ws.eb[j * L..j * L + count];
+            let eb = &mut eb[j * L..j * L + count];
             eb[0] = V2::splat(ws.eta_prev[j]);
             for (e, &x) in eb[1..].iter_mut().zip(&run.eta[j * L..j * L + count - 1]) {
                 *e = V2::splat(x);
@@ -52,7 +63,7 @@ pub(super) fn input_term(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
     }
     // The common wheelset counts with the sum over them unrolled (the same order).
     match nw {
-        0 => runs.iter_mut().for_each(|r| r.ws.states.fill(V2::ZERO)),
+        0 => runs.iter_mut().for_each(|r| r.ws.states.fill(L4([0.0; 4]))),
         1 => input_rows::<1>(&form.h, runs, count),
         2 => input_rows::<2>(&form.h, runs, count),
         4 => input_rows::<4>(&form.h, runs, count),
@@ -62,45 +73,51 @@ pub(super) fn input_term(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
             for (r, h) in form.h.chunks_exact(nw).enumerate() {
                 for run in runs.iter_mut() {
                     let ws = &mut *run.ws;
-                    input_tail(h, &ws.eb, &mut ws.states[r * L..r * L + count], 0);
+                    let row = &mut halves_mut(&mut ws.states)[r * L..r * L + count];
+                    input_tail(h, halves(&ws.eb), row, 0);
                 }
             }
         }
     }
 }
 
-/// The input term on every row for `NW` wheelsets.
+/// The input term on every row for `NW` wheelsets: a tile of steps at a time, two steps
+/// a four-lane operation.
 #[inline(always)]
-fn input_rows<const NW: usize>(h: &[V2], runs: &mut [Run<'_>], count: usize) {
+fn input_rows<const NW: usize>(h: &[L4], runs: &mut [Run<'_>], count: usize) {
+    const L2: usize = L / 2;
     for (r, h) in h.chunks_exact(NW).enumerate() {
-        let h: &[V2; NW] = h.try_into().expect("a row");
+        let h: &[L4; NW] = h.try_into().expect("a row");
         for run in runs.iter_mut() {
             let ws = &mut *run.ws;
-            let (eb, row) = (&ws.eb[..], &mut ws.states[r * L..r * L + count]);
+            let (eb, row) = (&ws.eb[..], &mut ws.states[r * L2..(r + 1) * L2]);
             let mut b = 0;
             while b + T <= count {
-                let mut acc = [V2::ZERO; T];
+                let mut acc = [L4([0.0; 4]); T2];
                 for (j, &hj) in h.iter().enumerate() {
-                    let e: &[V2; T] = eb[j * L + b..j * L + b + T].try_into().expect("a tile");
+                    let e = &eb[j * L2 + b / 2..j * L2 + (b + T) / 2];
+                    let e: &[L4; T2] = e.try_into().expect("a tile");
                     for (a, &e) in acc.iter_mut().zip(e) {
                         *a = *a + hj * e;
                     }
                 }
-                row[b..b + T].copy_from_slice(&acc);
+                row[b / 2..(b + T) / 2].copy_from_slice(&acc);
                 b += T;
             }
-            input_tail(h, eb, row, b);
+            let row = &mut halves_mut(row)[..count];
+            input_tail(h, halves(eb), row, b);
         }
     }
 }
 
-/// The input term on `row[b0..]`, one step at a time (the order of the tiles).
+/// The input term on `row[b0..]`, one step at a time (each step's operations those of the
+/// tiles).
 #[inline(always)]
-fn input_tail(h: &[V2], eb: &[V2], row: &mut [V2], b0: usize) {
+fn input_tail(h: &[L4], eb: &[V2], row: &mut [V2], b0: usize) {
     for (b, out) in row.iter_mut().enumerate().skip(b0) {
         let mut acc = V2::ZERO;
         for (j, &hj) in h.iter().enumerate() {
-            acc = acc + hj * eb[j * L + b];
+            acc = acc + hj.low() * eb[j * L + b];
         }
         *out = acc;
     }
@@ -111,6 +128,7 @@ fn input_tail(h: &[V2], eb: &[V2], row: &mut [V2], b0: usize) {
 /// block; four groups (eight pairs) advance side by side so that their independent chains
 /// overlap. Each lane computes `a·x0 + b·x1 + p` as [`modal_step`] does, so the bits are
 /// the same as one pair at a time.
+#[inline(always)]
 pub(super) fn recurrence(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
     assert!(count <= L);
     match &form.lanes.transition {
@@ -128,7 +146,7 @@ pub(super) fn recurrence(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
             let mut g = 0;
             while g < *groups {
                 for run in runs.iter_mut() {
-                    let (w, st) = (&mut run.ws.w[..], &mut run.ws.states[..]);
+                    let (w, st) = (&mut run.ws.w[..], halves_mut(&mut run.ws.states));
                     match groups - g {
                         1 => pair_groups::<1>(coef, g, w, st, count),
                         2 => pair_groups::<2>(coef, g, w, st, count),
@@ -142,7 +160,7 @@ pub(super) fn recurrence(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
             let mut q = 0;
             while q < singles.len() {
                 for run in runs.iter_mut() {
-                    let (w, st) = (&mut run.ws.w[..], &mut run.ws.states[..]);
+                    let (w, st) = (&mut run.ws.w[..], halves_mut(&mut run.ws.states));
                     match singles.len() - q {
                         1 => single_rows::<1>(singles, r0, q, w, st, count),
                         2 => single_rows::<2>(singles, r0, q, w, st, count),
@@ -155,7 +173,7 @@ pub(super) fn recurrence(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
             for run in runs.iter_mut() {
                 let mut s0 = *cluster_slot;
                 for cl in clusters {
-                    cluster(cl, s0, &mut run.ws.w, &mut run.ws.states, count);
+                    cluster(cl, s0, &mut run.ws.w, halves_mut(&mut run.ws.states), count);
                     s0 += cl.size;
                 }
             }
@@ -164,7 +182,7 @@ pub(super) fn recurrence(form: &BlockForm, runs: &mut [Run<'_>], count: usize) {
             let n = form.ns;
             for run in runs.iter_mut() {
                 let ws = &mut *run.ws;
-                let (w, st) = (&mut ws.w[..], &mut ws.states[..]);
+                let (w, st) = (&mut ws.w[..], halves_mut(&mut ws.states));
                 let (x, tmp) = ws.tmp.split_at_mut(n);
                 unlane(w, 1, 0, x);
                 for b in 0..count {
@@ -298,59 +316,52 @@ fn modal_step(m: &ModalBlocks, x: &[f64], out: &mut [f64]) {
 
 /// The outputs `rows` at the block's steps, slot by slot:
 /// `y_o = Σ_r (C̃[o, r]·w̃_r summed over lanes) + Σ_j (D̃[o,j] η_j + D_η̇[o,j] η̇_j)`: the rows
-/// with a non-zero coefficient summed in order from 0 in each lane, then the two lanes, then
-/// the inputs' non-zero terms in order, a tile of steps at a time.
+/// with a non-zero coefficient summed in order from 0 in each lane (a tile of steps at a time,
+/// two steps a four-lane operation), then the two lanes, then the inputs' non-zero terms in
+/// order. Three passes over the block: the lanes' sums are stored as they are, so that the
+/// compiler keeps each step's two lanes in their own lanes (summing them within the tile
+/// loop, it rearranged the tile's lanes at a shuffle per multiply).
+#[inline(always)]
 pub(super) fn outputs(form: &BlockForm, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
+    const L2: usize = L / 2;
     for (slot, &o) in rows.iter().enumerate() {
         let out = &form.out[o];
         for run in runs.iter_mut() {
             let ws = &mut *run.ws;
             let (eta, etad) = (run.eta, run.etad);
-            let st = &ws.states;
-            let y = &mut ws.y[slot * L..slot * L + count];
+            let (st, part) = (&ws.states, &mut ws.part);
             let mut b = 0;
             while b + T <= count {
-                let mut acc = [V2::ZERO; T];
+                let mut acc = [L4([0.0; 4]); T2];
                 for &(r, cr) in &out.states {
-                    let s: &[V2; T] = st[r * L + b..r * L + b + T].try_into().expect("a tile");
+                    let s = &st[r * L2 + b / 2..r * L2 + (b + T) / 2];
+                    let s: &[L4; T2] = s.try_into().expect("a tile");
                     for (a, &s) in acc.iter_mut().zip(s) {
                         *a = *a + cr * s;
                     }
                 }
-                let mut yt = [0.0; T];
-                for (y, a) in yt.iter_mut().zip(&acc) {
-                    *y = a.sum();
-                }
-                for &(j, is_rate, d) in &out.inputs {
-                    let u = if is_rate { etad } else { eta };
-                    tile_axpy(&mut yt, d, &u[j * L + b..j * L + b + T]);
-                }
-                y[b..b + T].copy_from_slice(&yt);
+                part[b / 2..(b + T) / 2].copy_from_slice(&acc);
                 b += T;
             }
-            for (t, y) in y[b..].iter_mut().enumerate() {
-                let k = b + t;
+            let (st, part) = (halves(st), halves_mut(part));
+            for (k, p) in part.iter_mut().enumerate().take(count).skip(b) {
                 let mut acc = V2::ZERO;
                 for &(r, cr) in &out.states {
-                    acc = acc + cr * st[r * L + k];
+                    acc = acc + cr.low() * st[r * L + k];
                 }
-                let mut v = acc.sum();
-                for &(j, is_rate, d) in &out.inputs {
-                    let u = if is_rate { etad } else { eta };
-                    v += d * u[j * L + k];
+                *p = acc;
+            }
+            let y = &mut ws.y[slot * L..slot * L + count];
+            for (y, p) in y.iter_mut().zip(&part[..count]) {
+                *y = p.sum();
+            }
+            for &(j, is_rate, d) in &out.inputs {
+                let u = if is_rate { etad } else { eta };
+                for (y, &u) in y.iter_mut().zip(&u[j * L..j * L + count]) {
+                    *y += d * u;
                 }
-                *y = v;
             }
         }
-    }
-}
-
-/// `acc[l] += a·x[l]` over one tile.
-#[inline(always)]
-fn tile_axpy(acc: &mut [f64; T], a: f64, x: &[f64]) {
-    let x: &[f64; T] = x.try_into().expect("a tile");
-    for (s, v) in acc.iter_mut().zip(x) {
-        *s += a * v;
     }
 }
 

@@ -34,11 +34,14 @@ use nalgebra::DMatrix;
 
 use crate::integrate::exact::Discretisation;
 use crate::integrate::modal::{ModalBlocks, StepperInfo};
+use crate::lanes::{L4, halves_mut};
 use lanes::{Lanes, V2};
 
 /// Steps per block: the state-major buffers (`n_s × L` values) of a 44-state model stay within a
 /// 32-KiB L1 data cache per buffer up to L = 64… a few hundred; 128 measured fastest.
 pub const BLOCK_STEPS: usize = 128;
+// Two entries of a row to an `L4` (the workspace's storage).
+const _: () = assert!(BLOCK_STEPS.is_multiple_of(2));
 
 /// The state transition in the stepping coordinates.
 #[derive(Debug, Clone)]
@@ -63,8 +66,9 @@ pub struct BlockForm {
     pub(crate) t_inv: Option<DMatrix<f64>>,
     /// `G1` (n_s × n_w) in stepping coordinates, for `w = w̃ + G1 η`.
     pub(crate) g1: DMatrix<f64>,
-    /// `H = Λ G1 + G0` in rows (`h[r·n_w + j]`: row r, wheelset j).
-    pub(crate) h: Vec<V2>,
+    /// `H = Λ G1 + G0` in rows (`h[r·n_w + j]`: row r, wheelset j), each row's two
+    /// coefficients twice ([`L4::twice`]).
+    pub(crate) h: Vec<L4>,
     /// The outputs' non-zero terms.
     pub(crate) out: Vec<OutputTerms>,
     pub(crate) n_out: usize,
@@ -75,8 +79,8 @@ pub struct BlockForm {
 /// the order they are summed.
 #[derive(Debug, Clone)]
 pub(crate) struct OutputTerms {
-    /// (row, its two coefficients), rows ascending.
-    pub(crate) states: Vec<(usize, V2)>,
+    /// (row, its two coefficients twice ([`L4::twice`])), rows ascending.
+    pub(crate) states: Vec<(usize, L4)>,
     /// (wheelset, whether of η̇, coefficient): per wheelset the η term, then the η̇ term.
     pub(crate) inputs: Vec<(usize, bool, f64)>,
 }
@@ -100,14 +104,17 @@ pub struct BlockWorkspace {
     /// `η`, `η̇` at the last step taken.
     eta_prev: Vec<f64>,
     etad_prev: Vec<f64>,
-    /// The block's inputs `η_{k−1}` in both lanes (n_w × L).
-    eb: Vec<V2>,
-    /// Input term, then the states of the block (R rows × L).
-    states: Vec<V2>,
+    /// The block's inputs `η_{k−1}` in both lanes (n_w × L two-lane entries, stored two to an
+    /// `L4`: [`crate::lanes::halves`]).
+    eb: Vec<L4>,
+    /// Input term, then the states of the block (R rows × L two-lane entries, stored as `eb`).
+    states: Vec<L4>,
     /// Scratch: the state and the next one (dense recurrence).
     tmp: Vec<f64>,
     /// Outputs of the block (n_y × L, output-major).
     y: Vec<f64>,
+    /// Scratch: an output's state terms, each lane's sum (L two-lane entries, stored as `eb`).
+    part: Vec<L4>,
     /// Steps in the current block.
     count: usize,
 }
@@ -173,7 +180,7 @@ impl BlockForm {
         let lanes = Lanes::new(&transition, ns);
         let cols: Vec<Vec<V2>> = (0..nw).map(|j| lanes.spread(|i| h[(i, j)])).collect();
         let h = (0..lanes.rows)
-            .flat_map(|r| cols.iter().map(move |c| c[r]))
+            .flat_map(|r| cols.iter().map(move |c| L4::twice(c[r])))
             .collect();
         let out = (0..out_x.nrows())
             .map(|o| OutputTerms {
@@ -182,6 +189,7 @@ impl BlockForm {
                     .into_iter()
                     .enumerate()
                     .filter(|(_, c)| !c.is_zero())
+                    .map(|(r, c)| (r, L4::twice(c)))
                     .collect(),
                 inputs: (0..nw)
                     .flat_map(|j| [(j, false, d_eta[(o, j)]), (j, true, d_etad[(o, j)])])
@@ -234,10 +242,11 @@ impl BlockForm {
             w: vec![V2::ZERO; nr],
             eta_prev: vec![0.0; nw],
             etad_prev: vec![0.0; nw],
-            eb: vec![V2::ZERO; nw * BLOCK_STEPS],
-            states: vec![V2::ZERO; nr * BLOCK_STEPS],
+            eb: vec![L4([0.0; 4]); nw * BLOCK_STEPS / 2],
+            states: vec![L4([0.0; 4]); nr * BLOCK_STEPS / 2],
             tmp: vec![0.0; 2 * ns],
             y: vec![0.0; self.n_out * BLOCK_STEPS],
+            part: vec![L4([0.0; 4]); BLOCK_STEPS / 2],
             count: 0,
         }
     }
@@ -288,7 +297,38 @@ impl BlockForm {
     /// [`advance`](Self::advance) for several runs of this form at once, row by row, each
     /// run in turn (the shared coefficients stay in registers and cache). Every run's
     /// arithmetic is exactly that of `advance`: the same bits, batched or not.
+    ///
+    /// The products are compiled with AVX where the CPU has it (chosen at run time), four
+    /// lanes an instruction instead of two: each lane does the same IEEE operations in the
+    /// same order either way (Rust does not fuse them into FMAs), so the bits are the same on
+    /// every machine.
     pub fn advance_batch(&self, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: AVX is present.
+            unsafe { self.advance_batch_avx(runs, count, rows) };
+            return;
+        }
+        self.advance_batch_any(runs, count, rows);
+    }
+
+    /// [`advance_batch_any`](Self::advance_batch_any) compiled with AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn advance_batch_avx(&self, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
+        self.advance_batch_any(runs, count, rows);
+    }
+
+    /// [`advance_batch`](Self::advance_batch) compiled for the baseline instructions, whatever
+    /// the CPU (the reference of the run-time choice, for tests and benchmarks).
+    #[doc(hidden)]
+    pub fn advance_batch_baseline(&self, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
+        self.advance_batch_any(runs, count, rows);
+    }
+
+    /// The block for whatever instructions the caller is compiled with.
+    #[inline(always)]
+    fn advance_batch_any(&self, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
         assert!(count <= BLOCK_STEPS && rows.len() <= self.n_out);
         assert!(rows.iter().all(|&r| r < self.n_out));
         let need = self.nw * BLOCK_STEPS;
@@ -316,8 +356,9 @@ impl BlockForm {
     /// `etad` hold the current input in their column 0, as [`advance`](Self::advance) reads them).
     pub fn observe(&self, ws: &mut BlockWorkspace, eta: &[f64], etad: &[f64], rows: &[usize]) {
         assert!(rows.len() <= self.n_out && rows.iter().all(|&r| r < self.n_out));
+        let states = halves_mut(&mut ws.states);
         for r in 0..self.lanes.rows {
-            ws.states[r * BLOCK_STEPS] = ws.w[r];
+            states[r * BLOCK_STEPS] = ws.w[r];
         }
         ws.count = 1;
         kernels::outputs(self, &mut [Run { ws, eta, etad }], 1, rows);

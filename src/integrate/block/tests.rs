@@ -24,7 +24,7 @@ impl Reference {
     fn step(&mut self, form: &BlockForm, eta: &[f64]) {
         let (ns, nw) = (form.ns, form.nw);
         let h = |i: usize, j: usize| {
-            form.h[(form.lanes.slot[i] / 2) * nw + j].lanes()[form.lanes.slot[i] % 2]
+            form.h[(form.lanes.slot[i] / 2) * nw + j].0[form.lanes.slot[i] % 2]
         };
         let p: Vec<f64> = (0..ns)
             .map(|i| (0..nw).fold(0.0, |s, j| s + h(i, j) * self.eta_prev[j]))
@@ -60,7 +60,7 @@ impl Reference {
                 .states
                 .iter()
                 .find(|t| t.0 == s / 2)
-                .map_or(0.0, |t| t.1.lanes()[s % 2])
+                .map_or(0.0, |t| t.1.0[s % 2])
         };
         let mut y = (0..form.ns).fold(0.0, |s, i| s + c(i) * self.w[i]);
         for &(j, rate, d) in &terms.inputs {
@@ -200,6 +200,65 @@ fn a_batch_gives_each_run_its_own_bits() {
                     );
                 }
             }
+        }
+    }
+}
+
+/// The block compiled with AVX (where the CPU has it, chosen at run time) and for the
+/// baseline give the same bits, states and every output, over blocks of odd and even counts
+/// (the products' tiles, their pairs of steps and the one-step tails), on the coach's modal
+/// and dense forms and a batch of two runs.
+#[test]
+fn run_time_instruction_choice_keeps_the_bits() {
+    let model = VehicleModel::load(&data("vehicles/coach.toml"), Some("bars-12hz")).unwrap();
+    let ss = StateSpace::new(model.system(), &model.outputs()).unwrap();
+    let disc = crate::integrate::exact::Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
+    for choice in [FormChoice::Auto, FormChoice::Dense] {
+        let form = block_form(&ss, &disc, choice);
+        let nw = form.nw;
+        let rows: Vec<usize> = (0..form.n_out).collect();
+        let input =
+            |r: usize, k: usize, j: usize| 1e-3 * ((k + 53 * r + 211 * j) as f64 * 0.017).sin();
+        let mut chosen: Vec<_> = (0..2).map(|_| form.workspace()).collect();
+        let mut baseline: Vec<_> = (0..2).map(|_| form.workspace()).collect();
+        let (mut eta, mut etad) = (vec![vec![0.0; nw * L]; 2], vec![vec![0.0; nw * L]; 2]);
+        let mut k0 = 0;
+        for block in 0..40 {
+            let count = [L, 1, 17, 16, 127, 33, 2][block % 7];
+            for r in 0..2 {
+                for j in 0..nw {
+                    for b in 0..count {
+                        eta[r][j * L + b] = input(r, k0 + b, j);
+                        etad[r][j * L + b] = input(r, k0 + b + 1, j) - input(r, k0 + b, j);
+                    }
+                }
+            }
+            fn runs<'a>(
+                wss: &'a mut [BlockWorkspace],
+                eta: &'a [Vec<f64>],
+                etad: &'a [Vec<f64>],
+            ) -> Vec<Run<'a>> {
+                wss.iter_mut()
+                    .zip(eta.iter().zip(etad))
+                    .map(|(ws, (eta, etad))| Run { ws, eta, etad })
+                    .collect()
+            }
+            form.advance_batch(&mut runs(&mut chosen, &eta, &etad), count, &rows);
+            let mut base = runs(&mut baseline, &eta, &etad);
+            form.advance_batch_baseline(&mut base, count, &rows);
+            for (a, b) in chosen.iter().zip(&baseline) {
+                let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&form.state(a)), bits(&form.state(b)), "block {block}");
+                for o in 0..form.n_out {
+                    assert_eq!(
+                        bits(a.output(o)),
+                        bits(b.output(o)),
+                        "{}: block {block}, output {o}",
+                        form.info().form
+                    );
+                }
+            }
+            k0 += count;
         }
     }
 }

@@ -68,11 +68,19 @@ fn bench(c: &mut Criterion) {
 
 /// The three positions' accumulators through a group, blocks of `BLOCK_STEPS` samples.
 fn grouped(x: &[Vec<f64>], wb_psd: bool) -> f64 {
+    grouped_with(x, wb_psd, true)
+}
+
+/// The group's run; `lockstep` false: the accumulators fed one by one (the reference).
+fn grouped_with(x: &[Vec<f64>], wb_psd: bool, lockstep: bool) -> f64 {
     let mut accs: Vec<ComfortAccumulator> = (0..x.len())
         .map(|_| ComfortAccumulator::new(FS).unwrap().with_wb_psd(wb_psd))
         .collect();
     let l = BLOCK_STEPS;
     let mut group = ComfortGroup::new(&mut accs, l);
+    if !lockstep {
+        group = group.one_by_one();
+    }
     let mut wb = vec![0.0; x.len() * l];
     let n = x[0].len();
     let mut k = 0;
@@ -111,6 +119,10 @@ fn run_path(c: &mut Criterion) {
     g.bench_function(
         "group blocks, without Wb PSD (a run without spectra)",
         |b| b.iter(|| black_box(grouped(&x, false))),
+    );
+    g.bench_function(
+        "group blocks, without Wb PSD, accumulators one by one (no lockstep)",
+        |b| b.iter(|| black_box(grouped_with(&x, false, false))),
     );
     g.finish();
 

@@ -178,6 +178,12 @@ impl Lane for L4 {
 }
 
 impl L4 {
+    /// `f(k)` in lane k < `N`, zero in the lanes beyond.
+    #[inline(always)]
+    pub(crate) fn first<const N: usize>(f: impl Fn(usize) -> f64) -> L4 {
+        L4(std::array::from_fn(|k| if k < N { f(k) } else { 0.0 }))
+    }
+
     /// `v`'s two lanes, twice: `[v₀, v₁, v₀, v₁]`, the coefficient of a [`V2`] row for two
     /// consecutive entries of the row seen through [`halves`].
     #[inline(always)]

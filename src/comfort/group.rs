@@ -20,6 +20,9 @@ pub struct ComfortGroup {
     /// The positions' raw-acceleration Welch accumulators, taken out of the accumulators
     /// while the group runs (`None` when one had none to give).
     welch: Option<(Vec<WelchAccumulator>, WelchLanes)>,
+    /// Whether the accumulators may take their blocks in lockstep (the reference path, one
+    /// by one, otherwise: benchmarks).
+    lockstep: bool,
 }
 
 impl ComfortGroup {
@@ -47,7 +50,16 @@ impl ComfortGroup {
             bank,
             max_block,
             welch,
+            lockstep: true,
         }
+    }
+
+    /// The group with the accumulators always fed one by one (what the lockstep path is
+    /// measured against; the same bits).
+    #[doc(hidden)]
+    pub fn one_by_one(mut self) -> ComfortGroup {
+        self.lockstep = false;
+        self
     }
 
     /// Adds one block: `a(i)` is position i's acceleration samples (m/s², all of one length
@@ -80,13 +92,39 @@ impl ComfortGroup {
             self.bank
                 .output(l, &mut self.weighted[l * m..l * m + count]);
         }
+        let w = |l: usize| &self.weighted[l * m..l * m + count];
+        // Every sample finite and the positions' 5-s windows in step (as they are unless a
+        // sample was not finite): the accumulators in lockstep, the same bits.
+        let together = self.lockstep
+            && cc.is_none()
+            && (1..=4).contains(&np)
+            && accs.iter().all(|acc| acc.in_step(&accs[0]))
+            && (0..np).all(|i| a(i).iter().all(|x| x.is_finite()));
+        if together {
+            fn go<'a, 'b, const N: usize>(
+                accs: &mut [ComfortAccumulator],
+                a: &impl Fn(usize) -> &'a [f64],
+                w: &impl Fn(usize) -> &'b [f64],
+            ) {
+                let ws = std::array::from_fn(|i| [w(3 * i), w(3 * i + 1), w(3 * i + 2)]);
+                ComfortAccumulator::push_filtered_together::<N>(accs, std::array::from_fn(a), ws);
+            }
+            match np {
+                1 => go::<1>(accs, &a, &w),
+                2 => go::<2>(accs, &a, &w),
+                3 => go::<3>(accs, &a, &w),
+                _ => go::<4>(accs, &a, &w),
+            }
+        }
         for (i, acc) in accs.iter_mut().enumerate() {
-            let w = |f: usize| &self.weighted[(3 * i + f) * m..(3 * i + f) * m + count];
+            let w = |f: usize| w(3 * i + f);
             let cc_i = cc
                 .as_deref_mut()
                 .map(|c| &mut c[i * stride..i * stride + count]);
             let ai = a(i);
-            acc.push_filtered(ai, [w(0), w(1), w(2)], cc_i);
+            if !together {
+                acc.push_filtered(ai, [w(0), w(1), w(2)], cc_i);
+            }
             for ((v, &x), &y) in wb[i * stride..i * stride + count]
                 .iter_mut()
                 .zip(ai)
@@ -117,10 +155,28 @@ impl ComfortGroup {
 mod tests {
     use super::*;
 
+    /// The group against each accumulator alone, bit for bit: with `Cc(t)` asked for (the
+    /// accumulators one by one), without (in lockstep), for one to four positions, over uneven
+    /// blocks that cross the 5-s blocks and the window's wrap; and with a non-finite sample at
+    /// one position (that block, and every later one with the windows out of step, one by one).
     #[test]
     fn group_gives_the_bits_of_each_accumulator_alone() {
+        for (np, with_cc, bad) in [
+            (3, true, None),
+            (3, false, None),
+            (1, false, None),
+            (4, false, None),
+            (3, false, Some((1, 7_000))),
+            (2, true, Some((0, 300))),
+        ] {
+            check_group(np, with_cc, bad);
+        }
+    }
+
+    /// One case of the test above; `bad`: (position, sample) made NaN.
+    fn check_group(np: usize, with_cc: bool, bad: Option<(usize, usize)>) {
         let fs = 1000.0;
-        let np = 3;
+        let what = format!("{np} positions, Cc {with_cc}, bad {bad:?}");
         let mut alone: Vec<ComfortAccumulator> = (0..np)
             .map(|_| ComfortAccumulator::new(fs).unwrap())
             .collect();
@@ -128,10 +184,16 @@ mod tests {
         let l = 128;
         let mut group = ComfortGroup::new(&mut grouped, l);
         let signal = |i: usize, k: usize| {
+            if bad == Some((i, k)) {
+                return f64::NAN;
+            }
             let t = k as f64 / fs;
             (2.0 * std::f64::consts::PI * (1.0 + i as f64) * t).sin()
                 + 0.2 * ((k * 7919 + i * 104_729) % 1000) as f64 / 1000.0
         };
+        // The weighted samples of a position with a non-finite sample differ after it (the
+        // bank's lane carries the NaN, the filter alone skips it): compared before it only.
+        let compared = |i: usize, k: usize| bad.is_none_or(|(j, kb)| i != j || k < kb);
         let total = 12_345;
         let (mut wb, mut cc) = (vec![0.0; np * l], vec![0.0; np * l]);
         let (mut wb1, mut cc1) = (vec![0.0; l], vec![0.0; l]);
@@ -141,26 +203,38 @@ mod tests {
             let block: Vec<Vec<f64>> = (0..np)
                 .map(|i| (k0..k0 + count).map(|k| signal(i, k)).collect())
                 .collect();
-            group.push_block(&mut grouped, |i| &block[i], &mut wb, Some(&mut cc), l);
+            let cc_g = with_cc.then_some(&mut cc[..]);
+            group.push_block(&mut grouped, |i| &block[i], &mut wb, cc_g, l);
             for (i, acc) in alone.iter_mut().enumerate() {
-                acc.push_block(&block[i], &mut wb1[..count], Some(&mut cc1[..count]));
-                for b in 0..count {
-                    assert_eq!(wb[i * l + b].to_bits(), wb1[b].to_bits());
-                    assert_eq!(cc[i * l + b].to_bits(), cc1[b].to_bits());
+                let cc_a = with_cc.then_some(&mut cc1[..count]);
+                acc.push_block(&block[i], &mut wb1[..count], cc_a);
+                for b in (0..count).filter(|&b| compared(i, k0 + b)) {
+                    assert_eq!(wb[i * l + b].to_bits(), wb1[b].to_bits(), "{what}");
+                    if with_cc {
+                        assert_eq!(cc[i * l + b].to_bits(), cc1[b].to_bits(), "{what}");
+                    }
                 }
             }
             k0 += count;
         }
         group.finish(&mut grouped);
-        for (g, a) in grouped.iter_mut().zip(&mut alone) {
-            assert_eq!(g.push(0.5).to_bits(), a.push(0.5).to_bits());
+        for (i, (g, a)) in grouped.iter_mut().zip(&mut alone).enumerate() {
+            if bad.is_some_and(|(j, _)| j == i) {
+                assert!(g.finish().is_err() && a.finish().is_err(), "{what}");
+                continue;
+            }
+            assert_eq!(g.push(0.5).to_bits(), a.push(0.5).to_bits(), "{what}");
             let (rg, ra) = (g.finish().unwrap(), a.finish().unwrap());
-            assert_eq!(rg.n_mvz.to_bits(), ra.n_mvz.to_bits());
-            assert_eq!(rg.a_w_iso.to_bits(), ra.a_w_iso.to_bits());
-            assert_eq!(rg.wz.to_bits(), ra.wz.to_bits());
-            assert_eq!(rg.psd, ra.psd);
-            assert_eq!(rg.psd_wb, ra.psd_wb);
-            assert_eq!(rg.block_rms_wb_m_s2, ra.block_rms_wb_m_s2);
+            assert_eq!(rg.rms_m_s2.to_bits(), ra.rms_m_s2.to_bits(), "{what}");
+            assert_eq!(rg.n_mvz.to_bits(), ra.n_mvz.to_bits(), "{what}");
+            assert_eq!(rg.a_w_iso.to_bits(), ra.a_w_iso.to_bits(), "{what}");
+            assert_eq!(rg.wz.to_bits(), ra.wz.to_bits(), "{what}");
+            assert_eq!(rg.psd, ra.psd, "{what}");
+            assert_eq!(rg.psd_wb, ra.psd_wb, "{what}");
+            assert_eq!(rg.block_rms_wb_m_s2, ra.block_rms_wb_m_s2, "{what}");
+            assert_eq!(rg.cc_max_m_s2, ra.cc_max_m_s2, "{what}");
+            assert_eq!(rg.rms_wb_m_s2.to_bits(), ra.rms_wb_m_s2.to_bits(), "{what}");
+            assert_eq!(g.continuous_comfort(), a.continuous_comfort(), "{what}");
         }
     }
 }

@@ -8,6 +8,21 @@
 //! [`push_slice`](FiveSecondWindows::push_slice) takes a run of them, a run up to the next block
 //! or ring boundary at a time, with the same additions in the same order (the same bits).
 
+use crate::lanes::L4;
+
+/// Entry `b` of `N` rings in lockstep: each ring's squared sample `x²` (lane k of `x` for ring
+/// k) replaces the entry, the running sums `sum` gain `x² − entry`, as in
+/// [`FiveSecondWindows::push`].
+#[inline(always)]
+fn ring_update<const N: usize>(rings: &mut [&mut [f64]; N], b: usize, x: L4, sum: L4) -> L4 {
+    let x2 = x * x;
+    let r = L4::first::<N>(|k| rings[k][b]);
+    for (ring, &x2) in rings.iter_mut().zip(&x2.0) {
+        ring[b] = x2;
+    }
+    sum + (x2 - r)
+}
+
 /// Consecutive 5-s blocks and the 5-s moving window of a squared weighted signal (m²/s⁴ per
 /// sample). Memory: the block rms list (8 bytes per block) and a ring of one block's samples.
 #[derive(Debug, Clone)]
@@ -135,6 +150,94 @@ impl FiveSecondWindows {
         }
     }
 
+    /// Whether `other` is at the same point of its blocks and window as this one (the same
+    /// lengths, fill, ring position), so that the two can take samples in lockstep.
+    pub(crate) fn in_step(&self, other: &FiveSecondWindows) -> bool {
+        (self.len, self.block_fill, self.ring_pos, self.ring_full)
+            == (other.len, other.block_fill, other.ring_pos, other.ring_full)
+    }
+
+    /// [`push_slice`](Self::push_slice) without `Cc(t)` on `N` ≤ 4 windows [in
+    /// step](Self::in_step), window k taking `w[k]` (all of one length): the windows' sums in
+    /// the lanes of an [`L4`], so that their chains of additions overlap (one window's
+    /// alone waits on each addition). Each lane performs exactly the operations of its window's
+    /// `push_slice` (the same bits); the windows stay in step.
+    pub(crate) fn push_slices_in_step<const N: usize>(
+        win: &mut [&mut FiveSecondWindows; N],
+        w: [&[f64]; N],
+    ) {
+        const { assert!(N >= 1 && N <= 4) };
+        let n = w[0].len();
+        assert!(w.iter().all(|w| w.len() == n));
+        assert!(win.iter().all(|x| x.in_step(win[0])));
+        let len = win[0].len;
+        let sample = |b: usize| L4::first::<N>(|k| w[k][b]);
+        // Consecutive blocks, a run up to the next block boundary at a time.
+        let mut off = 0;
+        while off < n {
+            let take = (n - off).min(len - win[0].block_fill);
+            let mut s = L4::first::<N>(|k| win[k].block_sum);
+            for b in off..off + take {
+                let x = sample(b);
+                s = s + x * x;
+            }
+            for (k, x) in win.iter_mut().enumerate() {
+                x.block_sum = s.0[k];
+                x.block_fill += take;
+                if x.block_fill == len {
+                    x.close_block();
+                }
+            }
+            off += take;
+        }
+        // The moving window, a run up to the ring's end at a time.
+        let mut off = 0;
+        while off < n {
+            let pos = win[0].ring_pos;
+            let take = (n - off).min(len - pos);
+            let wraps = pos + take == len;
+            let plain = if wraps { take - 1 } else { take };
+            let full = win[0].ring_full;
+            let mut sum = L4::first::<N>(|k| win[k].ring_sum);
+            let mut max = L4::first::<N>(|k| win[k].max_sq);
+            let mut rings = win.each_mut().map(|x| &mut x.ring[..]);
+            let ring = &mut rings;
+            if full {
+                for b in 0..plain {
+                    sum = ring_update(ring, pos + b, sample(off + b), sum);
+                    for (m, &s) in max.0.iter_mut().zip(&sum.0) {
+                        if s > *m {
+                            *m = s;
+                        }
+                    }
+                }
+            } else {
+                for b in 0..plain {
+                    sum = ring_update(ring, pos + b, sample(off + b), sum);
+                }
+            }
+            if wraps {
+                // The sample that fills the ring; the sum is then recomputed (`wrap_ring`,
+                // the windows' sums side by side) and compared with the maximum.
+                ring_update(ring, pos + plain, sample(off + plain), sum);
+                sum = (0..len).fold(L4([0.0; 4]), |total, b| {
+                    total + L4::first::<N>(|k| ring[k][b])
+                });
+            }
+            for (k, x) in win.iter_mut().enumerate() {
+                (x.ring_sum, x.max_sq) = (sum.0[k], max.0[k]);
+                x.ring_pos += take;
+                if wraps {
+                    (x.ring_pos, x.ring_full) = (0, true);
+                    if x.ring_sum > x.max_sq {
+                        x.max_sq = x.ring_sum;
+                    }
+                }
+            }
+            off += take;
+        }
+    }
+
     /// Closes the current block: its rms goes to the list.
     fn close_block(&mut self) {
         self.blocks.push((self.block_sum / self.len as f64).sqrt());
@@ -147,7 +250,8 @@ impl FiveSecondWindows {
     fn wrap_ring(&mut self) {
         self.ring_pos = 0;
         self.ring_full = true;
-        self.ring_sum = self.ring.iter().sum();
+        // From +0 in order (as `push_slices_in_step` sums the windows side by side).
+        self.ring_sum = self.ring.iter().fold(0.0, |s, &x| s + x);
     }
 
     /// Current `Cc(t)`: rms over the last 5 s, m/s²; `None` before a full window.

@@ -30,6 +30,7 @@ use rustfft::Fft;
 use rustfft::num_complex::Complex64;
 
 use crate::error::Invalid;
+use crate::lanes::Lane;
 use crate::signal::SignalError;
 use crate::signal::fft::{Cx, L4, LaneFft};
 
@@ -275,13 +276,13 @@ impl WelchAccumulator {
     /// `|X|²` of the transformed segment in `output` added to the sum; the overlap moves to
     /// the front of `buf`.
     fn add_periodogram(&mut self) {
-        if self.twiddles.is_empty() {
-            for (s, c) in self.sum.iter_mut().zip(&self.output) {
-                *s += c.norm_sqr();
-            }
-        } else {
-            split_into(&self.output, &self.twiddles, &mut self.sum);
-        }
+        let output = &self.output;
+        add_transform(|m| output[m], &self.twiddles, &mut self.sum);
+        self.next_segment();
+    }
+
+    /// The segment is counted; the overlap moves to the front of `buf`.
+    fn next_segment(&mut self) {
         let keep = self.nperseg - self.hop;
         self.buf.copy_within(self.hop.., 0);
         self.fill = keep;
@@ -390,21 +391,38 @@ impl WelchLanes {
         let Transform::Lanes(plan) = group[0].fft.clone() else {
             unreachable!("accumulators in step transform in lanes")
         };
-        for a in group.iter_mut() {
-            a.window_segment();
+        // Lane l reads accumulator l's segment (the lanes past the group, the last one's:
+        // computed and left unread).
+        let last = group.len() - 1;
+        let x = |l: usize, i: usize| group[l.min(last)].buf[i];
+        let n = group[0].nperseg;
+        // The segments' means side by side, each lane's sum from −0 in order (as `f64`'s
+        // `Sum`, which `window_segment` uses).
+        let mut total = L4([-0.0; 4]);
+        for i in 0..n {
+            total = total + L4(std::array::from_fn(|l| x(l, i)));
         }
+        let mean = total / L4::splat(n as f64);
+        // Mean removed and windowed straight into the lanes, as `window_segment` (packed in
+        // pairs when `nperseg` is even).
+        let window = &group[0].window;
+        let packed = !group[0].twiddles.is_empty();
         for (m, d) in self.data.iter_mut().enumerate() {
-            for (l, a) in group.iter().enumerate() {
-                d.re.0[l] = a.output[m].re;
-                d.im.0[l] = a.output[m].im;
+            let lanes = |i: usize| L4(std::array::from_fn(|l| x(l, i)));
+            if packed {
+                d.re = (lanes(2 * m) - mean) * L4::splat(window[2 * m]);
+                d.im = (lanes(2 * m + 1) - mean) * L4::splat(window[2 * m + 1]);
+            } else {
+                d.re = (lanes(m) - mean) * L4::splat(window[m]);
+                d.im = L4([0.0; 4]);
             }
         }
         plan.process4(&mut self.data, &mut self.work);
+        let data = &self.data;
         for (l, a) in group.iter_mut().enumerate() {
-            for (o, d) in a.output.iter_mut().zip(&self.data) {
-                *o = Complex64::new(d.re.0[l], d.im.0[l]);
-            }
-            a.add_periodogram();
+            let z = |m: usize| Complex64::new(data[m].re.0[l], data[m].im.0[l]);
+            add_transform(z, &a.twiddles, &mut a.sum);
+            a.next_segment();
         }
     }
 }
@@ -450,6 +468,19 @@ pub fn push_slices_together<'x>(
     }
 }
 
+/// `|X|²` of a transformed segment `z(m)` (as [`WelchAccumulator`]'s `output` holds it) added
+/// to `sum`: directly, or through the split of a packed real transform (`tw` not empty).
+#[inline(always)]
+fn add_transform(z: impl Fn(usize) -> Complex64, tw: &[Complex64], sum: &mut [f64]) {
+    if tw.is_empty() {
+        for (m, s) in sum.iter_mut().enumerate() {
+            *s += z(m).norm_sqr();
+        }
+    } else {
+        split_into(z, tw, sum);
+    }
+}
+
 /// `z` as [`Cx`] values, in place.
 fn as_cx(z: &mut [Complex64]) -> &mut [Cx<f64>] {
     // SAFETY: `Complex<f64>` and `Cx<f64>` are both `#[repr(C)]` structs of two `f64` fields
@@ -465,8 +496,9 @@ fn as_cx(z: &mut [Complex64]) -> &mut [Cx<f64>] {
 /// Bins k and h − k share their pair: `E_{h−k} = Ē_k`, `O_{h−k} = Ō_k` exactly (the sums are
 /// the same two numbers added, conjugation and the halving are exact), so each pair's `E` and
 /// `O` are formed once.
-fn split_into(z: &[Complex64], tw: &[Complex64], sum: &mut [f64]) {
-    let h = z.len();
+#[inline(always)]
+fn split_into(z: impl Fn(usize) -> Complex64, tw: &[Complex64], sum: &mut [f64]) {
+    let h = sum.len() - 1;
     let (sum, tw) = (&mut sum[..=h], &tw[..=h]);
     let half = |zk: Complex64, zc: Complex64| {
         let e = (zk + zc) * 0.5;
@@ -475,17 +507,17 @@ fn split_into(z: &[Complex64], tw: &[Complex64], sum: &mut [f64]) {
         (e, Complex64::new(d.im, -d.re))
     };
     // k = 0 and k = h pair Z_0 with itself.
-    let (e, o) = half(z[0], z[0].conj());
+    let (e, o) = half(z(0), z(0).conj());
     sum[0] += (e + tw[0] * o).norm_sqr();
     sum[h] += (e + tw[h] * o).norm_sqr();
     for k in 1..h.div_ceil(2) {
-        let (e, o) = half(z[k], z[h - k].conj());
+        let (e, o) = half(z(k), z(h - k).conj());
         sum[k] += (e + tw[k] * o).norm_sqr();
         sum[h - k] += (e.conj() + tw[h - k] * o.conj()).norm_sqr();
     }
     if h.is_multiple_of(2) && h > 0 {
         let m = h / 2;
-        let (e, o) = half(z[m], z[m].conj());
+        let (e, o) = half(z(m), z(m).conj());
         sum[m] += (e + tw[m] * o).norm_sqr();
     }
 }

@@ -202,7 +202,7 @@ fn fft(c: &mut Criterion) {
     let mut work4 = four.clone();
     g.bench_function(
         "signal::fft, 2500 points, four sequences in lockstep",
-        |b| b.iter(|| lane.process4(black_box(&mut four), &mut work4)),
+        |b| b.iter(|| black_box(lane.process4(black_box(&mut four), &mut work4)[0])),
     );
     g.finish();
 }

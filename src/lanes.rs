@@ -7,7 +7,7 @@
 //! array, is the same idea for code that is also compiled with AVX (the filter bank, the
 //! lockstep FFT).
 
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Two lanes. On x86_64 an SSE2 register (the baseline, no run-time selection), so that the
 /// compiler keeps the lanes together rather than pairing other values; elsewhere an aligned
@@ -70,6 +70,16 @@ macro_rules! lane_operators {
 
 lane_operators!(Add add, Sub sub, Mul mul, Div div);
 
+impl Neg for V2 {
+    type Output = V2;
+    /// IEEE negation (the sign flipped) lane by lane.
+    #[inline(always)]
+    fn neg(self) -> V2 {
+        let [a, b] = self.lanes();
+        V2::new(-a, -b)
+    }
+}
+
 #[cfg(target_arch = "x86_64")]
 mod imp {
     use std::arch::x86_64::{
@@ -128,7 +138,12 @@ mod imp {
 /// The arithmetic shared by [`f64`], [`V2`] and [`L4`]: code generic over it computes each
 /// lane with the operations it performs on one `f64`.
 pub(crate) trait Lane:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
 {
     /// `x` in every lane.
     fn splat(x: f64) -> Self;
@@ -169,6 +184,15 @@ macro_rules! l4_operators {
 }
 
 l4_operators!(Add add +, Sub sub -, Mul mul *, Div div /);
+
+impl Neg for L4 {
+    type Output = L4;
+    /// IEEE negation (the sign flipped) lane by lane.
+    #[inline(always)]
+    fn neg(self) -> L4 {
+        L4(self.0.map(|x| -x))
+    }
+}
 
 impl Lane for L4 {
     #[inline(always)]

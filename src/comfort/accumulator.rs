@@ -233,47 +233,44 @@ impl ComfortAccumulator {
     }
 
     /// [`push_filtered`](Self::push_filtered) without `Cc(t)` on each of `accs` (`N` ≤ 4 of
-    /// them, their 5-s windows in step), accumulator k taking `a[k]` and `w[k]` (Wb, Wk,
-    /// B_S), every sample finite, all of one length: the accumulators' sums and 5-s windows in
-    /// the lanes of an [`L4`], so that their chains of additions overlap. Each lane performs
-    /// exactly the operations of its accumulator alone (the same bits).
+    /// them, their 5-s windows in step), accumulator k taking `a[k]` and its Wb-weighted
+    /// samples `wb[k]`, every sample finite, all of one length; `add_weighted_squares` adds
+    /// the squares of each one's Wb, Wk and B_S samples, in order, to the sums it is given
+    /// (accumulator k's at `[k]`, from their current values). The accumulators' sums and 5-s
+    /// windows in the lanes of an [`L4`], so that their chains of additions overlap. Each lane
+    /// performs exactly the operations of its accumulator alone (the same bits).
     pub(crate) fn push_filtered_together<const N: usize>(
         accs: &mut [ComfortAccumulator],
         a: [&[f64]; N],
-        w: [[&[f64]; 3]; N],
+        wb: [&[f64]; N],
+        add_weighted_squares: impl FnOnce(&mut [[f64; 3]; N]),
     ) {
         let accs: &mut [ComfortAccumulator; N] = accs.try_into().expect("N accumulators");
         let n = a[0].len();
-        assert!((0..N).all(|k| a[k].len() == n && w[k].iter().all(|w| w.len() == n)));
+        assert!((0..N).all(|k| a[k].len() == n && wb[k].len() == n));
         let mut s = L4::first::<N>(|k| accs[k].sum_sq);
-        let mut s_wb = L4::first::<N>(|k| accs[k].sum_sq_wb);
-        let mut s_wk = L4::first::<N>(|k| accs[k].sum_sq_wk);
-        let mut s_bs = L4::first::<N>(|k| accs[k].sum_sq_bs);
+        #[allow(clippy::needless_range_loop)] // one sample index over the N slices
         for i in 0..n {
             let x = L4::first::<N>(|k| a[k][i]);
-            let (wb, wk, bs) = (
-                L4::first::<N>(|k| w[k][0][i]),
-                L4::first::<N>(|k| w[k][1][i]),
-                L4::first::<N>(|k| w[k][2][i]),
-            );
             s = s + x * x;
-            s_wb = s_wb + wb * wb;
-            s_wk = s_wk + wk * wk;
-            s_bs = s_bs + bs * bs;
         }
+        let mut sums = accs
+            .each_ref()
+            .map(|acc| [acc.sum_sq_wb, acc.sum_sq_wk, acc.sum_sq_bs]);
+        add_weighted_squares(&mut sums);
         for (k, acc) in accs.iter_mut().enumerate() {
-            (acc.sum_sq, acc.sum_sq_wb, acc.sum_sq_wk, acc.sum_sq_bs) =
-                (s.0[k], s_wb.0[k], s_wk.0[k], s_bs.0[k]);
+            acc.sum_sq = s.0[k];
+            [acc.sum_sq_wb, acc.sum_sq_wk, acc.sum_sq_bs] = sums[k];
             acc.n += n as u64;
         }
         let mut win = accs.each_mut().map(|acc| &mut acc.windows);
-        FiveSecondWindows::push_slices_in_step(&mut win, w.map(|w| w[0]));
+        FiveSecondWindows::push_slices_in_step(&mut win, wb);
         for (k, acc) in accs.iter_mut().enumerate() {
             if let Some(welch) = acc.welch_raw.as_mut() {
                 welch.push_slice(a[k]);
             }
             if let Some(welch) = acc.welch_wb.as_mut() {
-                welch.push_slice(w[k][0]);
+                welch.push_slice(wb[k]);
             }
         }
     }

@@ -81,56 +81,65 @@ impl ComfortGroup {
         let np = accs.len();
         let count = if np == 0 { 0 } else { a(0).len() };
         assert!(count <= self.max_block && count <= stride);
-        for i in 0..np {
-            for f in 0..3 {
-                self.bank.set_input(3 * i + f, a(i));
-            }
-        }
+        self.bank.set_inputs(|l| a(l / 3));
         self.bank.process_block(count);
-        let m = self.max_block;
-        for l in 0..3 * np {
-            self.bank
-                .output(l, &mut self.weighted[l * m..l * m + count]);
-        }
-        let w = |l: usize| &self.weighted[l * m..l * m + count];
         // Every sample finite and the positions' 5-s windows in step (as they are unless a
-        // sample was not finite): the accumulators in lockstep, the same bits.
+        // sample was not finite): the accumulators in lockstep, reading the bank's lanes
+        // directly; the same bits.
         let together = self.lockstep
             && cc.is_none()
             && (1..=4).contains(&np)
             && accs.iter().all(|acc| acc.in_step(&accs[0]))
             && (0..np).all(|i| a(i).iter().all(|x| x.is_finite()));
         if together {
-            fn go<'a, 'b, const N: usize>(
+            for i in 0..np {
+                self.bank
+                    .output(3 * i, &mut wb[i * stride..i * stride + count]);
+            }
+            let (bank, wb) = (&self.bank, &*wb);
+            fn go<'a, const N: usize>(
                 accs: &mut [ComfortAccumulator],
                 a: &impl Fn(usize) -> &'a [f64],
-                w: &impl Fn(usize) -> &'b [f64],
+                wb: &[f64],
+                stride: usize,
+                bank: &FilterBank,
             ) {
-                let ws = std::array::from_fn(|i| [w(3 * i), w(3 * i + 1), w(3 * i + 2)]);
-                ComfortAccumulator::push_filtered_together::<N>(accs, std::array::from_fn(a), ws);
+                let count = a(0).len();
+                let wb = std::array::from_fn(|i| &wb[i * stride..i * stride + count]);
+                ComfortAccumulator::push_filtered_together::<N>(
+                    accs,
+                    std::array::from_fn(a),
+                    wb,
+                    |sums| bank.add_squares(count, sums.as_flattened_mut()),
+                );
             }
             match np {
-                1 => go::<1>(accs, &a, &w),
-                2 => go::<2>(accs, &a, &w),
-                3 => go::<3>(accs, &a, &w),
-                _ => go::<4>(accs, &a, &w),
+                1 => go::<1>(accs, &a, wb, stride, bank),
+                2 => go::<2>(accs, &a, wb, stride, bank),
+                3 => go::<3>(accs, &a, wb, stride, bank),
+                _ => go::<4>(accs, &a, wb, stride, bank),
             }
-        }
-        for (i, acc) in accs.iter_mut().enumerate() {
-            let w = |f: usize| w(3 * i + f);
-            let cc_i = cc
-                .as_deref_mut()
-                .map(|c| &mut c[i * stride..i * stride + count]);
-            let ai = a(i);
-            if !together {
+        } else {
+            let m = self.max_block;
+            for l in 0..3 * np {
+                self.bank
+                    .output(l, &mut self.weighted[l * m..l * m + count]);
+            }
+            let w = |l: usize| &self.weighted[l * m..l * m + count];
+            for (i, acc) in accs.iter_mut().enumerate() {
+                let w = |f: usize| w(3 * i + f);
+                let cc_i = cc
+                    .as_deref_mut()
+                    .map(|c| &mut c[i * stride..i * stride + count]);
+                let ai = a(i);
                 acc.push_filtered(ai, [w(0), w(1), w(2)], cc_i);
-            }
-            for ((v, &x), &y) in wb[i * stride..i * stride + count]
-                .iter_mut()
-                .zip(ai)
-                .zip(w(0))
-            {
-                *v = if x.is_finite() { y } else { f64::NAN };
+                for ((v, &x), &y) in wb[i * stride..i * stride + count]
+                    .iter_mut()
+                    .zip(ai)
+                    .zip(w(0))
+                {
+                    *v = if x.is_finite() { y } else { f64::NAN };
+                }
             }
         }
         if let Some((welch, lanes)) = self.welch.as_mut() {

@@ -138,6 +138,10 @@ pub struct FilterBank {
     lanes: usize,
     /// `(chunk, slot)` of each lane.
     place: Vec<(usize, usize)>,
+    /// The lane in each chunk's slots (`None`: padding).
+    lane_at: Vec<[Option<usize>; W]>,
+    /// A block of zeros: the padding slots' input.
+    zeros: Vec<f64>,
     chunks: Vec<Chunk>,
     max_block: usize,
     /// Chunk-major block buffer: chunk c's sample b at `buf[c·max_block + b]`.
@@ -182,9 +186,15 @@ impl FilterBank {
             }
             chunks.push(chunk);
         }
+        let mut lane_at = vec![[None; W]; chunks.len()];
+        for (l, &(c, k)) in place.iter().enumerate() {
+            lane_at[c][k] = Some(l);
+        }
         FilterBank {
             lanes,
             place,
+            lane_at,
+            zeros: vec![0.0; max_block],
             buf: vec![V([0.0; W]); chunks.len() * max_block],
             chunks,
             max_block,
@@ -258,6 +268,48 @@ impl FilterBank {
         let m = self.max_block;
         for (chunk, x) in self.chunks.iter_mut().zip(self.buf.chunks_exact_mut(m)) {
             chunk.process(&mut x[..count]);
+        }
+    }
+
+    /// Sets every lane's input for the next [`process_block`](Self::process_block): lane l
+    /// takes `x(l)` (all of one length ≤ `max_block`), padding lanes zero. What
+    /// [`set_input`](Self::set_input) on each lane does, a chunk's four values a store.
+    pub fn set_inputs<'x>(&mut self, x: impl Fn(usize) -> &'x [f64]) {
+        let count = if self.lanes == 0 { 0 } else { x(0).len() };
+        assert!(count <= self.max_block);
+        let m = self.max_block;
+        let zeros = &self.zeros[..count];
+        for (c, chunk) in self.buf.chunks_exact_mut(m).enumerate() {
+            let lane: [&[f64]; W] = std::array::from_fn(|k| {
+                self.lane_at[c][k].map_or(zeros, |l| {
+                    let x = x(l);
+                    assert_eq!(x.len(), count, "lane {l}: one length for all");
+                    x
+                })
+            });
+            for (b, v) in chunk[..count].iter_mut().enumerate() {
+                *v = V(std::array::from_fn(|k| lane[k][b]));
+            }
+        }
+    }
+
+    /// Adds the squares of each lane's output of the last
+    /// [`process_block`](Self::process_block) (its first `count` samples) to `sums[l]`, in
+    /// order, as `s += y·y` sample by sample would: a chunk's four sums in one register.
+    pub fn add_squares(&self, count: usize, sums: &mut [f64]) {
+        assert!(count <= self.max_block && sums.len() == self.lanes);
+        let m = self.max_block;
+        for (c, chunk) in self.buf.chunks_exact(m).enumerate() {
+            let at = &self.lane_at[c];
+            let mut s = V(std::array::from_fn(|k| at[k].map_or(0.0, |l| sums[l])));
+            for &v in &chunk[..count] {
+                s = s + v * v;
+            }
+            for (k, l) in at.iter().enumerate() {
+                if let Some(l) = *l {
+                    sums[l] = s.0[k];
+                }
+            }
         }
     }
 

@@ -154,21 +154,26 @@ impl LaneFft {
     }
 
     /// [`process`](Self::process) on four lanes, compiled with AVX where the CPU has it (the
-    /// same operations per lane, so the same bits; Rust does not fuse multiply–adds).
-    pub fn process4(&self, data: &mut [Cx<L4>], work: &mut [Cx<L4>]) {
+    /// same operations per lane, so the same bits; Rust does not fuse multiply–adds). The
+    /// transform is left where the last pass wrote it, `data` or `work` (no copy back):
+    /// returned.
+    pub fn process4<'a>(&self, data: &'a mut [Cx<L4>], work: &'a mut [Cx<L4>]) -> &'a [Cx<L4>] {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
+        let in_work = if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: AVX is present.
-            unsafe { self.process4_avx(data, work) };
-            return;
-        }
-        self.process(data, work);
+            unsafe { self.process4_avx(data, work) }
+        } else {
+            self.passes(data, work)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let in_work = self.passes(data, work);
+        if in_work { work } else { data }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    fn process4_avx(&self, data: &mut [Cx<L4>], work: &mut [Cx<L4>]) {
-        self.process(data, work);
+    fn process4_avx(&self, data: &mut [Cx<L4>], work: &mut [Cx<L4>]) -> bool {
+        self.passes(data, work)
     }
 
     /// [`process`](Self::process) on one sequence (not inlined: one copy of the code).
@@ -179,6 +184,15 @@ impl LaneFft {
     /// The transform of `data` (length n), in place; `work` is scratch of the same length.
     #[inline(always)]
     pub(crate) fn process<T: Lane>(&self, data: &mut [Cx<T>], work: &mut [Cx<T>]) {
+        if self.passes(data, work) {
+            data.copy_from_slice(work);
+        }
+    }
+
+    /// The passes of the transform of `data`, alternating between `data` and `work`: true
+    /// when the last wrote `work` (an odd number of passes).
+    #[inline(always)]
+    fn passes<T: Lane>(&self, data: &mut [Cx<T>], work: &mut [Cx<T>]) -> bool {
         let n = self.n;
         assert!(data.len() == n && work.len() == n, "buffers of length {n}");
         let mut stride = 1;
@@ -198,9 +212,7 @@ impl LaneFft {
             stride *= pass.radix;
             in_data = !in_data;
         }
-        if !in_data {
-            data.copy_from_slice(work);
-        }
+        !in_data
     }
 }
 
@@ -364,8 +376,16 @@ mod tests {
                     im: L4(std::array::from_fn(|l| xs[l][i].1)),
                 })
                 .collect();
+            // `process4` (AVX where present, the result where the last pass left it) against
+            // the baseline compilation of `process` on the same lanes.
+            let (mut data4, mut work4) = (lanes.clone(), lanes.clone());
+            let chosen = plan.process4(&mut data4, &mut work4).to_vec();
             let mut work = lanes.clone();
             plan.process(&mut lanes, &mut work);
+            for (a, b) in chosen.iter().zip(&lanes) {
+                assert_eq!(a.re.0.map(f64::to_bits), b.re.0.map(f64::to_bits), "n {n}");
+                assert_eq!(a.im.0.map(f64::to_bits), b.im.0.map(f64::to_bits), "n {n}");
+            }
             for (l, x) in xs.iter().enumerate() {
                 let mut one: Vec<Cx<f64>> = x.iter().map(|&(re, im)| Cx { re, im }).collect();
                 let mut w = one.clone();

@@ -387,41 +387,82 @@ impl WelchLanes {
     /// The complete segments of up to four accumulators in step, transformed together, each
     /// lane with the operations of [`WelchAccumulator::segment`] (the same bits).
     fn segments(&mut self, group: &mut [WelchAccumulator]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: AVX is present.
+            unsafe { self.segments_avx(group) };
+            return;
+        }
+        self.segments_any(group);
+    }
+
+    /// [`segments_any`](Self::segments_any) compiled with AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn segments_avx(&mut self, group: &mut [WelchAccumulator]) {
+        self.segments_any(group);
+    }
+
+    /// [`segments`](Self::segments) for whatever instructions the caller is compiled with
+    /// (the transform itself chooses for itself).
+    #[inline(always)]
+    fn segments_any(&mut self, group: &mut [WelchAccumulator]) {
         debug_assert!(!group.is_empty() && group.len() <= 4);
         let Transform::Lanes(plan) = group[0].fft.clone() else {
             unreachable!("accumulators in step transform in lanes")
         };
         // Lane l reads accumulator l's segment (the lanes past the group, the last one's:
         // computed and left unread).
-        let last = group.len() - 1;
-        let x = |l: usize, i: usize| group[l.min(last)].buf[i];
         let n = group[0].nperseg;
+        let last = group.len() - 1;
+        let bufs: [&[f64]; 4] = std::array::from_fn(|l| &group[l.min(last)].buf[..n]);
+        let x = |i: usize| L4(std::array::from_fn(|l| bufs[l][i]));
         // The segments' means side by side, each lane's sum from −0 in order (as `f64`'s
         // `Sum`, which `window_segment` uses).
         let mut total = L4([-0.0; 4]);
         for i in 0..n {
-            total = total + L4(std::array::from_fn(|l| x(l, i)));
+            total = total + x(i);
         }
         let mean = total / L4::splat(n as f64);
         // Mean removed and windowed straight into the lanes, as `window_segment` (packed in
         // pairs when `nperseg` is even).
-        let window = &group[0].window;
-        let packed = !group[0].twiddles.is_empty();
-        for (m, d) in self.data.iter_mut().enumerate() {
-            let lanes = |i: usize| L4(std::array::from_fn(|l| x(l, i)));
-            if packed {
-                d.re = (lanes(2 * m) - mean) * L4::splat(window[2 * m]);
-                d.im = (lanes(2 * m + 1) - mean) * L4::splat(window[2 * m + 1]);
-            } else {
-                d.re = (lanes(m) - mean) * L4::splat(window[m]);
+        let window = &group[0].window[..n];
+        if !group[0].twiddles.is_empty() {
+            let pairs = bufs.map(|b| b.as_chunks::<2>().0);
+            let (w2, _) = window.as_chunks::<2>();
+            for (m, (d, w)) in self.data.iter_mut().zip(w2).enumerate() {
+                let p = |j: usize| L4(std::array::from_fn(|l| pairs[l][m][j]));
+                d.re = (p(0) - mean) * L4::splat(w[0]);
+                d.im = (p(1) - mean) * L4::splat(w[1]);
+            }
+        } else {
+            for (i, (d, &w)) in self.data.iter_mut().zip(window).enumerate() {
+                d.re = (x(i) - mean) * L4::splat(w);
                 d.im = L4([0.0; 4]);
             }
         }
-        plan.process4(&mut self.data, &mut self.work);
-        let data = &self.data;
-        for (l, a) in group.iter_mut().enumerate() {
-            let z = |m: usize| Complex64::new(data[m].re.0[l], data[m].im.0[l]);
-            add_transform(z, &a.twiddles, &mut a.sum);
+        // The split in the lanes too, each lane's |X_k|² added to its sum.
+        let data = plan.process4(&mut self.data, &mut self.work);
+        let tw = std::mem::take(&mut group[0].twiddles);
+        let (bins, lanes) = (group[0].sum.len(), group.len());
+        {
+            let mut sums: [&mut [f64]; 4] = [&mut [], &mut [], &mut [], &mut []];
+            for (s, a) in sums.iter_mut().zip(group.iter_mut()) {
+                *s = &mut a.sum[..bins];
+            }
+            transform_power(
+                |m| data[m],
+                &tw,
+                bins,
+                |k, p: L4| {
+                    for (s, &p) in sums.iter_mut().zip(&p.0).take(lanes) {
+                        s[k] += p;
+                    }
+                },
+            );
+        }
+        group[0].twiddles = tw;
+        for a in group.iter_mut() {
             a.next_segment();
         }
     }
@@ -472,12 +513,33 @@ pub fn push_slices_together<'x>(
 /// to `sum`: directly, or through the split of a packed real transform (`tw` not empty).
 #[inline(always)]
 fn add_transform(z: impl Fn(usize) -> Complex64, tw: &[Complex64], sum: &mut [f64]) {
+    let z = |m: usize| {
+        let c = z(m);
+        Cx { re: c.re, im: c.im }
+    };
+    transform_power(z, tw, sum.len(), |k, p| sum[k] += p);
+}
+
+/// `|X_k|²` of a transformed segment `z(m)` for the bins k = 0 … `bins` − 1, each handed to
+/// `add(k, |X_k|²)` once: directly (`tw` empty), or through the split of a packed real
+/// transform ([`split_into`]). On `f64`, or on four segments' transforms in the lanes of an
+/// [`L4`], each lane with the operations of one (those of `num_complex`'s arithmetic on
+/// `Complex64`).
+#[inline(always)]
+fn transform_power<T: Lane>(
+    z: impl Fn(usize) -> Cx<T>,
+    tw: &[Complex64],
+    bins: usize,
+    add: impl FnMut(usize, T),
+) {
     if tw.is_empty() {
-        for (m, s) in sum.iter_mut().enumerate() {
-            *s += z(m).norm_sqr();
+        let mut add = add;
+        for k in 0..bins {
+            let c = z(k);
+            add(k, c.re * c.re + c.im * c.im);
         }
     } else {
-        split_into(z, tw, sum);
+        split_into(z, tw, bins - 1, add);
     }
 }
 
@@ -489,36 +551,57 @@ fn as_cx(z: &mut [Complex64]) -> &mut [Cx<f64>] {
     unsafe { std::slice::from_raw_parts_mut(z.as_mut_ptr().cast::<Cx<f64>>(), z.len()) }
 }
 
-/// Adds `|X_k|²`, k = 0 … h, of the real segment whose packed half-length transform is `z`
-/// (`h = z.len()`, `tw[k] = e^{−2πik/2h}`) to `sum`: `X_k = E_k + tw_k·O_k` with
-/// `E_k = (Z_k + Z̄_{h−k})/2`, `O_k = (Z_k − Z̄_{h−k})/(2i)`, `Z_h = Z_0`.
+/// Hands `|X_k|²`, k = 0 … h, of the real segment whose packed half-length transform is `z`
+/// (`z(0 … h−1)`, `tw[k] = e^{−2πik/2h}`) to `add(k, ·)`: `X_k = E_k + tw_k·O_k` with
+/// `E_k = (Z_k + Z̄_{h−k})/2`, `O_k = (Z_k − Z̄_{h−k})/(2i)`, `Z_h = Z_0`. The complex
+/// arithmetic is `num_complex`'s, written out lane by lane (products `re·re − im·im`,
+/// `re·im + im·re`; `|X|² = re·re + im·im`).
 ///
 /// Bins k and h − k share their pair: `E_{h−k} = Ē_k`, `O_{h−k} = Ō_k` exactly (the sums are
 /// the same two numbers added, conjugation and the halving are exact), so each pair's `E` and
 /// `O` are formed once.
 #[inline(always)]
-fn split_into(z: impl Fn(usize) -> Complex64, tw: &[Complex64], sum: &mut [f64]) {
-    let h = sum.len() - 1;
-    let (sum, tw) = (&mut sum[..=h], &tw[..=h]);
-    let half = |zk: Complex64, zc: Complex64| {
-        let e = (zk + zc) * 0.5;
-        let d = (zk - zc) * 0.5;
+fn split_into<T: Lane>(
+    z: impl Fn(usize) -> Cx<T>,
+    tw: &[Complex64],
+    h: usize,
+    mut add: impl FnMut(usize, T),
+) {
+    let tw = &tw[..=h];
+    let conj = |c: Cx<T>| Cx {
+        re: c.re,
+        im: -c.im,
+    };
+    let half = T::splat(0.5);
+    let halves = |zk: Cx<T>, zc: Cx<T>| {
+        let e = Cx {
+            re: (zk.re + zc.re) * half,
+            im: (zk.im + zc.im) * half,
+        };
+        let (dre, dim) = ((zk.re - zc.re) * half, (zk.im - zc.im) * half);
         // O = d / i = −i·d.
-        (e, Complex64::new(d.im, -d.re))
+        (e, Cx { re: dim, im: -dre })
+    };
+    // |e + t·o|², t·o as `Complex64`'s product.
+    let power = |e: Cx<T>, t: Complex64, o: Cx<T>| {
+        let (tr, ti) = (T::splat(t.re), T::splat(t.im));
+        let re = e.re + (tr * o.re - ti * o.im);
+        let im = e.im + (tr * o.im + ti * o.re);
+        re * re + im * im
     };
     // k = 0 and k = h pair Z_0 with itself.
-    let (e, o) = half(z(0), z(0).conj());
-    sum[0] += (e + tw[0] * o).norm_sqr();
-    sum[h] += (e + tw[h] * o).norm_sqr();
+    let (e, o) = halves(z(0), conj(z(0)));
+    add(0, power(e, tw[0], o));
+    add(h, power(e, tw[h], o));
     for k in 1..h.div_ceil(2) {
-        let (e, o) = half(z(k), z(h - k).conj());
-        sum[k] += (e + tw[k] * o).norm_sqr();
-        sum[h - k] += (e.conj() + tw[h - k] * o.conj()).norm_sqr();
+        let (e, o) = halves(z(k), conj(z(h - k)));
+        add(k, power(e, tw[k], o));
+        add(h - k, power(conj(e), tw[h - k], conj(o)));
     }
     if h.is_multiple_of(2) && h > 0 {
         let m = h / 2;
-        let (e, o) = half(z(m), z(m).conj());
-        sum[m] += (e + tw[m] * o).norm_sqr();
+        let (e, o) = halves(z(m), conj(z(m)));
+        add(m, power(e, tw[m], o));
     }
 }
 

@@ -59,12 +59,19 @@ impl Psd {
     }
 }
 
+/// Hops of room in a [`WelchAccumulator`]'s segment buffer past one segment: the overlap is
+/// moved to the front once every this many segments (the comfort segments: 5000 samples, hops
+/// of 2500: 15 000 places, 120 KB).
+const SLACK_HOPS: usize = 4;
+
 /// Streaming Welch estimator: push samples one by one; bounded memory (one segment buffer, the
 /// FFT work space and the running sum of periodograms).
 ///
-/// The segment buffer is linear (oldest sample first): after each segment its last
-/// `noverlap` samples move to the front, so a segment is windowed straight from it into the
-/// transform's input (one pass, no ring unrolling).
+/// The segment buffer is linear (oldest sample first), with room for [`SLACK_HOPS`] hops past
+/// one segment: a segment is windowed straight from it into the transform's input (one pass,
+/// no ring unrolling), the next starts a hop later, and only when the room is used up do the
+/// current segment's samples move to the front (once every `SLACK_HOPS` segments rather than
+/// after each).
 #[derive(Clone)]
 pub struct WelchAccumulator {
     fs_hz: f64,
@@ -73,8 +80,10 @@ pub struct WelchAccumulator {
     window: Vec<f64>,
     /// `1/(fs·Σw²)`.
     scale: f64,
-    /// The current segment's samples so far, oldest first (`fill` of `nperseg`).
+    /// The current segment's samples so far, oldest first (`fill` of `nperseg`, from
+    /// `start`), in `nperseg + SLACK_HOPS·hop` places.
     buf: Vec<f64>,
+    start: usize,
     fill: usize,
     count: u64,
     /// Samples still needed to complete the next segment.
@@ -176,7 +185,8 @@ impl WelchAccumulator {
             hop: nperseg - noverlap,
             window,
             scale: 1.0 / (fs_hz * sum_w2),
-            buf: vec![0.0; nperseg],
+            buf: vec![0.0; nperseg + SLACK_HOPS * (nperseg - noverlap)],
+            start: 0,
             fill: 0,
             count: 0,
             to_next: nperseg,
@@ -211,7 +221,7 @@ impl WelchAccumulator {
         if !x.is_finite() && self.first_nonfinite.is_none() {
             self.first_nonfinite = Some((self.count, x));
         }
-        self.buf[self.fill] = x;
+        self.buf[self.start + self.fill] = x;
         self.fill += 1;
         self.count += 1;
         self.to_next -= 1;
@@ -255,7 +265,7 @@ impl WelchAccumulator {
     /// The segment in `buf`, mean removed and windowed, into `output` (packed in pairs when
     /// `nperseg` is even).
     fn window_segment(&mut self) {
-        let x = &self.buf[..];
+        let x = &self.buf[self.start..self.start + self.nperseg];
         let mean = x.iter().sum::<f64>() / self.nperseg as f64;
         if self.twiddles.is_empty() {
             for ((o, &v), w) in self.output.iter_mut().zip(x).zip(&self.window) {
@@ -284,17 +294,28 @@ impl WelchAccumulator {
     /// The segment is counted; the overlap moves to the front of `buf`.
     fn next_segment(&mut self) {
         let keep = self.nperseg - self.hop;
-        self.buf.copy_within(self.hop.., 0);
+        self.start += self.hop;
+        if self.start + self.nperseg > self.buf.len() {
+            self.buf.copy_within(self.start..self.start + keep, 0);
+            self.start = 0;
+        }
         self.fill = keep;
         self.to_next = self.hop;
         self.n_segments += 1;
+    }
+
+    /// The current segment's `nperseg` places in the buffer.
+    #[inline(always)]
+    fn segment_samples(&self) -> &[f64] {
+        &self.buf[self.start..self.start + self.nperseg]
     }
 
     /// Appends samples `x` (at most `to_next` of them) to the segment buffer.
     fn append(&mut self, x: &[f64]) {
         let take = x.len();
         debug_assert!(take <= self.to_next);
-        self.buf[self.fill..self.fill + take].copy_from_slice(x);
+        let at = self.start + self.fill;
+        self.buf[at..at + take].copy_from_slice(x);
         self.fill += take;
         self.count += take as u64;
         self.to_next -= take;
@@ -415,7 +436,7 @@ impl WelchLanes {
         // computed and left unread).
         let n = group[0].nperseg;
         let last = group.len() - 1;
-        let bufs: [&[f64]; 4] = std::array::from_fn(|l| &group[l.min(last)].buf[..n]);
+        let bufs: [&[f64]; 4] = std::array::from_fn(|l| group[l.min(last)].segment_samples());
         let x = |i: usize| L4(std::array::from_fn(|l| bufs[l][i]));
         // The segments' means side by side, each lane's sum from −0 in order (as `f64`'s
         // `Sum`, which `window_segment` uses).

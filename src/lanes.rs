@@ -241,3 +241,46 @@ pub(crate) fn halves_mut(v: &mut [L4]) -> &mut [V2] {
     // SAFETY: as in `halves`; the exclusive borrow of `v` is handed on.
     unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<V2>(), 2 * v.len()) }
 }
+
+/// A method compiled twice, chosen at run time: `fn $name(…)` runs `self.$any(…)` (an
+/// `#[inline(always)]` method holding the work) compiled with AVX where the CPU has it
+/// (through `$avx`, which this defines), for the x86-64 baseline otherwise. The choice only
+/// changes how many lanes one instruction carries: code on [`L4`] does the same IEEE
+/// operations lane by lane either way, and Rust never contracts them into fused
+/// multiply–adds, so both give the same bits, on every machine.
+macro_rules! avx_dispatch {
+    (
+        $(#[$attr:meta])*
+        $vis:vis fn $name:ident(&mut $self:ident $(, $arg:ident: $ty:ty)* $(,)?) $(-> $ret:ty)?
+        => $avx:ident => $any:ident
+    ) => {
+        avx_dispatch!(@ [$(#[$attr])*] $vis $name $self [&mut $self] [$($arg: $ty),*] [$($ret)?] $avx $any);
+    };
+    (
+        $(#[$attr:meta])*
+        $vis:vis fn $name:ident(&$self:ident $(, $arg:ident: $ty:ty)* $(,)?) $(-> $ret:ty)?
+        => $avx:ident => $any:ident
+    ) => {
+        avx_dispatch!(@ [$(#[$attr])*] $vis $name $self [&$self] [$($arg: $ty),*] [$($ret)?] $avx $any);
+    };
+    (@ [$($attr:tt)*] $vis:vis $name:ident $self:ident [$($recv:tt)*] [$($arg:ident: $ty:ty),*]
+        [$($ret:ty)?] $avx:ident $any:ident) => {
+        $($attr)*
+        $vis fn $name($($recv)* $(, $arg: $ty)*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: AVX is present.
+                return unsafe { $self.$avx($($arg),*) };
+            }
+            $self.$any($($arg),*)
+        }
+
+        #[doc = concat!("[`", stringify!($any), "`](Self::", stringify!($any), ") compiled with AVX.")]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        fn $avx($($recv)* $(, $arg: $ty)*) $(-> $ret)? {
+            $self.$any($($arg),*)
+        }
+    };
+}
+pub(crate) use avx_dispatch;

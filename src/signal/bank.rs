@@ -29,6 +29,7 @@
 //!
 //! [`Biquad::process`]: crate::signal::Biquad::process
 
+use crate::lanes::avx_dispatch;
 use crate::signal::SosFilter;
 
 /// Lanes per chunk: those of [`V`].
@@ -242,23 +243,10 @@ impl FilterBank {
         }
     }
 
-    /// Filters the first `count` samples of every lane's input, in place (compiled with AVX
-    /// where the CPU has it: the same bits, see the module docs).
-    pub fn process_block(&mut self, count: usize) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: AVX is present.
-            unsafe { self.process_block_avx(count) };
-            return;
-        }
-        self.process_block_any(count);
-    }
-
-    /// [`process_block_any`](Self::process_block_any) compiled with AVX.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn process_block_avx(&mut self, count: usize) {
-        self.process_block_any(count);
+    avx_dispatch! {
+        /// Filters the first `count` samples of every lane's input, in place (compiled with
+        /// AVX where the CPU has it: the same bits, see the module docs).
+        pub fn process_block(&mut self, count: usize) => process_block_avx => process_block_any
     }
 
     /// The block through every chunk, for whatever instructions the caller is compiled with.

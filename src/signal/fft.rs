@@ -17,7 +17,7 @@
 //! points), see `benches/comfort.rs` (`fft` group).
 
 pub use crate::lanes::L4;
-use crate::lanes::Lane;
+use crate::lanes::{Lane, avx_dispatch};
 use std::f64::consts::PI;
 
 /// A complex number of lanes (`#[repr(C)]`: on `f64`, the layout of rustfft's `Complex64`).
@@ -158,22 +158,13 @@ impl LaneFft {
     /// transform is left where the last pass wrote it, `data` or `work` (no copy back):
     /// returned.
     pub fn process4<'a>(&self, data: &'a mut [Cx<L4>], work: &'a mut [Cx<L4>]) -> &'a [Cx<L4>] {
-        #[cfg(target_arch = "x86_64")]
-        let in_work = if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: AVX is present.
-            unsafe { self.process4_avx(data, work) }
-        } else {
-            self.passes(data, work)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let in_work = self.passes(data, work);
-        if in_work { work } else { data }
+        if self.passes4(data, work) { work } else { data }
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn process4_avx(&self, data: &mut [Cx<L4>], work: &mut [Cx<L4>]) -> bool {
-        self.passes(data, work)
+    avx_dispatch! {
+        /// [`passes`](Self::passes) on four lanes.
+        fn passes4(&self, data: &mut [Cx<L4>], work: &mut [Cx<L4>]) -> bool
+            => passes4_avx => passes
     }
 
     /// [`process`](Self::process) on one sequence (not inlined: one copy of the code).

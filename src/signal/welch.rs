@@ -30,7 +30,7 @@ use rustfft::Fft;
 use rustfft::num_complex::Complex64;
 
 use crate::error::Invalid;
-use crate::lanes::Lane;
+use crate::lanes::{Lane, avx_dispatch};
 use crate::signal::SignalError;
 use crate::signal::fft::{Cx, L4, LaneFft};
 
@@ -405,23 +405,10 @@ impl WelchLanes {
         }
     }
 
-    /// The complete segments of up to four accumulators in step, transformed together, each
-    /// lane with the operations of [`WelchAccumulator::segment`] (the same bits).
-    fn segments(&mut self, group: &mut [WelchAccumulator]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: AVX is present.
-            unsafe { self.segments_avx(group) };
-            return;
-        }
-        self.segments_any(group);
-    }
-
-    /// [`segments_any`](Self::segments_any) compiled with AVX.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn segments_avx(&mut self, group: &mut [WelchAccumulator]) {
-        self.segments_any(group);
+    avx_dispatch! {
+        /// The complete segments of up to four accumulators in step, transformed together, each
+        /// lane with the operations of [`WelchAccumulator::segment`] (the same bits).
+        fn segments(&mut self, group: &mut [WelchAccumulator]) => segments_avx => segments_any
     }
 
     /// [`segments`](Self::segments) for whatever instructions the caller is compiled with

@@ -34,7 +34,7 @@ use nalgebra::DMatrix;
 
 use crate::integrate::exact::Discretisation;
 use crate::integrate::modal::{ModalBlocks, StepperInfo};
-use crate::lanes::{L4, halves_mut};
+use crate::lanes::{L4, avx_dispatch, halves_mut};
 use lanes::{Lanes, V2};
 
 /// Steps per block: the state-major buffers (`n_s × L` values) of a 44-state model stay within a
@@ -294,29 +294,17 @@ impl BlockForm {
         self.advance_batch(&mut [Run { ws, eta, etad }], count, rows);
     }
 
-    /// [`advance`](Self::advance) for several runs of this form at once, row by row, each
-    /// run in turn (the shared coefficients stay in registers and cache). Every run's
-    /// arithmetic is exactly that of `advance`: the same bits, batched or not.
-    ///
-    /// The products are compiled with AVX where the CPU has it (chosen at run time), four
-    /// lanes an instruction instead of two: each lane does the same IEEE operations in the
-    /// same order either way (Rust does not fuse them into FMAs), so the bits are the same on
-    /// every machine.
-    pub fn advance_batch(&self, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: AVX is present.
-            unsafe { self.advance_batch_avx(runs, count, rows) };
-            return;
-        }
-        self.advance_batch_any(runs, count, rows);
-    }
-
-    /// [`advance_batch_any`](Self::advance_batch_any) compiled with AVX.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    fn advance_batch_avx(&self, runs: &mut [Run<'_>], count: usize, rows: &[usize]) {
-        self.advance_batch_any(runs, count, rows);
+    avx_dispatch! {
+        /// [`advance`](Self::advance) for several runs of this form at once, row by row, each
+        /// run in turn (the shared coefficients stay in registers and cache). Every run's
+        /// arithmetic is exactly that of `advance`: the same bits, batched or not.
+        ///
+        /// The products are compiled with AVX where the CPU has it (chosen at run time), four
+        /// lanes an instruction instead of two: each lane does the same IEEE operations in the
+        /// same order either way (Rust does not fuse them into FMAs), so the bits are the same on
+        /// every machine.
+        pub fn advance_batch(&self, runs: &mut [Run<'_>], count: usize, rows: &[usize])
+            => advance_batch_avx => advance_batch_any
     }
 
     /// [`advance_batch`](Self::advance_batch) compiled for the baseline instructions, whatever

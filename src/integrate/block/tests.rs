@@ -152,15 +152,33 @@ fn lane_kernels_equal_the_scalar_reference_on_every_shipped_vehicle_and_variant(
     }
 }
 
+/// The coach's (`variant`'s) block forms at 1 kHz: the modal one (as chosen) and the dense one.
+fn coach_forms(variant: Option<&str>) -> Vec<BlockForm> {
+    let model = VehicleModel::load(&data("vehicles/coach.toml"), variant).unwrap();
+    let ss = StateSpace::new(model.system(), &model.outputs()).unwrap();
+    let disc = crate::integrate::exact::Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
+    [FormChoice::Auto, FormChoice::Dense]
+        .map(|choice| block_form(&ss, &disc, choice))
+        .into()
+}
+
+/// A batch: run r steps workspace `wss[r]` on `eta[r]`, `etad[r]`.
+fn batch<'a>(
+    wss: &'a mut [BlockWorkspace],
+    eta: &'a [Vec<f64>],
+    etad: &'a [Vec<f64>],
+) -> Vec<Run<'a>> {
+    wss.iter_mut()
+        .zip(eta.iter().zip(etad))
+        .map(|(ws, (eta, etad))| Run { ws, eta, etad })
+        .collect()
+}
+
 /// Three runs stepped as one batch give the bits each gives alone (the per-run arithmetic is
 /// the same), on the coach's modal form and on the dense one.
 #[test]
 fn a_batch_gives_each_run_its_own_bits() {
-    let model = VehicleModel::load(&data("vehicles/coach.toml"), None).unwrap();
-    let ss = StateSpace::new(model.system(), &model.outputs()).unwrap();
-    let disc = crate::integrate::exact::Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
-    for choice in [FormChoice::Auto, FormChoice::Dense] {
-        let form = block_form(&ss, &disc, choice);
+    for form in coach_forms(None) {
         let nw = form.nw;
         let rows: Vec<usize> = (0..form.n_out).collect();
         let input =
@@ -181,12 +199,7 @@ fn a_batch_gives_each_run_its_own_bits() {
             for (r, ws) in alone.iter_mut().enumerate() {
                 form.advance(ws, &eta[r], &etad[r], count, &rows);
             }
-            let mut runs: Vec<Run<'_>> = batched
-                .iter_mut()
-                .zip(eta.iter().zip(&etad))
-                .map(|(ws, (eta, etad))| Run { ws, eta, etad })
-                .collect();
-            form.advance_batch(&mut runs, count, &rows);
+            form.advance_batch(&mut batch(&mut batched, &eta, &etad), count, &rows);
             for (a, b) in alone.iter().zip(&batched) {
                 for o in 0..form.n_out {
                     let bits = |ws: &BlockWorkspace| -> Vec<u64> {
@@ -210,11 +223,7 @@ fn a_batch_gives_each_run_its_own_bits() {
 /// and dense forms and a batch of two runs.
 #[test]
 fn run_time_instruction_choice_keeps_the_bits() {
-    let model = VehicleModel::load(&data("vehicles/coach.toml"), Some("bars-12hz")).unwrap();
-    let ss = StateSpace::new(model.system(), &model.outputs()).unwrap();
-    let disc = crate::integrate::exact::Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
-    for choice in [FormChoice::Auto, FormChoice::Dense] {
-        let form = block_form(&ss, &disc, choice);
+    for form in coach_forms(Some("bars-12hz")) {
         let nw = form.nw;
         let rows: Vec<usize> = (0..form.n_out).collect();
         let input =
@@ -233,18 +242,8 @@ fn run_time_instruction_choice_keeps_the_bits() {
                     }
                 }
             }
-            fn runs<'a>(
-                wss: &'a mut [BlockWorkspace],
-                eta: &'a [Vec<f64>],
-                etad: &'a [Vec<f64>],
-            ) -> Vec<Run<'a>> {
-                wss.iter_mut()
-                    .zip(eta.iter().zip(etad))
-                    .map(|(ws, (eta, etad))| Run { ws, eta, etad })
-                    .collect()
-            }
-            form.advance_batch(&mut runs(&mut chosen, &eta, &etad), count, &rows);
-            let mut base = runs(&mut baseline, &eta, &etad);
+            form.advance_batch(&mut batch(&mut chosen, &eta, &etad), count, &rows);
+            let mut base = batch(&mut baseline, &eta, &etad);
             form.advance_batch_baseline(&mut base, count, &rows);
             for (a, b) in chosen.iter().zip(&baseline) {
                 let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();

@@ -220,15 +220,13 @@ impl FilterBank {
 
     /// One sample per lane through its cascade, in place: `x[l]` in, lane l's output out.
     pub fn process(&mut self, x: &mut [f64]) {
-        for (c, chunk) in self.chunks.iter_mut().enumerate() {
-            let mut v = V([0.0; W]);
-            let mine = || self.place.iter().enumerate().filter(|(_, p)| p.0 == c);
-            for (l, &(_, k)) in mine() {
-                v.0[k] = x[l];
-            }
+        for (chunk, at) in self.chunks.iter_mut().zip(&self.lane_at) {
+            let mut v = V(at.map(|l| l.map_or(0.0, |l| x[l])));
             chunk.process(std::slice::from_mut(&mut v));
-            for (l, &(_, k)) in mine() {
-                x[l] = v.0[k];
+            for (k, l) in at.iter().enumerate() {
+                if let Some(l) = *l {
+                    x[l] = v.0[k];
+                }
             }
         }
     }

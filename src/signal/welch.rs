@@ -451,16 +451,18 @@ impl WelchLanes {
         }
         // The split in the lanes too, each lane's |X_k|² added to its sum.
         let data = plan.process4(&mut self.data, &mut self.work);
-        let tw = std::mem::take(&mut group[0].twiddles);
-        let (bins, lanes) = (group[0].sum.len(), group.len());
         {
+            // The twiddles are the first accumulator's (the same for all in step).
+            let (first, rest) = group.split_first_mut().expect("a group");
+            let (bins, lanes) = (first.sum.len(), 1 + rest.len());
             let mut sums: [&mut [f64]; 4] = [&mut [], &mut [], &mut [], &mut []];
-            for (s, a) in sums.iter_mut().zip(group.iter_mut()) {
+            sums[0] = &mut first.sum[..];
+            for (s, a) in sums[1..].iter_mut().zip(rest.iter_mut()) {
                 *s = &mut a.sum[..bins];
             }
             transform_power(
                 |m| data[m],
-                &tw,
+                &first.twiddles,
                 bins,
                 |k, p: L4| {
                     for (s, &p) in sums.iter_mut().zip(&p.0).take(lanes) {
@@ -469,7 +471,6 @@ impl WelchLanes {
                 },
             );
         }
-        group[0].twiddles = tw;
         for a in group.iter_mut() {
             a.next_segment();
         }

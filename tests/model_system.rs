@@ -378,4 +378,42 @@ fn degenerate_bogie_pitch_modes_are_mass_orthogonal() {
     let nx = (&m * x).dotc(x).norm().sqrt();
     let ny = (&m * y).dotc(y).norm().sqrt();
     assert!(dot <= 1e-6 * nx * ny, "x̄ᵀMy = {dot}, norms {nx} {ny}");
+    // The basis of the eigenspace is the one with each mode on one bogie (#28): the front
+    // mode has no rear pitch and the other way round, and the labels say which.
+    let coord = |bogie| {
+        model
+            .system()
+            .coordinates
+            .iter()
+            .position(|c| *c == railride::model::system::Coordinate::BogiePitch { bogie })
+            .unwrap()
+    };
+    let (front, rear) = (coord(0), coord(1));
+    assert!(
+        x[rear].norm() <= 1e-9 * x[front].norm(),
+        "{} {}",
+        x[rear],
+        x[front]
+    );
+    assert!(
+        y[front].norm() <= 1e-6 * y[rear].norm(),
+        "{} {}",
+        y[front],
+        y[rear]
+    );
+    assert_eq!(pitch[0].label, "bogie pitch (front)");
+    assert_eq!(pitch[1].label, "bogie pitch (rear)");
+    // Both still solve the eigenproblem: (λ²M + λC + K) x ≈ 0 at the pair's eigenvalue.
+    let lam = {
+        let w = 2.0 * std::f64::consts::PI * pitch[0].frequency_hz;
+        let z = pitch[0].damping_ratio;
+        nalgebra::Complex::new(-z * w, w * (1.0 - z * z).sqrt())
+    };
+    let sys = model.system();
+    let c = |a: &nalgebra::DMatrix<f64>| a.map(|v| nalgebra::Complex::new(v, 0.0));
+    let q = c(&sys.mass) * (lam * lam) + c(&sys.damping_time) * lam + c(&sys.stiffness);
+    for s in [x, y] {
+        let r = (&q * s).norm() / ((c(&sys.stiffness) * s).norm());
+        assert!(r < 1e-6, "residual {r:e}");
+    }
 }

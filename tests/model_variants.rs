@@ -142,10 +142,24 @@ fn elastic_wheelsets() {
     let wheelset: Vec<f64> = m
         .modes()
         .iter()
-        .filter(|x| x.label == "wheelset")
+        .filter(|x| x.class == railride::model::system::ModeClass::Wheelset)
         .map(|x| x.frequency_hz)
         .collect();
     assert_eq!(wheelset.len(), 4);
+    // Each named by the wheelsets it moves (one, or several with their relative sign).
+    let mut labels: Vec<String> = m
+        .modes()
+        .iter()
+        .filter(|x| x.class == railride::model::system::ModeClass::Wheelset)
+        .map(|x| x.label.clone())
+        .collect();
+    labels.sort();
+    labels.dedup();
+    assert_eq!(labels.len(), 4, "{labels:?}");
+    assert!(
+        labels.iter().all(|l| l.starts_with("wheelset (")),
+        "{labels:?}"
+    );
     let expected = ((2.8e9f64 + 2.0e6) / 1500.0).sqrt() / (2.0 * std::f64::consts::PI);
     for f in wheelset {
         assert!((f - expected).abs() / expected < 0.02, "{f} vs {expected}");

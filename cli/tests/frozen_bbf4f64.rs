@@ -86,7 +86,13 @@ fn shipped_vehicles_give_the_bits_frozen_from_bbf4f64() {
                     args.extend(["--variant", v]);
                 }
                 let out = run_ok(&args);
-                let got = String::from_utf8(out.stdout).unwrap();
+                let mut got = String::from_utf8(out.stdout).unwrap();
+                // #28 names the bodies a mode moves (`bogie bounce (in phase)`, `bogie pitch
+                // (front)`, `… [1 of 2]`): a change on purpose, so the labels are compared by
+                // their class, every other byte as it was.
+                if what == "modes" {
+                    got = common::class_labels_in_json_text(&got);
+                }
                 if got != frozen(&format!("{vehicle}-{v}-{what}.json")) {
                     differ.push(format!("{vehicle} {v} {what}"));
                 }

@@ -158,6 +158,13 @@ fn compare(got: &Value, want: &Value, path: &str, errors: &mut Vec<String>) -> f
             }
             d
         }
+        // #28 names the bodies a mode moves: labels compare by their class.
+        (Value::String(g), Value::String(w)) if path.ends_with(".label") => {
+            if common::class_label(g) != *w {
+                errors.push(format!("{path}: {g} vs {w}"));
+            }
+            0.0
+        }
         (g, w) => {
             if g != w {
                 errors.push(format!("{path}: {g} vs {w}"));

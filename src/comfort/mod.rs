@@ -28,7 +28,9 @@ pub use crate::error::ComfortError;
 pub use accumulator::{ComfortAccumulator, evaluate};
 pub use group::ComfortGroup;
 pub use horizontal::{HorizontalAccumulator, HorizontalComfort, MeanComfort};
-pub use scales::{en12299_scale, iso2631_scale, sperling_comfort_scale, sperling_quality_scale};
+pub use scales::{
+    EN12299_BANDS, en12299_scale, iso2631_scale, sperling_comfort_scale, sperling_quality_scale,
+};
 pub use spectral::{from_psd, from_psd_in_band};
 pub use stats::{
     block_rms, integrate_band, quantile_linear, sperling_f_vertical, sperling_wz_lines,

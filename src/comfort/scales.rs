@@ -1,18 +1,30 @@
 //! The words of each comfort scale.
 
-/// EN 12299 mean-comfort scale for `N_MV` (and `N_VA`, `N_VD`): `< 1` very comfortable,
-/// `[1, 2)` comfortable, `[2, 4)` medium, `[4, 5)` uncomfortable, `≥ 5` very uncomfortable.
+/// EN 12299 mean-comfort scale for `N_MV` (and `N_VA`, `N_VD`): each band's lower bound and
+/// word, `< 1` very comfortable, `[1, 2)` comfortable, `[2, 4)` medium, `[4, 5)` uncomfortable,
+/// `≥ 5` very uncomfortable.
+pub const EN12299_BANDS: [(f64, &str); 5] = [
+    (0.0, "very comfortable"),
+    (1.0, "comfortable"),
+    (2.0, "medium"),
+    (4.0, "uncomfortable"),
+    (5.0, "very uncomfortable"),
+];
+
+/// The word of the EN 12299 mean-comfort scale ([`EN12299_BANDS`]) for `n` (a value that is
+/// not a number is past every bound: very uncomfortable).
 pub fn en12299_scale(n: f64) -> &'static str {
-    if n < 1.0 {
-        "very comfortable"
-    } else if n < 2.0 {
-        "comfortable"
-    } else if n < 4.0 {
-        "medium"
-    } else if n < 5.0 {
-        "uncomfortable"
+    let [b0, b1, b2, b3, b4] = EN12299_BANDS;
+    if n < b1.0 {
+        b0.1
+    } else if n < b2.0 {
+        b1.1
+    } else if n < b3.0 {
+        b2.1
+    } else if n < b4.0 {
+        b3.1
     } else {
-        "very uncomfortable"
+        b4.1
     }
 }
 

@@ -16,7 +16,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::integrate::state_space::StateSpace;
 use crate::model::ModelError;
-use crate::model::system::{LinearSystem, ModeClass};
+use crate::model::system::{Coordinate, LinearSystem, ModeClass};
 
 /// Relative distance below which two eigenvalues are treated as one degenerate cluster.
 pub const DEGENERATE_TOLERANCE: f64 = 1e-7;
@@ -30,7 +30,8 @@ pub struct SystemMode {
     pub damping_ratio: f64,
     /// Where the mode's kinetic energy sits (typed).
     pub class: ModeClass,
-    /// `class.label()`, e.g. `carbody bending 1 (symmetric)`.
+    /// `class.label()`, with the bodies it moves where the class has several, e.g. `carbody
+    /// bending 1 (symmetric)`, `bogie bounce (in phase)`, `bogie pitch (rear)`, `wheelset (3)`.
     pub label: String,
     /// Share of the kinetic energy in the coordinates of `class` (0–1).
     pub share: f64,
@@ -123,7 +124,154 @@ pub fn system_modes(
         });
     }
     modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    localise_degenerate_pairs(sys, classes, &mut modes);
+    for m in &mut modes {
+        m.label = body_label(sys, classes, m);
+    }
+    number_repeated_labels(&mut modes);
     Ok(modes)
+}
+
+/// Labels that still repeat (two system modes dominated by one carbody mode, e.g. a bar's
+/// mode veering with a bending mode) get their order among them: `carbody bending 3
+/// (symmetric) [1 of 2]`, so that every row of a listing names one mode.
+fn number_repeated_labels(modes: &mut [SystemMode]) {
+    let labels: Vec<String> = modes.iter().map(|m| m.label.clone()).collect();
+    for (k, m) in modes.iter_mut().enumerate() {
+        let n = labels.iter().filter(|l| **l == labels[k]).count();
+        if n > 1 {
+            let i = labels[..k].iter().filter(|l| **l == labels[k]).count() + 1;
+            m.label = format!("{} [{i} of {n}]", labels[k]);
+        }
+    }
+}
+
+/// The body a coordinate belongs to among several of one class (`bogie` 0/1, `wheelset` i),
+/// with its name in a label: `front`/`rear`, or the wheelset's 1-based number.
+fn body_of(c: &Coordinate) -> Option<(usize, String)> {
+    match c {
+        Coordinate::BogieBounce { bogie } | Coordinate::BogiePitch { bogie } => Some((
+            *bogie,
+            if *bogie == 0 { "front" } else { "rear" }.to_string(),
+        )),
+        Coordinate::WheelsetBounce { wheelset } => Some((*wheelset, (wheelset + 1).to_string())),
+        _ => None,
+    }
+}
+
+/// Share of a class's kinetic energy above which a mode is named after one body alone.
+const ONE_BODY_SHARE: f64 = 0.9;
+/// Share of a class's kinetic energy a body must hold to be named in a mixed mode.
+const NAMED_BODY_SHARE: f64 = 0.05;
+
+/// The mode's label with the bodies it moves, where its class has several (the two bogies,
+/// the wheelsets): `bogie bounce (front)` when one body holds at least [`ONE_BODY_SHARE`] of
+/// the class's kinetic energy, `bogie bounce (in phase)` / `(anti-phase)` for two, and for
+/// more the bodies with their relative sign, `wheelset (1+ 2−)`. Other classes keep
+/// `class.label()`.
+fn body_label(sys: &LinearSystem, classes: &[ModeClass], m: &SystemMode) -> String {
+    let label = m.class.label();
+    let mx = sys.mass.map(|v| Complex::new(v, 0.0)) * &m.shape;
+    // (body, name, energy, the body's largest displacement of the class)
+    let mut bodies: Vec<(usize, String, f64, Complex<f64>)> = Vec::new();
+    for (i, c) in sys.coordinates.iter().enumerate() {
+        if classes[i] != m.class {
+            continue;
+        }
+        let Some((b, name)) = body_of(c) else {
+            return label;
+        };
+        let e = (m.shape[i].conj() * mx[i]).re.max(0.0);
+        match bodies.iter_mut().find(|x| x.0 == b) {
+            Some(x) => {
+                x.2 += e;
+                if m.shape[i].norm() > x.3.norm() {
+                    x.3 = m.shape[i];
+                }
+            }
+            None => bodies.push((b, name, e, m.shape[i])),
+        }
+    }
+    let total: f64 = bodies.iter().map(|b| b.2).sum();
+    if bodies.len() < 2 || total <= 0.0 {
+        return label;
+    }
+    bodies.sort_by_key(|b| b.0);
+    if let Some(one) = bodies.iter().find(|b| b.2 >= ONE_BODY_SHARE * total) {
+        return format!("{label} ({})", one.1);
+    }
+    let named: Vec<_> = bodies
+        .iter()
+        .filter(|b| b.2 >= NAMED_BODY_SHARE * total)
+        .collect();
+    let same = |a: Complex<f64>, b: Complex<f64>| (a * b.conj()).re >= 0.0;
+    if named.len() == 2 && bodies.len() == 2 {
+        let phase = if same(named[0].3, named[1].3) {
+            "in phase"
+        } else {
+            "anti-phase"
+        };
+        return format!("{label} ({phase})");
+    }
+    let reference = named[0].3;
+    let parts: Vec<String> = named
+        .iter()
+        .map(|b| format!("{}{}", b.1, if same(b.3, reference) { "+" } else { "−" }))
+        .collect();
+    format!("{label} ({})", parts.join(" "))
+}
+
+/// Two modes of one degenerate eigenvalue (to [`DEGENERATE_TOLERANCE`]) and one class whose
+/// coordinates are one per body on two bodies (the two bogies' pitch of a symmetric coach):
+/// any basis of the eigenspace is exact, so the one with each mode on one body is taken — the
+/// motion a hammer test on one bogie excites — instead of the inverse iteration's arbitrary
+/// mixture. `v₁ = x₁[r]·x₂ − x₂[r]·x₁` has no motion of the second body (`r` its coordinate),
+/// `v₂` is the part of the other shape mass-orthogonal to it.
+fn localise_degenerate_pairs(sys: &LinearSystem, classes: &[ModeClass], modes: &mut [SystemMode]) {
+    let mass = sys.mass.map(|v| Complex::new(v, 0.0));
+    for k in 1..modes.len() {
+        let (a, b) = (&modes[k - 1], &modes[k]);
+        if a.class != b.class
+            || (a.frequency_hz - b.frequency_hz).abs() > DEGENERATE_TOLERANCE * b.frequency_hz
+        {
+            continue;
+        }
+        let coords: Vec<usize> = (0..sys.coordinates.len())
+            .filter(|&i| classes[i] == a.class)
+            .collect();
+        let [p, r] = coords[..] else { continue };
+        if body_of(&sys.coordinates[p]).is_none() {
+            continue;
+        }
+        let (x1, x2) = (&a.shape, &b.shape);
+        let v1 = x2 * x1[r] - x1 * x2[r];
+        let m11 = (&mass * &v1).dotc(&v1);
+        if !(m11.norm() > 0.0) {
+            continue;
+        }
+        let other = if x1[r].norm() >= x2[r].norm() { x1 } else { x2 };
+        let v2 = other - &v1 * ((&mass * &v1).dotc(other) / m11);
+        let (v1, v2) = (normalised(v1), normalised(v2));
+        let (v1, v2) = if v1[p].norm() >= v2[p].norm() {
+            (v1, v2)
+        } else {
+            (v2, v1)
+        };
+        modes[k - 1].shape = v1;
+        modes[k].shape = v2;
+    }
+}
+
+/// `x` scaled so that its largest entry is real, positive and 1 (as [`null_vector`] leaves it).
+fn normalised(x: DVector<Complex<f64>>) -> DVector<Complex<f64>> {
+    let big = x
+        .iter()
+        .copied()
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()));
+    match big {
+        Some(v) if v.norm() > 0.0 => x.map(|e| e * (v.conj() / (v.norm() * v.norm()))),
+        _ => x,
+    }
 }
 
 /// The condensed quadratic matrix `λ²M + λC + K − K_qz (K_zz + λC_z)⁻¹ K_qzᵀ` at `s`.

@@ -186,3 +186,47 @@ pub fn root() -> std::path::PathBuf {
             .to_path_buf()
     }
 }
+
+/// A mode label as it was before #28 named the bodies a mode moves: `bogie bounce (in
+/// phase)` → `bogie bounce`, `wheelset (3)` → `wheelset`, `… [1 of 2]` → `…` (snapshots
+/// frozen before that compare everything else unchanged).
+#[allow(dead_code)]
+pub fn class_label(label: &str) -> String {
+    let mut l = label;
+    if let Some(i) = l.rfind(" [")
+        && l.ends_with(']')
+        && l[i + 2..l.len() - 1].contains(" of ")
+    {
+        l = &l[..i];
+    }
+    if (l.starts_with("bogie ") || l.starts_with("wheelset"))
+        && let Some(i) = l.rfind(" (")
+        && l.ends_with(')')
+    {
+        l = &l[..i];
+    }
+    l.to_string()
+}
+
+/// Pretty JSON text with every `"label": "…"` line's label put back to [`class_label`].
+#[allow(dead_code)]
+pub fn class_labels_in_json_text(text: &str) -> String {
+    text.split_inclusive('\n')
+        .map(|line| {
+            let key = "\"label\": \"";
+            match line.find(key) {
+                Some(i) => {
+                    let start = i + key.len();
+                    let end = start + line[start..].find('"').unwrap_or(0);
+                    format!(
+                        "{}{}{}",
+                        &line[..start],
+                        class_label(&line[start..end]),
+                        &line[end..]
+                    )
+                }
+                None => line.to_string(),
+            }
+        })
+        .collect()
+}

@@ -141,11 +141,6 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             p.magnitude
         ));
     }
-    for (option, file) in [("csv", &args.csv), ("plot", &args.plot)] {
-        if let Some(path) = file {
-            text.push_str(&format!("wrote {} ({option})\n", path.display()));
-        }
-    }
     emit(out, &text)
 }
 

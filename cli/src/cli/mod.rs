@@ -87,7 +87,10 @@ pub fn main() -> ExitCode {
     };
     let _ = out.flush();
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            name_written_files();
+            ExitCode::SUCCESS
+        }
         Err(mut e) => {
             if let Some(i) = e.invalid_mut() {
                 name_flag(i);
@@ -226,8 +229,33 @@ impl Bounded for usize {
 /// Checks a command's output paths before any work (the library's one mechanism,
 /// [`railride::io::atomic::check_outputs`]): each names a new path or a regular file, no two are
 /// the same file, none is an input. `outputs` pairs each flag with its path.
+/// The checked outputs are remembered, so that [`main`] names on stderr every file a command
+/// wrote once it has succeeded.
 pub fn check_paths(outputs: &[(&str, Option<&Path>)], inputs: &[&Path]) -> Result<()> {
-    railride::io::atomic::check_outputs(outputs, inputs)
+    railride::io::atomic::check_outputs(outputs, inputs)?;
+    let mut planned = PLANNED_OUTPUTS.lock().unwrap_or_else(|e| e.into_inner());
+    for (flag, path) in outputs {
+        if let Some(path) = path {
+            planned.push((flag.to_string(), path.to_path_buf()));
+        }
+    }
+    Ok(())
+}
+
+/// The outputs a command checked ([`check_paths`]), flag and path: the program's own record
+/// (the library keeps none).
+static PLANNED_OUTPUTS: std::sync::Mutex<Vec<(String, std::path::PathBuf)>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// After a command succeeded: `railride: wrote PATH (FLAG)` on stderr for each output it
+/// checked and wrote (stdout stays the command's result alone, so `--json` pipes cleanly).
+fn name_written_files() {
+    let planned = PLANNED_OUTPUTS.lock().unwrap_or_else(|e| e.into_inner());
+    for (flag, path) in planned.iter() {
+        if path.is_file() {
+            eprintln!("railride: wrote {} ({flag})", path.display());
+        }
+    }
 }
 
 /// The input files of a run: the vehicle, the track and its measured profile, if any.

@@ -57,6 +57,9 @@ pub struct Args {
     /// SVG file.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// The PSD plot's frequency axis.
+    #[command(flatten)]
+    pub axis: super::table::PlotAxisArgs,
     /// Write the trace to this MCAP file.
     #[arg(long)]
     pub mcap: Option<PathBuf>,
@@ -190,6 +193,7 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             .transpose(),
         "--psd-csv",
     )?;
+    let axis = args.axis.axis(("--plot FILE", args.plot.is_some()))?;
     if let Some(p) = &args.plot {
         drop(output_option(
             railride::io::atomic::AtomicFile::create(p),
@@ -228,6 +232,7 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 result.vehicle, result.variant, result.track, result.speed_kmh
             ),
             &spectra,
+            &axis,
         )?;
     }
     super::table::report(

@@ -29,6 +29,9 @@ pub struct Args {
     /// Plot the raw and Wb-weighted acceleration PSD per position to this SVG file.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// The PSD plot's frequency axis.
+    #[command(flatten)]
+    pub axis: super::table::PlotAxisArgs,
     /// Non-linear elements (bump stops, damper curves) by statistical linearisation at the
     /// response rms, iterated to convergence (default: their linear part, stops open, curves at
     /// their slope at zero).
@@ -56,6 +59,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             .transpose(),
         "--psd-csv",
     )?;
+    let axis = args.axis.axis(("--plot FILE", args.plot.is_some()))?;
     if let Some(p) = &args.plot {
         drop(output_option(
             railride::io::atomic::AtomicFile::create(p),
@@ -81,6 +85,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 result.vehicle, result.variant, result.track, result.speed_kmh
             ),
             &result.spectra,
+            &axis,
         )?;
     }
     super::table::report(

@@ -59,6 +59,9 @@ pub struct Args {
     /// `<plot>-psd.svg`.
     #[arg(long, allow_negative_numbers = true)]
     pub psd_speed: Option<f64>,
+    /// The PSD plot's frequency axis.
+    #[command(flatten)]
+    pub axis: super::table::PlotAxisArgs,
     /// Write traces of all runs to this MCAP file (topics prefixed per run).
     #[arg(long)]
     pub mcap: Option<PathBuf>,
@@ -142,6 +145,9 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             return Err(Invalid::option("--psd-speed", s, "needs --plot FILE.svg").into());
         }
     }
+    let axis = args
+        .axis
+        .axis(("--psd-speed KM/H (and --plot)", args.psd_speed.is_some()))?;
     let vehicle_path = resolve_data_file(args.vehicle.as_deref(), DEFAULT_VEHICLE);
     let track_path = resolve_data_file(args.track.as_deref(), DEFAULT_TRACK);
     let track = TrackModel::load(&track_path)?;
@@ -151,7 +157,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         .map(psd_plot_path);
     let mut outputs = args.files.flags();
     outputs.push(("--mcap", args.mcap.as_deref()));
-    outputs.push(("--plot (PSD plot)", psd_plot.as_deref()));
+    outputs.push(("--psd-speed plot", psd_plot.as_deref()));
     super::check_paths(&outputs, &super::input_files(&vehicle_path, &track))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
@@ -203,7 +209,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     finish_outputs(&result, files)?;
     if let (Some(plot), Some(speed)) = (&args.files.plot, args.psd_speed) {
         let spectra = pool.install(|| sweep.centre_psd_wb(speed))?;
-        super::sweep_plot::psd_plot(&psd_plot_path(plot), &result, speed, &spectra)?;
+        super::sweep_plot::psd_plot(&psd_plot_path(plot), &result, speed, &spectra, &axis)?;
     }
     report(&result, json, out)
 }

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use railride::Result;
-use railride::io::plot::{Panel, Series, plot_comfort_vs_speed, plot_psd_overlay};
+use railride::io::plot::{FrequencyAxis, Panel, Series, plot_comfort_vs_speed, plot_psd_overlay};
 use railride::sim::sweep::{Method, SweepOutput};
 use railride::sim::trace::PositionSpectrum;
 
@@ -47,37 +47,33 @@ pub fn comfort_plot(path: &Path, result: &SweepOutput) -> Result<()> {
     plot_comfort_vs_speed(path, &title, &panels)
 }
 
-/// The centre Wb-weighted acceleration PSD of each variant at `speed_kmh`.
+/// The centre Wb-weighted acceleration PSD of each variant at `speed_kmh`, on `axis` (by
+/// default log–log over the weighting band, 0.4–100 Hz, where the weighted PSD is defined;
+/// values below the plotted range end their line at the axis, see [`plot_psd_overlay`]).
 pub fn psd_plot(
     path: &Path,
     result: &SweepOutput,
     speed_kmh: f64,
     spectra: &[(String, PositionSpectrum)],
+    axis: &FrequencyAxis,
 ) -> Result<()> {
-    // The geometric filtering of the wheelsets puts deep zeros in the spectrum; show six
-    // decades below the highest value (deeper values are drawn at that floor).
-    let top = spectra
-        .iter()
-        .flat_map(|(_, s)| s.psd_wb.iter().copied())
-        .fold(0.0, f64::max);
-    let floor = top * 1e-6;
+    let (lo, hi) = railride::comfort::SPECTRAL_BAND_HZ;
     let series: Vec<(String, Vec<f64>, Vec<f64>)> = spectra
         .iter()
         .map(|(v, s)| {
-            // The weighting band, 0.4–100 Hz (the weighted PSD is zero outside it).
             let (f, psd): (Vec<f64>, Vec<f64>) = s
                 .frequency_hz
                 .iter()
                 .zip(&s.psd_wb)
-                .filter(|(f, _)| (0.4..=100.0).contains(*f))
-                .map(|(f, p)| (*f, p.max(floor)))
+                .filter(|(f, _)| axis.linear || (lo..=hi).contains(*f))
+                .map(|(f, p)| (*f, *p))
                 .unzip();
             (v.clone(), f, psd)
         })
         .collect();
     let title = format!(
-        "{} on {} at {speed_kmh} km/h: Wb-weighted acceleration PSD at the centre, (m/s²)²/Hz",
+        "{} on {} at {speed_kmh} km/h: Wb-weighted acceleration PSD at the centre",
         result.plan.vehicle, result.plan.track
     );
-    plot_psd_overlay(path, &title, &series)
+    plot_psd_overlay(path, &title, &series, axis)
 }

@@ -1,7 +1,9 @@
 //! The human table of comfort results per position, shared by `simulate`, `spectrum` and
 //! `sweep`.
 
+use railride::Invalid;
 use railride::comfort::PositionComfort;
+use railride::io::plot::FrequencyAxis;
 use railride::sim::run::PositionResult;
 
 /// Formats the per-position comfort table.
@@ -153,6 +155,7 @@ pub fn psd_plot(
     path: &std::path::Path,
     title: &str,
     spectra: &[railride::sim::trace::PositionSpectrum],
+    axis: &FrequencyAxis,
 ) -> railride::Result<()> {
     let panels: Vec<_> = spectra
         .iter()
@@ -165,7 +168,62 @@ pub fn psd_plot(
             )
         })
         .collect();
-    railride::io::plot::plot_psd_panels(path, title, &panels)
+    railride::io::plot::plot_psd_panels(path, title, &panels, axis)
+}
+
+/// The frequency axis of a PSD plot: `--fmin`, `--fmax`, `--linear`.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct PlotAxisArgs {
+    /// Lowest frequency of the PSD plot, Hz (default: the data's lowest; 0 with --linear).
+    #[arg(long, allow_negative_numbers = true)]
+    pub fmin: Option<f64>,
+    /// Highest frequency of the PSD plot, Hz (default: the data's highest; 20 with --linear).
+    #[arg(long, allow_negative_numbers = true)]
+    pub fmax: Option<f64>,
+    /// PSD plot on linear axes, 0–20 Hz unless --fmin/--fmax say otherwise (the layout of the
+    /// seed paper's Fig. 2); default log–log.
+    #[arg(long)]
+    pub linear: bool,
+}
+
+impl PlotAxisArgs {
+    /// The axis, checked: finite, `0 ≤ fmin < fmax` (`fmin > 0` on log axes), and only with
+    /// the plot they shape (`plot_flag`, given or not).
+    pub fn axis(&self, plot_flag: (&str, bool)) -> railride::Result<FrequencyAxis> {
+        let given = [
+            ("--fmin", self.fmin.is_some()),
+            ("--fmax", self.fmax.is_some()),
+            ("--linear", self.linear),
+        ];
+        if let Some((flag, _)) = given.iter().find(|g| g.1)
+            && !plot_flag.1
+        {
+            return Err(Invalid::option(*flag, "given", format!("needs {}", plot_flag.0)).into());
+        }
+        let lowest = if self.linear { 0.0 } else { f64::MIN_POSITIVE };
+        for (flag, v) in [("--fmin", self.fmin), ("--fmax", self.fmax)] {
+            if let Some(v) = v
+                && !(v.is_finite() && v >= lowest)
+            {
+                let rule = if self.linear {
+                    "must be a finite frequency ≥ 0 Hz"
+                } else {
+                    "must be a finite frequency > 0 Hz (log axis; --linear allows 0)"
+                };
+                return Err(Invalid::option(flag, v, rule).into());
+            }
+        }
+        if let (Some(lo), Some(hi)) = (self.fmin, self.fmax)
+            && lo >= hi
+        {
+            return Err(Invalid::option("--fmax", hi, format!("must be > --fmin ({lo})")).into());
+        }
+        Ok(FrequencyAxis {
+            fmin_hz: self.fmin,
+            fmax_hz: self.fmax,
+            linear: self.linear,
+        })
+    }
 }
 
 /// The bars' summary of a time-domain run.

@@ -8,21 +8,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    FULL_SIZE, LogLogStyle, colour, legend_box, line_with_legend, linear_range, log_log_chart,
-    log_range, nothing, plot_err, positive,
+    FULL_SIZE, colour, data_range, legend_box, line_with_legend, linear_range, log_log_chart,
+    log_range, nothing, plot_err, positive, write_svg,
 };
 
-/// The style of one position's panel of [`plot_psd_panels`].
-const PANEL: LogLogStyle = LogLogStyle {
-    caption: 16,
-    margin: 10,
-    x_area: 40,
-    y_area: 65,
-    labels: 11,
-    desc: 13,
-};
 use crate::error::Result;
-use crate::io::atomic::write_atomic;
 
 /// One frequency response of [`plot_frf`].
 #[derive(Debug, Clone, PartialEq)]
@@ -37,9 +27,10 @@ pub struct FrfSeries {
     pub peaks: Vec<(f64, f64)>,
 }
 
-/// Magnitude against frequency on log–log axes, one line per series, each peak marked and
-/// labelled with its frequency (the largest `max_labels` peaks of each series). Written
-/// atomically.
+/// Magnitude against frequency on log–log axes over the data's frequency range, one line per
+/// series, each peak marked; the largest `max_labels` peaks of each series are labelled with
+/// their frequency where the label does not overlap another (largest peaks placed first,
+/// beside, above or below their marker). Written atomically.
 pub fn plot_frf(
     path: &Path,
     title: &str,
@@ -52,7 +43,7 @@ pub fn plot_frf(
         .map(|s| positive(&s.frequency_hz, &s.magnitude))
         .collect();
     let (Some(x), Some(y)) = (
-        log_range(data.iter().flatten().map(|p| p.0)),
+        data_range(data.iter().flatten().map(|p| p.0)),
         log_range(data.iter().flatten().map(|p| p.1)),
     ) else {
         return Err(nothing(path, "no positive frequency and magnitude"));
@@ -62,41 +53,107 @@ pub fn plot_frf(
         let err = plot_err(path);
         let root = SVGBackend::with_string(&mut svg, (1000, 620)).into_drawing_area();
         root.fill(&WHITE).map_err(&err)?;
-        let mut chart = log_log_chart(&root, title, FULL_SIZE, (x, y), y_label).map_err(&err)?;
+        let mut chart = log_log_chart(&root, title, FULL_SIZE, (x.clone(), y.clone()), y_label)
+            .map_err(&err)?;
+        let mut labels: Vec<PeakLabel> = Vec::new();
         for (i, (s, pts)) in series.iter().zip(data).enumerate() {
             let c = colour(i);
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(&err)?
-                .label(&s.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+            line_with_legend(&mut chart, &s.label, pts, c).map_err(&err)?;
             let mut peaks: Vec<(f64, f64)> = s
                 .peaks
                 .iter()
                 .copied()
-                .filter(|p| p.0 > 0.0 && p.1 > 0.0)
+                .filter(|p| x.contains(&p.0) && y.contains(&p.1))
                 .collect();
             peaks.sort_by(|a, b| b.1.total_cmp(&a.1));
             peaks.truncate(max_labels);
             chart
                 .draw_series(peaks.iter().map(|&p| Circle::new(p, 4, c.filled())))
                 .map_err(&err)?;
-            chart
-                .draw_series(peaks.iter().map(|&(f, m)| {
-                    Text::new(
-                        format!("{f:.2} Hz"),
-                        (f * 1.03, m * 1.12),
-                        ("sans-serif", 12).into_font().color(&c),
-                    )
-                }))
-                .map_err(&err)?;
+            labels.extend(peaks.into_iter().map(|(f, m)| PeakLabel {
+                text: format!("{f:.2} Hz"),
+                at: chart.backend_coord(&(f, m)),
+                magnitude: m,
+                colour: c,
+            }));
+        }
+        let area = chart.plotting_area().get_pixel_range();
+        for (label, (px, py)) in
+            place_labels(labels, (area.0.start, area.0.end, area.1.start, area.1.end))
+        {
+            root.draw(&Text::new(
+                label.text,
+                (px, py),
+                ("sans-serif", LABEL_FONT_PX)
+                    .into_font()
+                    .color(&label.colour),
+            ))
+            .map_err(&err)?;
         }
         legend_box(&mut chart, SeriesLabelPosition::LowerLeft, None).map_err(&err)?;
         root.present().map_err(&err)?;
     }
-    write_atomic(path, svg.as_bytes())
+    write_svg(path, &svg)
+}
+
+/// Font size of the peak labels, px.
+const LABEL_FONT_PX: i32 = 12;
+
+/// A peak label to place: its text, the marker's pixel position, the peak's magnitude (larger
+/// peaks are placed first) and colour.
+struct PeakLabel {
+    text: String,
+    at: (i32, i32),
+    magnitude: f64,
+    colour: RGBColor,
+}
+
+/// Pixel box `(x0, y0, x1, y1)` of a label's text with its top-left corner at `(x, y)`:
+/// the width estimated at 0.6 em per character (sans-serif digits), one em high.
+fn label_box(text: &str, (x, y): (i32, i32)) -> (i32, i32, i32, i32) {
+    let w = (0.6 * LABEL_FONT_PX as f64 * text.chars().count() as f64).ceil() as i32;
+    (x, y, x + w, y + LABEL_FONT_PX)
+}
+
+/// Greedy placement of `labels` inside the plotting area `(x0, x1, y0, y1)` (pixels): largest
+/// peak first, each at the first of right, above, left or below its marker where its box
+/// overlaps no label placed before; a label with no free place is left out (its marker stays).
+fn place_labels(
+    mut labels: Vec<PeakLabel>,
+    (ax0, ax1, ay0, ay1): (i32, i32, i32, i32),
+) -> Vec<(PeakLabel, (i32, i32))> {
+    labels.sort_by(|a, b| b.magnitude.total_cmp(&a.magnitude));
+    let mut placed: Vec<(PeakLabel, (i32, i32))> = Vec::new();
+    let mut boxes: Vec<(i32, i32, i32, i32)> = Vec::new();
+    let overlaps = |a: &(i32, i32, i32, i32), b: &(i32, i32, i32, i32)| {
+        a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+    };
+    for label in labels {
+        let (x, y) = label.at;
+        let w = label_box(&label.text, (0, 0)).2;
+        let h = LABEL_FONT_PX;
+        let candidates = [
+            (x + 6, y - h - 2),
+            (x + 6, y + 2),
+            (x - w / 2, y - h - 6),
+            (x - w - 6, y - h - 2),
+            (x - w - 6, y + 2),
+            (x - w / 2, y + 6),
+        ];
+        let free = candidates.into_iter().find(|&p| {
+            let b = label_box(&label.text, p);
+            b.0 >= ax0
+                && b.2 <= ax1
+                && b.1 >= ay0
+                && b.3 <= ay1
+                && !boxes.iter().any(|o| overlaps(o, &b))
+        });
+        if let Some(p) = free {
+            boxes.push(label_box(&label.text, p));
+            placed.push((label, p));
+        }
+    }
+    placed
 }
 
 /// One mode of [`plot_mode_shapes`].
@@ -139,7 +196,7 @@ pub fn plot_mode_shapes(
         }
         root.present().map_err(&err)?;
     }
-    write_atomic(path, svg.as_bytes())
+    write_svg(path, &svg)
 }
 
 fn draw_mode(
@@ -199,64 +256,52 @@ fn draw_mode(
     Ok(())
 }
 
-/// One panel of [`plot_psd_panels`]: position, frequencies (Hz), raw and Wb-weighted PSD
-/// ((m/s²)²/Hz).
-pub type PsdPanel = (String, Vec<f64>, Vec<f64>, Vec<f64>);
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// Decades of PSD shown below the largest value of [`plot_psd_panels`].
-pub const PSD_DECADES: f64 = 7.0;
-
-/// Raw and Wb-weighted acceleration PSDs, one log–log panel per position (in a row), over the
-/// comfort band (0.4–100 Hz, the weightings' band limits) and [`PSD_DECADES`] decades below
-/// the largest value: `(position, frequencies Hz, raw PSD, Wb-weighted PSD)` ((m/s²)²/Hz).
-/// Written atomically.
-pub fn plot_psd_panels(path: &Path, title: &str, positions: &[PsdPanel]) -> Result<()> {
-    let (lo, hi) = crate::comfort::SPECTRAL_BAND_HZ;
-    let in_band = |f: &[f64], v: &[f64]| -> Vec<(f64, f64)> {
-        positive(f, v)
-            .into_iter()
-            .filter(|p| (lo..=hi).contains(&p.0))
-            .collect()
-    };
-    let data: Vec<[Vec<(f64, f64)>; 2]> = positions
-        .iter()
-        .map(|(_, f, raw, wb)| [in_band(f, raw), in_band(f, wb)])
-        .collect();
-    let all = || data.iter().flat_map(|d| d.iter().flatten());
-    let (Some(x), Some(y)) = (log_range(all().map(|p| p.0)), log_range(all().map(|p| p.1))) else {
-        return Err(nothing(path, "no positive frequency and PSD values"));
-    };
-    let y = (y.end / 10f64.powf(PSD_DECADES)).max(y.start)..y.end;
-    let floor = y.start;
-    let data: Vec<[Vec<(f64, f64)>; 2]> = data
-        .into_iter()
-        .map(|d| d.map(|s| s.into_iter().map(|(f, v)| (f, v.max(floor))).collect()))
-        .collect();
-    let n = positions.len().max(1);
-    let mut svg = String::new();
-    {
-        let err = plot_err(path);
-        let root = SVGBackend::with_string(&mut svg, (420 * n as u32, 460)).into_drawing_area();
-        root.fill(&WHITE).map_err(&err)?;
-        let root = root
-            .titled(title, ("sans-serif", 20).into_font())
-            .map_err(&err)?;
-        let areas = root.split_evenly((1, n));
-        for ((p, d), area) in positions.iter().zip(&data).zip(&areas) {
-            let mut chart = log_log_chart(
-                area,
-                &p.0,
-                PANEL,
-                (x.clone(), y.clone()),
-                "PSD ((m/s²)²/Hz)",
-            )
-            .map_err(&err)?;
-            for (k, (label, pts)) in ["raw", "Wb-weighted"].iter().zip(d).enumerate() {
-                line_with_legend(&mut chart, label, pts.clone(), colour(k)).map_err(&err)?;
-            }
-            legend_box(&mut chart, SeriesLabelPosition::LowerLeft, Some(11)).map_err(&err)?;
+    fn label(text: &str, at: (i32, i32), magnitude: f64) -> PeakLabel {
+        PeakLabel {
+            text: text.into(),
+            at,
+            magnitude,
+            colour: BLACK,
         }
-        root.present().map_err(&err)?;
     }
-    write_atomic(path, svg.as_bytes())
+
+    /// Peaks close together get labels that do not overlap; the largest peak keeps the first
+    /// place; a label with no room is left out rather than drawn over another.
+    #[test]
+    fn peak_labels_do_not_overlap() {
+        let labels: Vec<PeakLabel> = (0..12)
+            .map(|i| {
+                label(
+                    &format!("{:.2} Hz", 43.0 + i as f64 * 0.5),
+                    (500 + 3 * i, 100 + 2 * i),
+                    1.0 + i as f64,
+                )
+            })
+            .collect();
+        let placed = place_labels(labels, (0, 1000, 0, 600));
+        assert!(
+            placed.len() >= 4 && placed.len() < 12,
+            "{} placed",
+            placed.len()
+        );
+        let boxes: Vec<_> = placed.iter().map(|(l, p)| label_box(&l.text, *p)).collect();
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                assert!(
+                    !(a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3),
+                    "{a:?} overlaps {b:?}"
+                );
+            }
+        }
+        assert_eq!(placed[0].0.magnitude, 12.0);
+        assert_eq!(placed[0].1, (500 + 33 + 6, 122 - LABEL_FONT_PX - 2));
+        // Inside the plotting area only.
+        let placed = place_labels(vec![label("8.01 Hz", (995, 3), 1.0)], (0, 1000, 0, 600));
+        let b = label_box(&placed[0].0.text, placed[0].1);
+        assert!(b.2 <= 1000 && b.1 >= 0);
+    }
 }

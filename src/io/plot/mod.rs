@@ -10,16 +10,30 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::Result;
 use crate::io::IoError;
 use crate::io::atomic::write_atomic;
 
-mod linear;
-mod time;
+/// Writes a finished SVG document to `path` atomically, with its symbols typeset
+/// ([`typeset`]: `N_MV^Z` with sub- and superscripts).
+pub(crate) fn write_svg(path: &Path, svg: &str) -> Result<()> {
+    write_atomic(path, typeset(svg).as_bytes())
+}
 
-pub use linear::{FrfSeries, ModeShape, PsdPanel, plot_frf, plot_mode_shapes, plot_psd_panels};
+mod linear;
+mod psd;
+mod time;
+mod typeset;
+
+pub use linear::{FrfSeries, ModeShape, plot_frf, plot_mode_shapes};
+pub use psd::{
+    FrequencyAxis, LINEAR_FMAX_HZ, PSD_DECADES, PsdPanel, plot_psd_overlay, plot_psd_panels,
+    segments_above,
+};
 pub use time::{MAX_LINE_POINTS, plot_time_series, thin_envelope};
+pub use typeset::typeset;
 
 /// One line of a panel: a variant's index at each speed.
 #[derive(Debug, Clone, PartialEq)]
@@ -208,6 +222,21 @@ pub(crate) fn linear_range(
     })
 }
 
+/// Range `[lo, hi]` of the positive finite values, as they are (a log axis over exactly the
+/// data, e.g. the frequencies computed).
+pub(crate) fn data_range(values: impl Iterator<Item = f64>) -> Option<Range<f64>> {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+    for v in values.filter(|v| v.is_finite() && *v > 0.0) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    match lo.partial_cmp(&hi) {
+        Some(std::cmp::Ordering::Less) => Some(lo..hi),
+        Some(std::cmp::Ordering::Equal) => Some(lo / 2.0..hi * 2.0),
+        _ => None,
+    }
+}
+
 /// Range of positive finite values, extended to whole decades.
 pub(crate) fn log_range(values: impl Iterator<Item = f64>) -> Option<Range<f64>> {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
@@ -226,14 +255,46 @@ pub(crate) fn log_range(values: impl Iterator<Item = f64>) -> Option<Range<f64>>
     Some(lo..hi)
 }
 
-/// Comfort index against speed: one panel per position (in a grid of up to 3 columns), one
-/// line (with point markers) per variant. `path` is written atomically.
+/// A comfort scale drawn behind the lines of a panel: each band's lower bound and word, in
+/// increasing order (the last band is open above), e.g. [`EN12299_BANDS`].
+///
+/// [`EN12299_BANDS`]: crate::comfort::EN12299_BANDS
+pub type Bands = [(f64, &'static str)];
+
+/// Comfort index `N_MV^Z` against speed: one panel per position (in a grid of up to 3
+/// columns), one line (with point markers) per variant, every panel on one y-scale (from 0 to
+/// the largest value) with the EN 12299 bands marked (boundaries 1, 2, 4, 5 where in range,
+/// each band's word at its right). `path` is written atomically.
 pub fn plot_comfort_vs_speed(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
-    plot_panels(path, title, "speed (km/h)", panels)
+    let all = panels
+        .iter()
+        .flat_map(|p| p.series.iter().flat_map(|s| s.points.iter().map(|q| q.1)));
+    let y = linear_range(all, true).unwrap_or(0.0..1.0);
+    draw_panels(
+        path,
+        title,
+        "speed (km/h)",
+        panels,
+        Some(y),
+        &crate::comfort::EN12299_BANDS,
+    )
 }
 
-/// Line panels (as [`plot_comfort_vs_speed`]) against any abscissa, named `x_label`.
+/// Line panels (as [`plot_comfort_vs_speed`]) against any abscissa, named `x_label`, each
+/// panel on its own y-scale and without bands (different quantities).
 pub fn plot_panels(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
+    draw_panels(path, title, x_label, panels, None, &[])
+}
+
+/// The panels in a grid, on the y-range `y` (each its own when `None`), `bands` behind.
+fn draw_panels(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+    y: Option<Range<f64>>,
+    bands: &Bands,
+) -> Result<()> {
     if panels.is_empty() {
         return Err(nothing(path, "no panels"));
     }
@@ -250,27 +311,42 @@ pub fn plot_panels(path: &Path, title: &str, x_label: &str, panels: &[Panel]) ->
             .map_err(&err)?;
         let areas = root.split_evenly((rows, cols));
         for (panel, area) in panels.iter().zip(&areas) {
-            draw_comfort_panel(area, panel, x_label).map_err(&err)?;
+            draw_comfort_panel(area, panel, x_label, y.clone(), bands).map_err(&err)?;
         }
         root.present().map_err(&err)?;
     }
-    write_atomic(path, svg.as_bytes())
+    write_svg(path, &svg)
+}
+
+/// The visible part `(lo, hi, word)` of each band within `y`.
+pub(crate) fn visible_bands(bands: &Bands, y: &Range<f64>) -> Vec<(f64, f64, &'static str)> {
+    bands
+        .iter()
+        .enumerate()
+        .filter_map(|(k, &(lower, word))| {
+            let upper = bands.get(k + 1).map_or(f64::INFINITY, |b| b.0);
+            let (lo, hi) = (lower.max(y.start), upper.min(y.end));
+            (lo < hi).then_some((lo, hi, word))
+        })
+        .collect()
 }
 
 fn draw_comfort_panel(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
     panel: &Panel,
     x_label: &str,
+    y: Option<Range<f64>>,
+    bands: &Bands,
 ) -> std::result::Result<(), DrawingAreaErrorKind<std::io::Error>> {
     let points = || panel.series.iter().flat_map(|s| s.points.iter());
     let x = linear_range(points().map(|p| p.0), false).unwrap_or(0.0..1.0);
-    let y = linear_range(points().map(|p| p.1), true).unwrap_or(0.0..1.0);
+    let y = y.unwrap_or_else(|| linear_range(points().map(|p| p.1), true).unwrap_or(0.0..1.0));
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(60)
-        .build_cartesian_2d(x, y)?;
+        .build_cartesian_2d(x.clone(), y.clone())?;
     chart
         .configure_mesh()
         .x_desc(x_label)
@@ -280,6 +356,32 @@ fn draw_comfort_panel(
         .axis_desc_style(("sans-serif", 15))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
+    let grey = RGBColor(120, 120, 120);
+    for (k, (lo, hi, word)) in visible_bands(bands, &y).into_iter().enumerate() {
+        if k % 2 == 1 {
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x.start, lo), (x.end, hi)],
+                RGBColor(120, 120, 120).mix(0.08).filled(),
+            )))?;
+        }
+        if lo > y.start {
+            chart.draw_series(DashedLineSeries::new(
+                [(x.start, lo), (x.end, lo)],
+                6,
+                4,
+                grey.stroke_width(1),
+            ))?;
+        }
+        let font = ("sans-serif", 12)
+            .into_font()
+            .color(&grey)
+            .pos(Pos::new(HPos::Right, VPos::Top));
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{word} "),
+            (x.end, hi - 0.01 * (y.end - y.start)),
+            font,
+        )))?;
+    }
     for (i, s) in panel.series.iter().enumerate() {
         let c = colour(i);
         let pts: Vec<(f64, f64)> = s
@@ -300,41 +402,6 @@ fn draw_comfort_panel(
     Ok(())
 }
 
-/// PSD overlay on log–log axes: `(label, frequencies Hz, PSD (m/s²)²/Hz)` per series; points
-/// with a non-positive frequency or PSD (e.g. the DC bin) are left out. `path` is written
-/// atomically.
-pub fn plot_psd_overlay(
-    path: &Path,
-    title: &str,
-    series: &[(String, Vec<f64>, Vec<f64>)],
-) -> Result<()> {
-    let data: Vec<Vec<(f64, f64)>> = series.iter().map(|s| positive(&s.1, &s.2)).collect();
-    let (Some(x), Some(y)) = (
-        log_range(data.iter().flatten().map(|p| p.0)),
-        log_range(data.iter().flatten().map(|p| p.1)),
-    ) else {
-        return Err(nothing(path, "no positive frequency and PSD values"));
-    };
-    let mut svg = String::new();
-    {
-        let err = plot_err(path);
-        let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(&err)?;
-        let style = LogLogStyle {
-            caption: 22,
-            ..FULL_SIZE
-        };
-        let mut chart =
-            log_log_chart(&root, title, style, (x, y), "PSD ((m/s²)²/Hz)").map_err(&err)?;
-        for (i, ((label, _, _), pts)) in series.iter().zip(data).enumerate() {
-            line_with_legend(&mut chart, label, pts, colour(i)).map_err(&err)?;
-        }
-        legend_box(&mut chart, SeriesLabelPosition::UpperRight, None).map_err(&err)?;
-        root.present().map_err(&err)?;
-    }
-    write_atomic(path, svg.as_bytes())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -348,5 +415,19 @@ mod tests {
         let r = log_range([0.2, 0.0, 37.0, f64::NAN].into_iter()).unwrap();
         assert!((r.start - 0.1).abs() < 1e-15 && (r.end - 100.0).abs() < 1e-12);
         assert!(log_range([0.0, -1.0].into_iter()).is_none());
+        assert_eq!(data_range([0.5, 80.0, 3.0].into_iter()), Some(0.5..80.0));
+    }
+
+    /// The EN 12299 bands visible on 0–1.8: very comfortable up to 1, comfortable above.
+    #[test]
+    fn bands_in_range() {
+        let b = visible_bands(&crate::comfort::EN12299_BANDS, &(0.0..1.8));
+        assert_eq!(
+            b,
+            vec![(0.0, 1.0, "very comfortable"), (1.0, 1.8, "comfortable")]
+        );
+        let b = visible_bands(&crate::comfort::EN12299_BANDS, &(0.0..6.0));
+        assert_eq!(b.len(), 5);
+        assert_eq!(b[4], (5.0, 6.0, "very uncomfortable"));
     }
 }

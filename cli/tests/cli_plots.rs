@@ -133,3 +133,117 @@ fn mode_shapes_have_their_symmetry() {
     assert!((largest - 1.0).abs() < 1e-12, "{largest}");
     assert_eq!(v.supports_m().len(), 2);
 }
+
+/// Every file a command writes is named on stderr, the sweep's PSD plot included; stdout stays
+/// the result alone.
+#[test]
+fn written_files_are_named_on_stderr() {
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("sw.svg");
+    let out = run_ok(&[
+        "sweep",
+        "--method",
+        "spectral",
+        "--speeds",
+        "100:200:100",
+        "--quiet",
+        "--plot",
+        plot.to_str().unwrap(),
+        "--psd-speed",
+        "200",
+        "--fmin",
+        "0.5",
+        "--fmax",
+        "40",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    let psd = dir.path().join("sw-psd.svg");
+    for (path, flag) in [(&plot, "--plot"), (&psd, "--psd-speed plot")] {
+        assert!(
+            err.contains(&format!("railride: wrote {} ({flag})", path.display())),
+            "{err}"
+        );
+        assert!(path.is_file());
+    }
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("wrote"));
+    // The sweep panels are typeset and marked with the EN 12299 bands.
+    let s = svg(&plot);
+    assert!(s.contains(">MV</tspan>") && s.contains("very comfortable"));
+}
+
+/// `--channels` keeps the named columns and topics of a trace, in the trace's order; a pattern
+/// that matches nothing, or a selection without a trace file, is refused naming the option.
+#[test]
+fn trace_channels_are_selected() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv");
+    run_ok(&[
+        "simulate",
+        "--speed",
+        "200",
+        "--duration",
+        "6",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--channels",
+        "bogie-front_*,/carbody/acceleration",
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(header[0], "t_s");
+    assert!(header.contains(&"centre_az_m_s2") && header.contains(&"bogie-front_bounce_m"));
+    assert!(
+        !header.iter().any(|h| h.starts_with("bogie-rear")),
+        "{header:?}"
+    );
+    assert!(text.lines().nth(1).unwrap().split(',').count() == header.len());
+    common::refused(
+        &[
+            "simulate",
+            "--speed",
+            "200",
+            "--duration",
+            "6",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--channels",
+            "nothing*",
+        ],
+        &[
+            "--channels",
+            "nothing*",
+            "matches no channel",
+            "/carbody/acceleration",
+        ],
+    );
+    common::refused(
+        &["simulate", "--speed", "200", "--channels", "centre_az_m_s2"],
+        &["--channels", "needs --csv FILE or --mcap FILE"],
+    );
+}
+
+/// The PSD plot's frequency options are checked before the run.
+#[test]
+fn plot_axis_options_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("p.svg");
+    let p = plot.to_str().unwrap();
+    common::refused(
+        &["spectrum", "--speed", "200", "--plot", p, "--fmin", "0"],
+        &["--fmin", "> 0 Hz", "--linear allows 0"],
+    );
+    common::refused(
+        &[
+            "spectrum", "--speed", "200", "--plot", p, "--fmin", "10", "--fmax", "5",
+        ],
+        &["--fmax", "must be > --fmin (10)"],
+    );
+    common::refused(
+        &["spectrum", "--speed", "200", "--linear"],
+        &["--linear", "needs --plot FILE"],
+    );
+    run_ok(&[
+        "spectrum", "--speed", "200", "--plot", p, "--linear", "--fmin", "0",
+    ]);
+    assert!(svg(&plot).contains("20.0"));
+}

@@ -1,6 +1,7 @@
 //! Command-line interface: clap at the edge, one file per command. The library never prints;
 //! the commands here do. Exit status: 0 success, 2 invalid input or usage, 1 other failures.
 
+mod channels;
 mod comfort;
 mod design_bars;
 mod design_search;

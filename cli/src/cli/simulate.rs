@@ -11,6 +11,7 @@ use railride::sim::trace::TraceSink;
 use railride::track::TrackModel;
 use railride::{Invalid, Result};
 
+use super::channels::{Selected, Selection};
 use super::{DEFAULT_TRACK, DEFAULT_VEHICLE, Out, output_option, resolve_data_file};
 
 /// Options of `railride simulate`.
@@ -47,9 +48,14 @@ pub struct Args {
     /// Settling time simulated and discarded before the record, s (default: automatic).
     #[arg(long, allow_negative_numbers = true)]
     pub settle: Option<f64>,
-    /// Write the trace to this CSV file.
+    /// Write the trace to this CSV file: every channel at the sample rate unless --channels
+    /// selects, about 0.8 MB per simulated second at 1 kHz for the coach (250 MB for 300 s).
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// Channels of the trace written to --csv and --mcap: a comma list of CSV column names or
+    /// MCAP topics, `*` matching any characters (e.g. `/carbody/acceleration,bogie-front_*`).
+    #[arg(long)]
+    pub channels: Option<String>,
     /// Write raw and weighted acceleration PSDs per position to this CSV file.
     #[arg(long)]
     pub psd_csv: Option<PathBuf>,
@@ -60,7 +66,8 @@ pub struct Args {
     /// The PSD plot's frequency axis.
     #[command(flatten)]
     pub axis: super::table::PlotAxisArgs,
-    /// Write the trace to this MCAP file.
+    /// Write the trace to this MCAP file (every channel unless --channels selects; about 0.55
+    /// MB per simulated second at 1 kHz for the coach, zstd-compressed).
     #[arg(long)]
     pub mcap: Option<PathBuf>,
     /// Sample rate of what is written to MCAP, Hz (anti-aliased decimation).
@@ -162,6 +169,12 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let (track, sim) = prepared?;
     let profile = profile.expect("made when the preparation succeeded")?;
 
+    let selection = args.channels.as_deref().map(Selection::parse).transpose()?;
+    if selection.is_some() && args.csv.is_none() && args.mcap.is_none() {
+        return Err(
+            Invalid::option("--channels", "given", "needs --csv FILE or --mcap FILE").into(),
+        );
+    }
     // Outputs are opened (and so checked writable) before the run starts.
     railride::io::mcap::check_rate(args.mcap_rate, options.sample_rate_hz)?;
     let mut csv = output_option(
@@ -202,12 +215,23 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     }
     // The spectra (and so the Wb-weighted Welch PSDs) only for --psd-csv, --plot and --mcap.
     let mut spectra_sink = railride::sim::trace::SpectraSink::default();
+    let (mut csv_selected, mut mcap_selected) = (None, None);
     let mut sinks: Vec<&mut dyn TraceSink> = Vec::new();
-    if let Some(s) = csv.as_mut() {
-        sinks.push(s);
-    }
-    if let Some(s) = mcap.as_mut() {
-        sinks.push(s);
+    for (file, selected) in [
+        (
+            csv.as_mut().map(|s| s as &mut dyn TraceSink),
+            &mut csv_selected,
+        ),
+        (
+            mcap.as_mut().map(|s| s as &mut dyn TraceSink),
+            &mut mcap_selected,
+        ),
+    ] {
+        match (file, &selection) {
+            (Some(s), Some(sel)) => sinks.push(selected.insert(Selected::new(sel, s))),
+            (Some(s), None) => sinks.push(s),
+            (None, _) => {}
+        }
     }
     if psd_csv.is_some() || args.plot.is_some() {
         sinks.push(&mut spectra_sink);
@@ -215,6 +239,7 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let mut tee = railride::sim::trace::Tee::new(sinks);
     let result = sim.run_on(&track, &options, profile, &mut tee)?;
     drop(tee);
+    drop((csv_selected, mcap_selected));
     // The CSV sink renames its file into place at the end of the run; MCAP on close.
     drop(csv);
     if let Some(s) = mcap {

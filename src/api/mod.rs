@@ -9,12 +9,14 @@
 //! the field (the CLI's option names, e.g. `--speed`), the value and the rule.
 
 mod frf;
+mod matrices;
 mod run;
 
 use std::path::Path;
 use std::sync::Arc;
 
 pub use frf::{FREQUENCY_RANGE_HZ, FrfInput, FrfOptions, FrfResult, frf};
+pub use matrices::{Matrix, StateSpaceMatrices, SystemMatrices, matrices, rest_state, state_space};
 pub use run::{
     Simulation, SweepOptions, TrackProfile, comfort_signal, comfort_signals, simulate, spectrum,
     spectrum_with, sweep, track_profile,
@@ -91,6 +93,21 @@ impl Vehicle {
     /// The variants the file defines (not including `base`), in file order.
     pub fn variants(&self) -> &[String] {
         &self.variants
+    }
+
+    /// The variants a plain sweep compares (`railride sweep`'s `--variants default`): the
+    /// file's `sweep_variants`, or `base` and every variant when it names none.
+    pub fn sweep_variants(&self) -> Result<Vec<String>> {
+        let spec = crate::model::parse_spec(
+            self.model.source_text(),
+            &self.model.source_path().display().to_string(),
+        )?;
+        Ok(match spec.sweep_variants {
+            Some(list) => list,
+            None => std::iter::once("base".to_string())
+                .chain(self.variants.iter().cloned())
+                .collect(),
+        })
     }
 
     /// The system modes, sorted by frequency.

@@ -200,12 +200,12 @@ pub fn track_profile(
     spacing_m: Option<f64>,
 ) -> Result<TrackProfile> {
     if !(length_m.is_finite() && length_m > 0.0) {
-        return Err(Invalid::option("length", length_m, "must be finite and > 0").into());
+        return Err(Invalid::option("length_m", length_m, "must be finite and > 0").into());
     }
     if let Some(s) = spacing_m
         && !(s.is_finite() && s > 0.0)
     {
-        return Err(Invalid::option("spacing", s, "must be finite and > 0").into());
+        return Err(Invalid::option("spacing_m", s, "must be finite and > 0").into());
     }
     let model = track.model();
     let start = match model.excitation() {

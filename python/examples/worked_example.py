@@ -25,8 +25,8 @@ def main() -> None:
     ap.add_argument("--vehicle", default=os.path.join(root, "vehicles", "coach.toml"))
     ap.add_argument("--track", default=os.path.join(root, "tracks", "ore-b176-low.toml"))
     ap.add_argument("--speeds", default="20:300:10", help="A:B:STEP, km/h")
-    ap.add_argument("--variants", default="base,bars-10hz,bars-12hz,bars-14hz,rigid",
-                    help="comma list, or all (the README's example: the five bar variants)")
+    ap.add_argument("--variants", default=None,
+                    help="comma list, or all (default: the file's sweep_variants, the bar variants)")
     ap.add_argument("--method", default="time", choices=["time", "spectral"])
     ap.add_argument("--duration", type=float, default=300.0, help="s per time-domain run")
     ap.add_argument("--psd-speed", type=float, default=270.0, help="km/h")
@@ -41,31 +41,28 @@ def main() -> None:
         duration_s=args.duration,
     )
     wall = time.perf_counter() - t0
-    plan = result.output["plan"]
     print(
-        f"{plan['vehicle']} on {plan['track']}: {len(result.runs)} runs "
-        f"({len(plan['speeds_kmh'])} speeds x {len(plan['variants'])} variants), "
+        f"{result.vehicle} on {result.track}: {len(result.runs)} runs "
+        f"({result.speeds_kmh.size} speeds x {len(result.variants)} variants), "
         f"{args.method} method, {wall:.1f} s"
     )
     bending = ", ".join(
-        f"{v} {f:.2f} Hz" if f is not None else f"{v} rigid"
-        for v, f in zip(plan["variants"], result.output["bending_hz"])
+        f"{v} {f:.2f} Hz" if f == f else f"{v} rigid"
+        for v, f in zip(result.variants, result.bending_hz)
     )
     print(f"first bending: {bending}\n")
 
-    # N_MV^Z at the centre, per speed and variant, with the change against the base coach.
+    # N_MV^Z at the centre, per speed and variant, with the change against the base coach
+    # (arrays indexed [variant, speed, position]; the change is NaN for base itself).
+    centre = result.position_names.index("centre")
     print("N_MV^Z at centre (change against base)")
-    print(f"{'km/h':>7}" + "".join(f" {v:>20}" for v in plan["variants"]))
-    centre = {(c["variant"], c["speed_kmh"]): c for c in result.comparison if c["position"] == "centre"}
-    for speed in plan["speeds_kmh"]:
+    print(f"{'km/h':>7}" + "".join(f" {v:>20}" for v in result.variants))
+    for j, speed in enumerate(result.speeds_kmh):
         cells = []
-        for v in plan["variants"]:
-            c = centre[(v, speed)]
-            change = c["n_mvz_change_pct"]
-            cells.append(
-                f"{c['n_mvz']:.3f}" if v == "base" or change is None
-                else f"{c['n_mvz']:.3f} ({change:+.1f} %)"
-            )
+        for i, v in enumerate(result.variants):
+            n = result.n_mvz[i, j, centre]
+            change = result.n_mvz_change_pct[i, j, centre]
+            cells.append(f"{n:.3f}" if change != change else f"{n:.3f} ({change:+.1f} %)")
         print(f"{speed:>7g}" + "".join(f" {cell:>20}" for cell in cells))
 
     # The centre's Wb-weighted PSD per variant at the PSD speed (spectral method: the expected
@@ -77,16 +74,16 @@ def main() -> None:
 
     fig, ax = plt.subplots(figsize=(9, 5.5))
     top = 0.0
-    for v in plan["variants"]:
+    for v in result.variants:
         model = coach.with_variant(None if v == "base" else v)
-        s = railride.spectrum(model, track, args.psd_speed).spectra["centre"]
+        s = railride.spectrum(model, track, args.psd_speed)
         label = v if model.first_bending_hz is None else f"{v} ({model.first_bending_hz:.2f} Hz)"
-        ax.loglog(s["frequency_hz"], s["psd_wb"], label=label, lw=1.6)
-        top = max(top, float(s["psd_wb"].max()))
+        ax.loglog(s.frequency_hz, s.psd_wb["centre"], label=label, lw=1.6)
+        top = max(top, float(s.psd_wb["centre"].max()))
     ax.set_ylim(top * 1e-7, top * 3)  # seven decades: the comfort-relevant range
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("Wb-weighted acceleration PSD ((m/s²)²/Hz)")
-    ax.set_title(f"{plan['vehicle']} centre, {plan['track']}, {args.psd_speed:g} km/h")
+    ax.set_title(f"{result.vehicle} centre, {result.track}, {args.psd_speed:g} km/h")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     fig.tight_layout()

@@ -1,11 +1,14 @@
 //! `railride._railride`: the compiled core of the Python package — a thin layer over
 //! `railride::api`. No physics here: every number comes from the library the CLI uses.
 //! Results cross into Python as the CLI's JSON documents (converted to dicts) plus numpy
-//! arrays for signals and spectra; runs release the GIL.
+//! arrays for signals, spectra and matrices; the package (`railride/__init__.py`) turns them
+//! into result objects. Runs release the GIL. Errors name the Python argument: the library
+//! names its fields (`speed_kmh`), and where a Python argument is named otherwise (`fs`,
+//! `speeds`) the binding renames the field, as the CLI renames fields to its flags.
 
 use std::path::PathBuf;
 
-use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
+use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyList, PyString};
@@ -24,6 +27,16 @@ fn py_err(e: api::Error) -> PyErr {
     } else {
         PyRuntimeError::new_err(e.to_string())
     }
+}
+
+/// As [`py_err`], the library's field names renamed to the Python arguments (`from`, `to`).
+fn py_err_as(mut e: api::Error, renames: &[(&str, &str)]) -> PyErr {
+    if let Some(i) = e.invalid_mut()
+        && let Some((_, to)) = renames.iter().find(|(from, _)| *from == i.field)
+    {
+        i.field = (*to).to_string();
+    }
+    py_err(e)
 }
 
 fn invalid(field: &str, value: impl std::fmt::Display, rule: &str) -> PyErr {
@@ -69,6 +82,15 @@ fn json_of<T: serde::Serialize>(py: Python<'_>, value: &T) -> PyResult<Py<PyAny>
 
 fn array(py: Python<'_>, v: Vec<f64>) -> Py<PyAny> {
     PyArray1::from_vec(py, v).into_any().unbind()
+}
+
+/// A row-major matrix as a 2-D numpy array.
+fn matrix(py: Python<'_>, m: api::Matrix) -> PyResult<Py<PyAny>> {
+    let (r, c) = (m.rows, m.cols);
+    Ok(PyArray1::from_vec(py, m.data)
+        .reshape([r, c])?
+        .into_any()
+        .unbind())
 }
 
 /// A vehicle: one variant of a vehicle file, built once (modes, system matrices).
@@ -141,6 +163,41 @@ impl Vehicle {
         self.inner.first_bending_hz()
     }
 
+    /// The variants a plain sweep compares (the file's `sweep_variants`).
+    #[getter]
+    fn sweep_variants(&self) -> PyResult<Vec<String>> {
+        self.inner.sweep_variants().map_err(py_err)
+    }
+
+    /// Carbody length, m.
+    #[getter]
+    fn length_m(&self) -> f64 {
+        self.inner.model().length_m()
+    }
+
+    /// The comfort positions: (name, x_m).
+    #[getter]
+    fn positions(&self) -> Vec<(String, f64)> {
+        self.inner
+            .model()
+            .positions()
+            .iter()
+            .map(|p| (p.name.clone(), p.x_m))
+            .collect()
+    }
+
+    /// Bar anchor sections, m (empty without bars).
+    #[getter]
+    fn bar_anchors_m(&self) -> Vec<f64> {
+        self.inner.bar_anchors_m()
+    }
+
+    /// Carbody support positions (bogie pivots or ground springs), m.
+    #[getter]
+    fn supports_m(&self) -> Vec<f64> {
+        self.inner.supports_m()
+    }
+
     /// The system modes as `railride modes --json` lists them: dicts with `frequency_hz`,
     /// `damping_ratio`, `label` (and `share`, the label's share of kinetic energy).
     fn modes(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
@@ -155,38 +212,51 @@ impl Vehicle {
         Ok(to_py(py, &Value::Array(modes))?.unbind())
     }
 
-    /// frf(response_at, force_at=None, speed_kmh=None, fmin=0.5, fmax=80.0, points=2000):
-    /// accelerance (force input, m/(N·s²)) or acceleration per metre of track (speed input);
-    /// the dict of `railride frf --json` with numpy arrays `frequency_hz`, `magnitude`,
-    /// `phase_deg`.
-    #[pyo3(signature = (response_at, force_at=None, speed_kmh=None, fmin=0.5, fmax=80.0, points=2000))]
+    /// mode_shape(index, x_m) -> the carbody's vertical displacement in mode `index` at `x_m`.
+    fn mode_shape(
+        &self,
+        py: Python<'_>,
+        index: usize,
+        x_m: PyArrayLike1<'_, f64, AllowTypeChange>,
+    ) -> PyResult<Py<PyAny>> {
+        let xs: Vec<f64> = x_m.as_array().iter().copied().collect();
+        let w = self
+            .inner
+            .mode_shape(index, &xs)
+            .map_err(|e| py_err_as(e, &[("mode", "index")]))?;
+        Ok(array(py, w))
+    }
+
+    /// frf(response_at_m, force_at_m=None, speed_kmh=None, fmin_hz=0.5, fmax_hz=80.0,
+    /// points=2000): the dict of `railride frf --json` with numpy arrays.
+    #[pyo3(signature = (response_at_m, force_at_m=None, speed_kmh=None, fmin_hz=0.5, fmax_hz=80.0, points=2000))]
     #[allow(clippy::too_many_arguments)]
     fn frf(
         &self,
         py: Python<'_>,
-        response_at: f64,
-        force_at: Option<f64>,
+        response_at_m: f64,
+        force_at_m: Option<f64>,
         speed_kmh: Option<f64>,
-        fmin: f64,
-        fmax: f64,
+        fmin_hz: f64,
+        fmax_hz: f64,
         points: usize,
     ) -> PyResult<Py<PyAny>> {
-        let input = match (force_at, speed_kmh) {
+        let input = match (force_at_m, speed_kmh) {
             (Some(x), None) => api::FrfInput::Force { at_m: x },
             (None, Some(v)) => api::FrfInput::Track { speed_kmh: v },
             _ => {
                 return Err(invalid(
-                    "force_at/speed_kmh",
+                    "force_at_m/speed_kmh",
                     "both or none",
-                    "give force_at (accelerance) or speed_kmh (track input), not both",
+                    "give force_at_m (accelerance) or speed_kmh (track input), not both",
                 ));
             }
         };
         let options = api::FrfOptions {
-            response_at_m: response_at,
+            response_at_m,
             input,
-            fmin_hz: fmin,
-            fmax_hz: fmax,
+            fmin_hz,
+            fmax_hz,
             points,
         };
         let r = py
@@ -198,6 +268,62 @@ impl Vehicle {
         dict.set_item("magnitude", array(py, r.magnitude))?;
         dict.set_item("phase_deg", array(py, r.phase_deg))?;
         Ok(d)
+    }
+
+    /// matrices() -> dict of the system matrices (2-D numpy arrays) and their names.
+    fn matrices(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let m = api::matrices(&self.inner);
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("M", m.mass),
+            ("C", m.damping),
+            ("K_h", m.hysteretic),
+            ("C_h", m.hysteretic_viscous),
+            ("K", m.stiffness),
+            ("E_d", m.track_displacement),
+            ("E_v", m.track_velocity),
+            ("C_z", m.internal_damping),
+            ("K_zz", m.internal_stiffness),
+            ("K_qz", m.internal_coupling),
+            ("E_zd", m.internal_track_displacement),
+        ] {
+            d.set_item(k, matrix(py, v)?)?;
+        }
+        d.set_item("coordinates", m.coordinates)?;
+        d.set_item("internal_states", m.internal_states)?;
+        d.set_item("wheelset_offsets_m", array(py, m.wheelset_offsets_m))?;
+        Ok(d.into_any().unbind())
+    }
+
+    /// state_space(outputs=None) -> dict with A, B, C, D (2-D numpy arrays) and the names of
+    /// states, inputs and outputs.
+    #[pyo3(signature = (outputs=None))]
+    fn state_space(&self, py: Python<'_>, outputs: Option<Vec<String>>) -> PyResult<Py<PyAny>> {
+        let m = py
+            .detach(|| api::state_space(&self.inner, outputs.as_deref()))
+            .map_err(py_err)?;
+        let d = PyDict::new(py);
+        d.set_item("A", matrix(py, m.a)?)?;
+        d.set_item("B", matrix(py, m.b)?)?;
+        d.set_item("C", matrix(py, m.c)?)?;
+        d.set_item("D", matrix(py, m.d)?)?;
+        d.set_item("states", m.states)?;
+        d.set_item("inputs", m.inputs)?;
+        d.set_item("outputs", m.outputs)?;
+        d.set_item("output_units", m.output_units)?;
+        d.set_item("wheelset_offsets_m", array(py, m.wheelset_offsets_m))?;
+        Ok(d.into_any().unbind())
+    }
+
+    /// rest_state(eta_m, etad_m_s) -> the state at rest on constant elevations.
+    fn rest_state(
+        &self,
+        py: Python<'_>,
+        eta_m: Vec<f64>,
+        etad_m_s: Vec<f64>,
+    ) -> PyResult<Py<PyAny>> {
+        let x = api::rest_state(&self.inner, &eta_m, &etad_m_s).map_err(py_err)?;
+        Ok(array(py, x))
     }
 
     fn __repr__(&self) -> String {
@@ -262,7 +388,7 @@ fn integrator(name: &str, alpha: f64) -> PyResult<IntegratorKind> {
         "exact" => Ok(IntegratorKind::Exact),
         "newmark" => Ok(IntegratorKind::Newmark { alpha }),
         other => Err(invalid(
-            "--integrator",
+            "integrator",
             other,
             "must be one of: exact, newmark",
         )),
@@ -331,9 +457,12 @@ fn _spectrum(
     Ok((result, d.into_any().unbind()))
 }
 
+/// The sweep's speed fields are its `speeds` argument.
+const SPEEDS: &[(&str, &str)] = &[("speeds_kmh", "speeds"), ("speed_kmh", "speeds")];
+
 /// _sweep(...) -> the dict of `railride sweep --output`.
 #[pyfunction]
-#[pyo3(signature = (vehicle, track, speeds, variants="all".to_string(), seeds=1, seed=1, method="time".to_string(), duration_s=300.0, sample_rate_hz=1000.0, jobs=None))]
+#[pyo3(signature = (vehicle, track, speeds, variants="default".to_string(), seeds=1, seed=1, method="time".to_string(), duration_s=300.0, sample_rate_hz=1000.0, jobs=None))]
 #[allow(clippy::too_many_arguments)]
 fn _sweep(
     py: Python<'_>,
@@ -349,12 +478,12 @@ fn _sweep(
     jobs: Option<usize>,
 ) -> PyResult<Py<PyAny>> {
     let speeds_kmh: Vec<f64> = if let Ok(text) = speeds.extract::<String>() {
-        parse_speeds(&text).map_err(py_err)?
+        parse_speeds(&text).map_err(|e| py_err_as(e, SPEEDS))?
     } else {
         speeds.extract::<Vec<f64>>()?
     };
     if seeds == 0 {
-        return Err(invalid("--seeds", 0, "must be ≥ 1"));
+        return Err(invalid("seeds", 0, "must be ≥ 1"));
     }
     let options = api::SweepOptions {
         speeds_kmh,
@@ -367,7 +496,7 @@ fn _sweep(
     };
     let out = py
         .detach(|| api::sweep(&vehicle.inner, &track.inner, &options))
-        .map_err(py_err)?;
+        .map_err(|e| py_err_as(e, SPEEDS))?;
     json_of(py, &out)
 }
 
@@ -375,12 +504,12 @@ fn axis(name: &str) -> PyResult<Axis> {
     Axis::parse(name, "axis").map_err(py_err)
 }
 
-/// _comfort(signals: [(name, array, axis)], sample_rate_hz) -> the record's comfort dict.
+/// _comfort(signals: [(name, array, axis)], fs) -> the record's comfort dict.
 #[pyfunction]
 fn _comfort(
     py: Python<'_>,
     signals: Vec<(String, PyArrayLike1<'_, f64, AllowTypeChange>, String)>,
-    sample_rate_hz: f64,
+    fs: f64,
 ) -> PyResult<Py<PyAny>> {
     let data: Vec<(String, Vec<f64>, Axis)> = signals
         .iter()
@@ -392,15 +521,23 @@ fn _comfort(
                 .iter()
                 .map(|(n, a, ax)| (n.as_str(), a.as_slice(), *ax))
                 .collect();
-            api::comfort_signals(&refs, sample_rate_hz)
+            api::comfort_signals(&refs, fs)
         })
-        .map_err(py_err)?;
+        .map_err(|e| {
+            // One argument per signal; the record-length rule names them all.
+            let all = data
+                .iter()
+                .map(|d| d.0.as_str())
+                .collect::<Vec<_>>()
+                .join(", ");
+            py_err_as(e, &[("sample_rate_hz", "fs"), ("signal", &all)])
+        })?;
     json_of(py, &r)
 }
 
 /// _comfort_file(path, ...) -> the dict of `railride comfort FILE --json`.
 #[pyfunction]
-#[pyo3(signature = (path, z=None, y=None, x=None, time=None, time_unit="s".to_string(), sample_rate_hz=None, unit="m/s2".to_string(), resample=false, topic=None))]
+#[pyo3(signature = (path, z=None, y=None, x=None, time=None, time_unit="s".to_string(), fs=None, unit="m/s2".to_string(), resample=false, topic=None))]
 #[allow(clippy::too_many_arguments)]
 fn _comfort_file(
     py: Python<'_>,
@@ -410,7 +547,7 @@ fn _comfort_file(
     x: Option<String>,
     time: Option<String>,
     time_unit: String,
-    sample_rate_hz: Option<f64>,
+    fs: Option<f64>,
     unit: String,
     resample: bool,
     topic: Option<String>,
@@ -418,17 +555,17 @@ fn _comfort_file(
     let seconds_per_unit = match time_unit.as_str() {
         "s" => 1.0,
         "ms" => 1e-3,
-        other => return Err(invalid("--time-unit", other, "must be s or ms")),
+        other => return Err(invalid("time_unit", other, "must be s or ms")),
     };
     let m_s2_per_unit = match unit.as_str() {
         "m/s2" | "m/s^2" | "m/s²" => 1.0,
         "g" => STANDARD_GRAVITY_M_S2,
-        other => return Err(invalid("--unit", other, "must be m/s2 or g")),
+        other => return Err(invalid("unit", other, "must be m/s2 or g")),
     };
-    let time = match (sample_rate_hz, time) {
+    let time = match (fs, time) {
         (Some(_), Some(t)) => {
             return Err(invalid(
-                "--time",
+                "time",
                 t,
                 "give a time column or a sample rate, not both",
             ));
@@ -450,7 +587,7 @@ fn _comfort_file(
     };
     let r = py
         .detach(|| api::evaluate_file(&path, &options, &mut |_, _| Ok(())))
-        .map_err(py_err)?;
+        .map_err(|e| py_err_as(e, &[("sample_rate_hz", "fs"), ("sample-rate", "fs")]))?;
     json_of(py, &r)
 }
 

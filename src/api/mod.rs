@@ -6,7 +6,8 @@
 //! ([`VehicleModel`], [`TrackModel`], [`Simulator`], [`spectral_run`], [`Sweep`],
 //! [`ComfortAccumulator`](crate::comfort::ComfortAccumulator)); the CLI calls the same ones, so
 //! the numbers are the CLI's. Errors are the crate [`Error`](crate::Error): invalid input names
-//! the field (the CLI's option names, e.g. `--speed`), the value and the rule.
+//! the field (`speed_kmh`, the options' field names; the CLI maps them to its flags and the
+//! Python package to its arguments), the value and the rule.
 
 mod frf;
 mod matrices;

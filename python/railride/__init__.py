@@ -1716,9 +1716,10 @@ class SweepResult(_Display):
         )
 
     def _title(self):
+        seeds = f" × {len(self.seeds)} seeds" if self.method == "time" else ""
         return (f"SweepResult({self.vehicle} on {self.track}, {self.method} method: "
-                f"{len(self.variants)} variants × {self.speeds_kmh.size} speeds × "
-                f"{len(self.seeds) if self.method == 'time' else 1} seeds = {len(self.runs)} runs)")
+                f"{len(self.variants)} variants × {self.speeds_kmh.size} speeds{seeds} = "
+                f"{len(self.runs)} runs)")
 
     def _rows(self):
         return [("variants", self.variants), ("speeds_kmh", self.speeds_kmh),

@@ -262,3 +262,95 @@ fn time_domain_against_statistical_linearisation() {
     }
     assert!(worst < 0.10, "worst {worst}");
 }
+
+/// Coach `stops-and-curves` with its secondary stops stiff and at zero clearance (they close on
+/// every compression), at 200 km/h on ORE low: with the stiffness at 0.9 of the step limit for
+/// 1 kHz (`MAX_CONTACT_OMEGA_DT`, the stop's contact frequency within 1 %: 0.81 % here), the
+/// carbody and bogie acceleration rms at 1 kHz and 2 kHz converge to the 8 kHz run's: within
+/// 2 % at 1 kHz, and the 2 kHz error at most half the 1 kHz one (the scheme is second order;
+/// half leaves room for the track input's own sampling). At 1.1 of the limit the simulator is
+/// refused before the run, naming the stop.
+#[test]
+fn stiff_stops_converge_inside_the_step_limit() {
+    use railride::integrate::nonlinear::MAX_CONTACT_OMEGA_DT;
+    let text = std::fs::read_to_string(data("vehicles/coach.toml")).unwrap();
+    let with_k = |k: f64| {
+        let old = "clearance_m = 0.025\nstiffness_n_m = 3.0e6\nprogressive_n_m3 = 5.0e9\n";
+        assert!(text.contains(old));
+        text.replace(
+            old,
+            &format!("clearance_m = 0.0\nstiffness_n_m = {k:e}\nprogressive_n_m3 = 0.0\n"),
+        )
+    };
+    let load = |k: f64| {
+        VehicleModel::from_text(
+            with_k(k),
+            &data("vehicles/coach.toml"),
+            Some("stops-and-curves"),
+        )
+        .unwrap()
+    };
+    // The largest aᵀM⁻¹a over the stops: 1/(the lightest effective mass a stop acts on).
+    let probe = load(3.0e6);
+    let mass = probe.system().mass.clone();
+    let inv_mass = probe
+        .nonlinear()
+        .iter()
+        .filter(|e| e.law.contact_stiffness().is_some())
+        .map(|e| {
+            let a = &e.joint.a;
+            a.dot(&mass.clone().cholesky().unwrap().solve(a))
+        })
+        .fold(0.0, f64::max);
+    let k_limit = (MAX_CONTACT_OMEGA_DT * 1000.0).powi(2) / inv_mass;
+    println!(
+        "effective mass {:.1} kg, k limit at 1 kHz {k_limit:.4e} N/m",
+        1.0 / inv_mass
+    );
+    let track = TrackModel::load(&data("tracks/ore-b176-low.toml")).unwrap();
+    let v = load(0.9 * k_limit);
+    let rms_at = |fs: f64| {
+        let sim = Simulator::new(&v, fs, IntegratorKind::Exact).unwrap();
+        let mut sink = MemorySink::default();
+        let result = sim
+            .run(
+                &track,
+                &RunOptions {
+                    speed_kmh: 200.0,
+                    duration_s: 10.0,
+                    sample_rate_hz: fs,
+                    seed: 1,
+                    ..RunOptions::default()
+                },
+                &mut sink,
+            )
+            .unwrap();
+        let stats = result.nonlinear.expect("non-linear statistics");
+        assert_eq!(stats.unconverged_steps, 0);
+        ["centre", "front-bogie", "rear-bogie"].map(|p| {
+            let x = sink.channel(&format!("{p}_az_m_s2")).unwrap();
+            (x.iter().map(|a| a * a).sum::<f64>() / x.len() as f64).sqrt()
+        })
+    };
+    let fine = rms_at(8000.0);
+    let e = |rms: [f64; 3]| {
+        rms.iter()
+            .zip(&fine)
+            .map(|(a, b)| (a / b - 1.0).abs())
+            .fold(0.0, f64::max)
+    };
+    let (r1, r2) = (rms_at(1000.0), rms_at(2000.0));
+    println!("rms 8 kHz {fine:?}, 1 kHz {r1:?}, 2 kHz {r2:?}");
+    let (e1, e2) = (e(r1), e(r2));
+    println!("largest relative rms difference to 8 kHz: 1 kHz {e1:.3e}, 2 kHz {e2:.3e}");
+    assert!(fine.iter().all(|r| r.is_finite() && *r < 50.0), "{fine:?}");
+    assert!(e1 < 0.02, "1 kHz: {e1}");
+    assert!(e2 <= 0.5 * e1, "2 kHz: {e2} against {e1}");
+
+    let refused = Simulator::new(&load(1.1 * k_limit), 1000.0, IntegratorKind::Exact)
+        .err()
+        .expect("refused")
+        .to_string();
+    println!("{refused}");
+    assert!(refused.contains("bump stop") && refused.contains("stiffness_n_m"));
+}

@@ -480,3 +480,71 @@ fn damped_contact_order_in_dt() {
     println!("damped contact: rebound {reference:.6} m/s, errors {e:?}, fitted order {p:.2}");
     assert!((1.7..2.6).contains(&p), "order {p}");
 }
+
+/// The step limit of a stiff stop (`MAX_CONTACT_OMEGA_DT`, derived in
+/// `integrate/nonlinear/form.rs`): just inside it (`ω_c·Δt` at 0.95 of the limit) a free mass
+/// dropped on an undamped stop stays in contact π·sqrt(m/k) within 1 % (the scheme's
+/// contact-frequency error is `Ω²/24`, 0.90 % there; checked against that prediction to 20 %
+/// of itself, the crossing instants' interpolation adding O(Ω²) at the ends), and leaves at
+/// the impact speed within 1 %; just outside (1.05) the form is refused, naming the element,
+/// its stiffness, the sample rate and the limits to change to.
+#[test]
+fn stiff_stop_step_limit() {
+    use railride::integrate::nonlinear::MAX_CONTACT_OMEGA_DT;
+    let (m, dt, c, v0) = (3200.0, 1.0e-3, 1.0e-3, 0.1);
+    let stop = |k: f64| BumpStop {
+        clearance_m: c,
+        stiffness_n_m: k,
+        progressive_n_m3: 0.0,
+        damping_n_s_m: 0.0,
+        rebound_clearance_m: None,
+    };
+    let k_at = |ratio: f64| (ratio * MAX_CONTACT_OMEGA_DT / dt).powi(2) * m;
+    let sys = base_mass(m, &[]);
+    let k = k_at(0.95);
+    let omega_dt = (k / m).sqrt() * dt;
+    let t_contact = PI * (m / k).sqrt();
+    let mut s = Sdof::new(&sys, vec![Nonlinear::BumpStop(stop(k))], dt, &[0.0, -v0]);
+    let mut prev_d = 0.0;
+    let mut crossings = Vec::new();
+    let n = ((c / v0 + t_contact) / dt) as usize + 40;
+    for i in 1..=n {
+        let [_, d, _] = s.step(0.0, 0.0);
+        if (prev_d + c) * (d + c) < 0.0 {
+            let frac = (prev_d + c) / (prev_d - d);
+            crossings.push((i as f64 - 1.0 + frac) * dt);
+        }
+        prev_d = d;
+    }
+    assert_eq!(crossings.len(), 2, "one contact: {crossings:?}");
+    let error = (crossings[1] - crossings[0]) / t_contact - 1.0;
+    let predicted = omega_dt * omega_dt / 24.0;
+    let rebound = s.state()[1];
+    println!(
+        "ω_c·Δt = {omega_dt:.4}: contact time error {error:.4e} (predicted Ω²/24 = {predicted:.4e}), rebound {rebound:.6} m/s for {v0}"
+    );
+    assert!(error.abs() < 0.01, "contact time error {error}");
+    assert!((error - predicted).abs() < 0.2 * predicted);
+    assert!((rebound - v0).abs() < 0.01 * v0, "rebound {rebound}");
+
+    let ss = StateSpace::new(&sys, &[]).unwrap();
+    let k = k_at(1.05);
+    let placed = vec![NonlinearPlaced {
+        name: "secondary-front-bump-stop".into(),
+        ..placed(Nonlinear::BumpStop(stop(k)))
+    }];
+    let err = NonlinearForm::new(&sys, &ss, &[], &placed, dt)
+        .unwrap_err()
+        .to_string();
+    println!("{err}");
+    for part in [
+        "sample_rate_hz",
+        "1000 Hz",
+        "secondary-front-bump-stop",
+        "stiffness_n_m",
+        "raise the sample rate to at least 1050 Hz",
+        &format!("at most {:.3e} N/m", k_at(1.0)),
+    ] {
+        assert!(err.contains(part), "{part:?} not in {err}");
+    }
+}

@@ -19,6 +19,24 @@ pub const MAX_ITERATIONS: usize = 30;
 /// Convergence: `|R|∞ ≤ TOLERANCE·(1 N + |f|∞)` on the force residual.
 pub const TOLERANCE: f64 = 1e-10;
 
+/// Largest `ω_c·Δt` of a closed stop the stepper accepts, `ω_c = sqrt(k·aᵀM⁻¹a)` its contact
+/// frequency (rad/s): the stop's stiffness `k` on the effective mass `1/(aᵀM⁻¹a)` it acts on.
+///
+/// **Derivation.** A stiff closed stop dominates the motion along its joint, so there the step
+/// is that of one mass `m` under the force `f = −k·δ`: the linear part is exact (a free mass)
+/// and the force is held first-order over the step, which gives
+/// `δ_{k+1} = δ_k + Δt·δ̇_k + Δt²·(f_k/3 + f_{k+1}/6)/m`, `δ̇_{k+1} = δ̇_k + Δt·(f_k + f_{k+1})/(2m)`:
+/// Newmark's linear-acceleration scheme (β = 1/6, γ = 1/2). Its amplification has
+/// `cos ω̄Δt = 1 − Ω²/(2(1 + Ω²/6))`, `Ω = ω_c·Δt`, so `ω̄/ω_c = 1 − Ω²/24 + O(Ω⁴)`: the contact
+/// lasts `Ω²/24` too long, and the contact impulse and the energy are carried at that
+/// frequency; past `Ω = sqrt(12)` the step is unstable (the state grows without bound, which is
+/// what a stiff stop at the documented maximum did: 2.4e10 m/s² with exit 0). We accept a
+/// contact frequency within 1 %: `Ω²/24 ≤ 0.01`, `Ω ≤ sqrt(0.24) = 0.49`, about 13 steps per
+/// contact period (`tests/nonlinear_elements.rs` checks the contact time within 1 % just inside
+/// the limit and the refusal just outside). The progressive term `k₃` raises the tangent
+/// stiffness with the penetration; the check is on `k`, the stiffness at the closing.
+pub const MAX_CONTACT_OMEGA_DT: f64 = 0.489_897_948_556_635_6; // sqrt(0.24)
+
 /// The exact step of the linear part with the non-linear elements' force inputs.
 #[derive(Debug, Clone)]
 pub struct NonlinearForm {
@@ -46,6 +64,28 @@ pub struct NonlinearForm {
     pub(super) out_x: Vec<f64>,
     pub(super) out_u: Vec<f64>,
     pub(super) out_f: Vec<f64>,
+}
+
+/// Refuses a stop of stiffness `k` (N/m) on the inverse effective mass `inv_mass` (`aᵀM⁻¹a`,
+/// 1/kg) whose contact the step `dt_s` does not resolve ([`MAX_CONTACT_OMEGA_DT`]).
+fn check_contact(name: &str, k: f64, inv_mass: f64, dt_s: f64) -> Result<()> {
+    let omega = (k * inv_mass).sqrt();
+    if !(omega * dt_s <= MAX_CONTACT_OMEGA_DT) {
+        let fs = 1.0 / dt_s;
+        let mass = 1.0 / inv_mass;
+        let f_c = omega / (2.0 * std::f64::consts::PI);
+        let fs_min = omega / MAX_CONTACT_OMEGA_DT;
+        let k_max = (MAX_CONTACT_OMEGA_DT / dt_s).powi(2) * mass;
+        return Err(Invalid::option(
+            "sample_rate_hz",
+            format!("{fs} Hz"),
+            format!(
+                "element `{name}` (bump stop, stiffness_n_m = {k:e} N/m on an effective mass of {mass:.0} kg) closes at a contact frequency of {f_c:.0} Hz, which a step of 1/{fs} s does not resolve: the stepper needs ω_c·Δt ≤ {MAX_CONTACT_OMEGA_DT:.2} (contact frequency within 1 %, about 13 steps per contact period); raise the sample rate to at least {fs_min:.0} Hz or lower the stop's stiffness_n_m to at most {k_max:.3e} N/m"
+            ),
+        )
+        .into());
+    }
+    Ok(())
 }
 
 fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
@@ -108,6 +148,9 @@ impl NonlinearForm {
                 None => {
                     // Generalised force −a·F on M q̈; senses δ̇ = a·(v + M⁻¹E_v η) + a₀·η̇.
                     let col = -chol.solve(a);
+                    if let Some(k) = e.law.contact_stiffness() {
+                        check_contact(&e.name, k, -a.dot(&col), dt_s)?;
+                    }
                     bf.view_mut((n, i), (n, 1)).copy_from(&col);
                     sx.view_mut((2 * i + 1, n), (1, n))
                         .copy_from(&a.transpose());

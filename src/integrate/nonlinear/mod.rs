@@ -27,5 +27,5 @@ mod solve;
 mod step;
 mod workspace;
 
-pub use form::{MAX_ITERATIONS, NonlinearForm, TOLERANCE};
+pub use form::{MAX_CONTACT_OMEGA_DT, MAX_ITERATIONS, NonlinearForm, TOLERANCE};
 pub use workspace::{ElementStats, NonlinearStats, NonlinearWorkspace};

@@ -327,6 +327,15 @@ impl Nonlinear {
         }
     }
 
+    /// A contact law's stiffness at the closing, N/m (what the step must resolve:
+    /// `integrate::nonlinear::MAX_CONTACT_OMEGA_DT`); `None` for others.
+    pub fn contact_stiffness(&self) -> Option<f64> {
+        match self {
+            Nonlinear::BumpStop(s) => Some(s.stiffness_n_m),
+            Nonlinear::DamperCurve { .. } => None,
+        }
+    }
+
     /// A contact law's signed penetration at deflection `d` (positive: closed); 0 for others.
     pub fn penetration(&self, d: f64) -> f64 {
         match self {

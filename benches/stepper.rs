@@ -174,6 +174,7 @@ fn bench(c: &mut Criterion) {
                 "mode_cutoff_hz = 300.0",
                 &format!("mode_cutoff_hz = {cutoff:.1}"),
             );
+            let t = fixed_bars(&t, &path, cutoff);
             let v = VehicleModel::from_text(t, &path, Some("bars-12hz")).unwrap();
             let outputs = v.outputs();
             let n_out = outputs.len();
@@ -243,3 +244,26 @@ fn bench(c: &mut Criterion) {
 
 criterion_group!(benches, bench);
 criterion_main!(benches);
+
+/// The coach text, with `bars-12hz`'s bars at the stiffness they are sized to at the default
+/// cut-off (300 Hz) when the file's 12 Hz target is refused at `cutoff`: at 1000 Hz the first
+/// symmetric bending is not continuous in the bar stiffness (another mode takes the label, the
+/// sizing ends at 10.64 Hz); only the state size matters here.
+fn fixed_bars(text: &str, path: &std::path::Path, cutoff: f64) -> String {
+    if VehicleModel::from_text(text.to_string(), path, Some("bars-12hz")).is_ok() {
+        return text.to_string();
+    }
+    assert_eq!(cutoff, 1000.0, "only the 1000 Hz cut-off misses the target");
+    let sized = VehicleModel::load(path, Some("bars-12hz")).unwrap();
+    let k = sized
+        .params()
+        .bars
+        .as_ref()
+        .unwrap()
+        .effective_stiffness_n_m;
+    text.replacen(
+        "target_bending_hz = 12.0",
+        &format!("axial_stiffness_n_m = {k:e}"),
+        1,
+    )
+}

@@ -529,3 +529,35 @@ fn small_clearances_are_accepted() {
     .unwrap();
     run_ok(&["modes", &p(&v), "--variant", "stops-and-curves"]);
 }
+
+/// The FE modal files a vehicle reads (`[carbody.fe_modes] file` and `static_file`) are inputs:
+/// an output onto either is refused before any work (exit 2, naming the flag and the file), and
+/// the file is left as it was.
+#[test]
+fn outputs_refuse_the_fe_modal_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = fe_vehicle(dir.path(), |t| t);
+    for f in ["demonstrator-plate.frd", "demonstrator-plate-static.frd"] {
+        let frd = dir.path().join("fe").join(f);
+        let before = std::fs::read(&frd).unwrap();
+        refused(
+            &["modes", &p(&v), "--plot", &p(&frd)],
+            &["--plot", "is the input file", f],
+        );
+        refused(
+            &[
+                "frf",
+                &p(&v),
+                "--force-at",
+                "1.3",
+                "--response-at",
+                "1.3",
+                "--csv",
+                &p(&frd),
+            ],
+            &["--csv", "is the input file", f],
+        );
+        assert_eq!(std::fs::read(&frd).unwrap(), before, "{f} changed");
+    }
+    assert!(temporaries(dir.path()).is_empty());
+}

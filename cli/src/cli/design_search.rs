@@ -111,7 +111,11 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     };
     super::check_paths(
         &[("--plot", objective_plot), ("--plot", pareto_plot)],
-        &[&args.vehicle, &track_path],
+        &[
+            super::vehicle_files(&args.vehicle),
+            vec![track_path.clone()],
+        ]
+        .concat(),
     )?;
     let layouts = layouts(
         &params,

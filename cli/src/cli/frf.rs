@@ -84,7 +84,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             ("--csv", args.csv.as_deref()),
             ("--plot", args.plot.as_deref()),
         ],
-        &[&args.vehicle],
+        &super::vehicle_files(&args.vehicle),
     )?;
     if args.variants.is_some() && args.plot.is_none() {
         return Err(Invalid::option(

@@ -226,15 +226,30 @@ impl Bounded for usize {
 /// Checks a command's output paths before any work (the library's one mechanism,
 /// [`railride::io::atomic::check_outputs`]): each names a new path or a regular file, no two are
 /// the same file, none is an input. `outputs` pairs each flag with its path.
-pub fn check_paths(outputs: &[(&str, Option<&Path>)], inputs: &[&Path]) -> Result<()> {
-    railride::io::atomic::check_outputs(outputs, inputs)
+pub fn check_paths<P: AsRef<Path>>(outputs: &[(&str, Option<&Path>)], inputs: &[P]) -> Result<()> {
+    let inputs: Vec<&Path> = inputs.iter().map(AsRef::as_ref).collect();
+    railride::io::atomic::check_outputs(outputs, &inputs)
 }
 
-/// The input files of a run: the vehicle, the track and its measured profile, if any.
-pub fn input_files<'a>(vehicle: &'a Path, track: &'a railride::track::TrackModel) -> Vec<&'a Path> {
-    let mut v = vec![vehicle, track.source_path()];
+/// The input files of a run: the vehicle file and the FE modal files it reads, the track and
+/// its measured profile, if any.
+pub fn input_files(vehicle: &Path, track: &railride::track::TrackModel) -> Vec<PathBuf> {
+    let mut v = vehicle_files(vehicle);
+    v.extend(track_files(track));
+    v
+}
+
+/// The vehicle file and the FE modal files it reads (`[carbody.fe_modes]`); a file that cannot
+/// be read is left to the load to report.
+pub fn vehicle_files(vehicle: &Path) -> Vec<PathBuf> {
+    railride::model::input_files(vehicle).unwrap_or_else(|_| vec![vehicle.to_path_buf()])
+}
+
+/// The track file and its measured profile, if any.
+pub fn track_files(track: &railride::track::TrackModel) -> Vec<PathBuf> {
+    let mut v = vec![track.source_path().to_path_buf()];
     if let railride::track::Excitation::Measured { file, .. } = track.excitation() {
-        v.push(file.as_path());
+        v.push(file.clone());
     }
     v
 }

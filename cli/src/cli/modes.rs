@@ -190,7 +190,10 @@ fn system_damping_text(r: &SystemDampingReport) -> String {
 
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
-    super::check_paths(&[("--plot", args.plot.as_deref())], &[&args.vehicle])?;
+    super::check_paths(
+        &[("--plot", args.plot.as_deref())],
+        &super::vehicle_files(&args.vehicle),
+    )?;
     if let Some(p) = &args.plot {
         drop(output_option(AtomicFile::create(p), "--plot")?);
     }

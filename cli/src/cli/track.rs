@@ -78,7 +78,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     // Check and open the CSV before the work, so a bad path fails fast.
     super::check_paths(
         &[("--csv", args.csv.as_deref())],
-        &super::input_files(track.source_path(), &track),
+        &super::track_files(&track),
     )?;
     let csv_file = super::output_option(
         args.csv.as_deref().map(AtomicFile::create).transpose(),

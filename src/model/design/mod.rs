@@ -316,6 +316,34 @@ pub(super) fn check_reached(
     Ok(())
 }
 
+/// [`check_reached`] for a vehicle file's `target_bending_hz` in `variant`: the refusal names
+/// the variant and says what to give instead.
+pub(super) fn check_reached_at_load(
+    target_hz: f64,
+    reached_hz: f64,
+    evaluations: usize,
+    source: &str,
+    variant: &str,
+) -> Result<()> {
+    check_reached(
+        target_hz,
+        reached_hz,
+        evaluations,
+        source,
+        "bars.target_bending_hz",
+    )
+    .map_err(|e| match e {
+        crate::Error::Invalid(mut inv) => {
+            inv.rule = format!(
+                "in variant `{variant}`: {}; give the bars' axial_stiffness_n_m (or their section) instead, choose another target, or change the model (mode_cutoff_hz, the mesh) and check with `railride modes`",
+                inv.rule
+            );
+            crate::Error::Invalid(inv)
+        }
+        other => other,
+    })
+}
+
 /// `railride design-bars`: sizes the bars of `variant` (default: the first variant with bars,
 /// else the base vehicle) of the file at `path` for `target_hz`; returns the variant's name, its
 /// parameters (bars unsized) and the design.

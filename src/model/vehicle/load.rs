@@ -85,12 +85,18 @@ impl VehicleModel {
             .and_then(|b| b.target_bending_hz)
             .filter(|_| flexible)
         {
-            let design = design::size_bars(
-                ev,
-                &p,
+            let source = path.display().to_string();
+            let field = "bars.target_bending_hz";
+            let design = design::size_bars(ev, &p, target, &source, field)?;
+            // A target the bisection did not reach (the first symmetric bending is not
+            // continuous in the bar stiffness there: another mode takes the label) is refused,
+            // never a model whose bars are off target.
+            design::check_reached_at_load(
                 target,
-                &path.display().to_string(),
-                "bars.target_bending_hz",
+                design.achieved_hz,
+                design.evaluations,
+                &source,
+                variant,
             )?;
             if let Some(b) = p.bars.as_mut() {
                 // The bars as sized: stiffness, and for a section its diameter, mass and beams.

@@ -50,6 +50,20 @@ pub fn read_spec(path: &Path) -> Result<(String, VehicleSpec)> {
     Ok((text, spec))
 }
 
+/// The files the vehicle file at `path` reads: itself and the FE modal files of
+/// `[carbody.fe_modes]` (`file`, `static_file`), resolved as the load resolves them (relative to
+/// the vehicle file). An output must be none of them.
+pub fn input_files(path: &Path) -> Result<Vec<std::path::PathBuf>> {
+    let (_, spec) = read_spec(path)?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let mut files = vec![path.to_path_buf()];
+    if let Some(fe) = &spec.carbody.fe_modes {
+        files.push(dir.join(&fe.file));
+        files.extend(fe.static_file.iter().map(|s| dir.join(s)));
+    }
+    Ok(files)
+}
+
 /// Parses vehicle-file text; `source` names it in errors (the field by its path in the file).
 pub fn parse_spec(text: &str, source: &str) -> Result<VehicleSpec> {
     crate::error::parse_toml(text, source, "vehicle file")

@@ -354,3 +354,56 @@ fn stiff_stops_converge_inside_the_step_limit() {
     println!("{refused}");
     assert!(refused.contains("bump stop") && refused.contains("stiffness_n_m"));
 }
+
+/// A `bump_stop` of the element list is the template's stop: the coach with
+/// `[bogies.secondary_bump_stop]` and the coach with two `[[element]] type = "bump_stop"` from
+/// the carbody at each pivot to the bogie frame (the same deflection) give the same carbody and
+/// bogie accelerations, to rounding (1e-12 of the channel rms: the same laws on the same
+/// joints, in the same order), on ORE high with the 30 mm dip at 300 km/h, where they close.
+#[test]
+fn list_bump_stops_equal_the_template_stops() {
+    let track = TrackModel::load(&data("tracks/ore-b176-high-dip30.toml")).unwrap();
+    let stop = "clearance_m = 0.025\nstiffness_n_m = 3.0e6\nprogressive_n_m3 = 5.0e9\ndamping_n_s_m = 2.0e3\n";
+    let template = coach_with(&format!("[bogies.secondary_bump_stop]\n{stop}"), &[]);
+    let text = std::fs::read_to_string(data("vehicles/coach.toml")).unwrap();
+    let at = text.find("[[variant]]").unwrap();
+    let list = format!(
+        "{}[[element]]\nname = \"stop-front\"\ntype = \"bump_stop\"\nfrom = \"carbody\"\nto = \"bogie-front\"\nx_m = 3.5\n{stop}\n\
+         [[element]]\nname = \"stop-rear\"\ntype = \"bump_stop\"\nfrom = \"carbody\"\nto = \"bogie-rear\"\nx_m = 22.5\n{stop}\n{}",
+        &text[..at],
+        &text[at..]
+    );
+    let load = |t: String| VehicleModel::from_text(t, &data("vehicles/coach.toml"), None).unwrap();
+    let (a, b) = (load(template), load(list));
+    assert_eq!(a.nonlinear().len(), 2);
+    assert_eq!(b.nonlinear().len(), 2);
+    for (x, y) in a.nonlinear().iter().zip(b.nonlinear()) {
+        assert_eq!(x.law, y.law);
+        // The same deflection: the template writes the (zero) track coefficients out.
+        assert_eq!(x.joint.a, y.joint.a);
+        assert!(x.joint.a0.iter().chain(&y.joint.a0).all(|c| *c == 0.0));
+    }
+    let (ra, rb) = (run(&a, &track, 300.0, 20.0), run(&b, &track, 300.0, 20.0));
+    let mut closed = 0.0;
+    for p in ["centre", "front-bogie", "rear-bogie"] {
+        let name = format!("{p}_az_m_s2");
+        let (x, y) = (ra.channel(&name).unwrap(), rb.channel(&name).unwrap());
+        let rms = (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+        let worst = x
+            .iter()
+            .zip(y)
+            .map(|(u, v)| (u - v).abs())
+            .fold(0.0, f64::max);
+        println!("{name}: worst difference {:.2e} of the rms", worst / rms);
+        assert!(worst <= 1e-12 * rms, "{name}: {worst:e}");
+    }
+    for (x, y) in [
+        ("secondary-front-bump-stop_force_n", "stop-front_force_n"),
+        ("secondary-rear-bump-stop_force_n", "stop-rear_force_n"),
+    ] {
+        let (u, v) = (ra.channel(x).unwrap(), rb.channel(y).unwrap());
+        assert_eq!(u, v, "{x} against {y}");
+        closed += u.iter().filter(|f| **f != 0.0).count() as f64;
+    }
+    assert!(closed > 0.0, "the stops close");
+}

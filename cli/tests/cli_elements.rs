@@ -248,3 +248,138 @@ fn bad_element_input_is_refused_naming_the_element_and_field() {
     );
     refused(&["modes", &f], &["element[0].from", "track's acceleration"]);
 }
+
+const STOP: &str = r#"
+[[element]]
+name = "extra-stop"
+type = "bump_stop"
+from = "carbody"
+to = "bogie-front"
+x_m = 3.5
+clearance_m = 0.03
+stiffness_n_m = 4.0e6
+progressive_n_m3 = 1.0e9
+rebound_clearance_m = 0.05
+"#;
+
+/// A `bump_stop` of the element list: `model --toml` loads back to the same model (parameters
+/// and bits; the stop is a non-linear law of the model, listed with its ends), a variant changes
+/// it by name; bad input exit 2 naming `element[i].field`.
+#[test]
+fn bump_stop_elements_round_trip_and_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let f = coach_with(
+        d,
+        &format!(
+            "{STOP}\n[[variant]]\nname = \"stiffer-stop\"\n[[variant.element]]\nname = \"extra-stop\"\nstiffness_n_m = 8.0e6\n"
+        ),
+    );
+    let path = Path::new(&f);
+    for variant in [None, Some("stiffer-stop")] {
+        let mut args = vec!["model", f.as_str(), "--toml"];
+        args.extend(variant.iter().flat_map(|v| ["--variant", *v]));
+        let text = String::from_utf8(run_ok(&args).stdout).unwrap();
+        let original = VehicleModel::load(path, variant).unwrap();
+        let again = VehicleModel::from_text(text.clone(), path, None).unwrap();
+        assert_eq!(original.params(), again.params(), "{variant:?}:\n{text}");
+        assert!(fingerprint(&original) == fingerprint(&again));
+        let laws = |m: &VehicleModel| {
+            m.nonlinear()
+                .iter()
+                .map(|e| (e.name.clone(), e.law.clone(), e.joint.clone()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(laws(&original), laws(&again));
+        let stop = original
+            .nonlinear()
+            .iter()
+            .find(|e| e.name == "extra-stop")
+            .expect("the list's stop is a law of the model");
+        let k = stop.law.contact_stiffness().unwrap();
+        assert_eq!(k, if variant.is_some() { 8.0e6 } else { 4.0e6 });
+    }
+    let json = String::from_utf8(run_ok(&["--json", "model", &f]).stdout).unwrap();
+    assert!(json.contains("\"bump_stop\"") && json.contains("extra-stop"));
+
+    let bad = |edit: &dyn Fn(&str) -> String, needles: &[&str]| {
+        let f = coach_with(d, &edit(STOP));
+        refused(&["modes", &f], needles);
+    };
+    bad(
+        &|s| s.replace("stiffness_n_m = 4.0e6\n", ""),
+        &["element[0].stiffness_n_m", "missing"],
+    );
+    bad(
+        &|s| s.replace("clearance_m = 0.03", "clearance_m = -0.01"),
+        &["element[0].clearance_m", "-0.01"],
+    );
+    bad(
+        &|s| format!("{s}inertance_kg = 3.0\n"),
+        &[
+            "element[0].inertance_kg",
+            "not a parameter of type `bump_stop`",
+            "clearance_m",
+        ],
+    );
+    // A template's element cannot become a stop (its law would not be placed): add one beside.
+    let f = coach_with(
+        d,
+        "[[element]]\nname = \"secondary-front\"\ntype = \"bump_stop\"\nclearance_m = 0.0\nstiffness_n_m = 1.0e6\n",
+    );
+    refused(
+        &["modes", &f],
+        &["element[0].type", "bump_stop", "beside it"],
+    );
+}
+
+/// `railride model` gives the ends and point of the templates' elements too: a secondary from
+/// the carbody at its pivot (L/2 − p/2 = 3.5 m) to its bogie, a primary from the bogie at its
+/// wheelset (3.5 − 2.56/2 m) to the wheelset, an equipment mount from the carbody at the mount
+/// (13 − 2/2 m) to the item; a list element keeps its own.
+#[test]
+fn model_lists_the_ends_of_template_elements() {
+    let json = |variant: &str| -> serde_json::Value {
+        let out = run_ok(&[
+            "--json",
+            "model",
+            "vehicles/coach.toml",
+            "--variant",
+            variant,
+        ]);
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let find = |v: &serde_json::Value, name: &str| -> serde_json::Value {
+        v["elements"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["name"] == name)
+            .unwrap_or_else(|| panic!("{name} not listed"))
+            .clone()
+    };
+    let v = json("equipment-absorber");
+    for (name, from, to, x) in [
+        ("secondary-front", "carbody", "bogie-front", 3.5),
+        ("secondary-rear", "carbody", "bogie-rear", 22.5),
+        ("primary-1", "bogie-front", "wheelset-1", 3.5 - 1.28),
+        ("primary-4", "bogie-rear", "wheelset-4", 22.5 + 1.28),
+        (
+            "equipment-converter-mount-1",
+            "carbody",
+            "equipment-converter",
+            12.0,
+        ),
+    ] {
+        let e = find(&v, name);
+        assert_eq!(e["from"], from, "{name}");
+        assert_eq!(e["to"], to, "{name}");
+        assert!(
+            (e["x_m"].as_f64().unwrap() - x).abs() < 1e-12,
+            "{name}: {e}"
+        );
+    }
+    let v = json("inerter-secondary");
+    let e = find(&v, "element-inerter-front");
+    assert_eq!(e["to"], "bogie-front");
+}

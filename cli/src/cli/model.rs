@@ -39,7 +39,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         .enumerate()
         .map(|(i, (c, l))| json!({"index": i, "coordinate": format!("{c:?}"), "class": l}))
         .collect();
-    let listed = &model.params().elements;
+    let ends = model.params().element_ends();
     let elements: Vec<_> = model
         .placed_elements()
         .iter()
@@ -57,12 +57,9 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
                 "internal_states": p.element.internal_states(),
                 "node_coordinates": p.element.node_coordinates(),
             });
-            if let Some(l) = listed
-                .iter()
-                .find(|l| p.name.strip_prefix("element-") == Some(l.name.as_str()))
-            {
-                e["from"] = l.from.label().into();
-                e["to"] = l.to.label().into();
+            if let Some(l) = ends.iter().find(|l| l.name == p.name) {
+                e["from"] = l.from.clone().into();
+                e["to"] = l.to.clone().into();
                 e["x_m"] = json!(l.x_m);
             }
             e

@@ -8,7 +8,7 @@ use nalgebra::DVector;
 use super::bogies::RunningGear;
 use super::equipment::Item;
 use super::registry::{Registry, unit};
-use super::{Elements, Sizes};
+use super::{Elements, NonlinearPlaced, Sizes};
 use crate::model::elements::Joint;
 use crate::model::params::{ElementParams, End, EquipmentParams, Supports};
 use crate::model::system::{ChannelGroup, Coordinate, ModeClass, OutputDef, Quantity};
@@ -131,15 +131,27 @@ pub fn add_elements(
             } else {
                 DVector::zeros(0)
             };
-            el.push_at(
+            let joint = Joint {
+                a: a_from - a_to,
+                a0,
+            };
+            let id = el.push_at(
                 format!("element-{}", e.name),
                 e.element.clone(),
-                Joint {
-                    a: a_from - a_to,
-                    a0,
-                },
+                joint.clone(),
                 q0,
-            )
+            );
+            // A non-linear type's law: the time integration's force input, added to the
+            // element's force output.
+            if let Some(law) = e.element.law(el.placed[id].at) {
+                el.nonlinear.push(NonlinearPlaced {
+                    name: e.name.clone(),
+                    law,
+                    joint,
+                    force_output: Some(format!("element-{}_force_n", e.name)),
+                });
+            }
+            id
         })
         .collect()
 }

@@ -19,6 +19,68 @@
 //! Kelvin–Voigt contact law used by multibody codes (a unilateral constraint cannot do positive
 //! work on separation). Undamped, the stop is conservative: energy `½k·p² + ¼k₃·p⁴`.
 
+use nalgebra::Complex;
+
+use super::{Element, ElementType, ForceElement, Indices, Joint, Nonlinear, Parameters, Stamp};
+use crate::model::system::OutputDef;
+
+/// `type = "bump_stop"`: `clearance_m` (≥ 0), `stiffness_n_m` (> 0), `progressive_n_m3`,
+/// `damping_n_s_m` (≥ 0, default 0), `rebound_clearance_m` (≥ 0, optional: a rebound stop).
+pub const TYPE: ElementType = ElementType {
+    name: "bump_stop",
+    keys: &[
+        "clearance_m",
+        "stiffness_n_m",
+        "progressive_n_m3",
+        "damping_n_s_m",
+        "rebound_clearance_m",
+    ],
+    parse,
+};
+
+fn parse(p: &mut Parameters<'_>) -> crate::error::Result<Element> {
+    let e = BumpStop {
+        clearance_m: p.non_negative("clearance_m")?,
+        stiffness_n_m: p.positive("stiffness_n_m")?,
+        progressive_n_m3: p.non_negative_or("progressive_n_m3", 0.0)?,
+        damping_n_s_m: p.non_negative_or("damping_n_s_m", 0.0)?,
+        rebound_clearance_m: p.optional_non_negative("rebound_clearance_m")?,
+    };
+    p.finish(TYPE.name)?;
+    Ok(std::sync::Arc::new(e))
+}
+
+/// In the element list the stop is its law alone: its linear part is an open stop (nothing in
+/// `M, C, K`, `Z(ω) = 0`: the frequency domain sees it open, or its statistical linearisation
+/// with `spectrum --linearise`), its force the law's, added to its force output by the time
+/// integration.
+impl ForceElement for BumpStop {
+    fn type_name(&self) -> &'static str {
+        TYPE.name
+    }
+    fn parameters(&self) -> Vec<(&'static str, f64)> {
+        let mut v = vec![
+            ("clearance_m", self.clearance_m),
+            ("stiffness_n_m", self.stiffness_n_m),
+            ("progressive_n_m3", self.progressive_n_m3),
+            ("damping_n_s_m", self.damping_n_s_m),
+        ];
+        v.extend(self.rebound_clearance_m.map(|c| ("rebound_clearance_m", c)));
+        v
+    }
+    fn internal_states(&self) -> usize {
+        0
+    }
+    fn stamp(&self, _joint: &Joint, _at: Indices, _s: &mut Stamp) {}
+    fn dynamic_stiffness(&self, _omega: f64) -> Complex<f64> {
+        Complex::new(0.0, 0.0)
+    }
+    fn add_force(&self, _joint: &Joint, _at: Indices, _out: &mut OutputDef) {}
+    fn law(&self, _at: Indices) -> Option<Nonlinear> {
+        Some(Nonlinear::BumpStop(*self))
+    }
+}
+
 /// One-sided stop on a suspension's deflection.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BumpStop {

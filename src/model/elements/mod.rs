@@ -202,6 +202,12 @@ pub trait ForceElement: std::fmt::Debug + Send + Sync {
     fn series_stiffness(&self) -> Option<f64> {
         None
     }
+    /// Its non-linear law, for a type whose force is not linear (a bump stop): the time
+    /// integration's force input, its statistical linearisation, its run-summary statistics
+    /// ([`Nonlinear`]); `at` is where its extra unknowns start. Default: linear, none.
+    fn law(&self, _at: Indices) -> Option<Nonlinear> {
+        None
+    }
 }
 
 /// One element type of the registry: its name in a vehicle file, its parameter keys and the
@@ -224,6 +230,7 @@ pub const TYPES: &[ElementType] = &[
     air_spring::TYPE,
     inerter::TYPE,
     inerter_damper::TYPE,
+    bump_stop::TYPE,
 ];
 
 /// The registered type called `name`.

@@ -59,6 +59,29 @@ impl<'a> Parameters<'a> {
         }
     }
 
+    /// A required parameter `>= 0`.
+    pub fn non_negative(&mut self, key: &'static str) -> Result<f64> {
+        match self.number(key)? {
+            Some(v) => self.check.non_negative(&self.field(key), v),
+            None => Err(self
+                .check
+                .err(
+                    &self.field(key),
+                    "missing",
+                    "a required parameter of this type",
+                )
+                .into()),
+        }
+    }
+
+    /// An optional parameter `>= 0`, `None` when absent.
+    pub fn optional_non_negative(&mut self, key: &'static str) -> Result<Option<f64>> {
+        match self.number(key)? {
+            Some(v) => self.check.non_negative(&self.field(key), v).map(Some),
+            None => Ok(None),
+        }
+    }
+
     /// An optional parameter `>= 0`, `default` when absent.
     pub fn non_negative_or(&mut self, key: &'static str, default: f64) -> Result<f64> {
         match self.number(key)? {

@@ -260,6 +260,18 @@ pub(super) fn change_templates(
                 )
                 .into());
         }
+        if element
+            .law(crate::model::elements::Indices::default())
+            .is_some()
+        {
+            return Err(check
+                .err(
+                    &f("type"),
+                    &kind,
+                    "an element the templates made takes no non-linear type: add it as an [[element]] beside it (or use the template's own key)",
+                )
+                .into());
+        }
         if element.node_coordinates() > 0 {
             return Err(check
                 .err(

@@ -433,3 +433,84 @@ pub struct GroundSpring {
     /// The spring (a `kelvin` from the template).
     pub spring: NamedElement,
 }
+
+/// Where a placed element acts: its two ends as a vehicle file names them (`carbody`,
+/// `bogie-front`, `wheelset-2`, `equipment-NAME`, `ground`; `track` for a contact spring's
+/// rail) and its point along the carbody, m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElementEnds {
+    /// The placed element's name (`secondary-front-damper`, `element-NAME`).
+    pub name: String,
+    /// First end (the deflection is `w_from − w_to`).
+    pub from: String,
+    /// Second end.
+    pub to: String,
+    /// Point along the carbody, m (`None`: a list element joining two points that need none).
+    pub x_m: Option<f64>,
+}
+
+impl VehicleParams {
+    /// The ends of every element the templates and the list place, in no particular order:
+    /// what `railride model` prints beside each element (the template's geometry: a secondary
+    /// at its pivot `L/2 ∓ p/2`, a primary at its wheelset `pivot ∓ w/2`, a mount at its `x`).
+    pub fn element_ends(&self) -> Vec<ElementEnds> {
+        let ends = |name: &str, from: String, to: String, x_m: Option<f64>| ElementEnds {
+            name: name.to_string(),
+            from,
+            to,
+            x_m,
+        };
+        let length = self.carbody.length_m();
+        let mut out = Vec::new();
+        match &self.supports {
+            Supports::Bogies(b) => {
+                let pivots = [length / 2.0 - b.half_pivot_m, length / 2.0 + b.half_pivot_m];
+                let bogie = |i: usize| End::Bogie(i).label();
+                for (i, s) in b.secondary.iter().enumerate() {
+                    for p in &s.parts {
+                        out.push(ends(&p.name, "carbody".into(), bogie(i), Some(pivots[i])));
+                    }
+                }
+                for (j, s) in b.primary.iter().enumerate() {
+                    let side = if j % 2 == 0 { -1.0 } else { 1.0 };
+                    let x = pivots[j / 2] + side * b.half_wheelbase_m;
+                    for p in &s.parts {
+                        let to = End::Wheelset(j).label();
+                        out.push(ends(&p.name, bogie(j / 2), to, Some(x)));
+                    }
+                }
+                for (j, c) in b.contact.iter().enumerate() {
+                    let x =
+                        pivots[j / 2] + if j % 2 == 0 { -1.0 } else { 1.0 } * b.half_wheelbase_m;
+                    out.push(ends(
+                        &c.name,
+                        End::Wheelset(j).label(),
+                        "track".into(),
+                        Some(x),
+                    ));
+                }
+            }
+            Supports::Ground(springs) => {
+                for g in springs {
+                    let ground = End::Ground.label();
+                    out.push(ends(&g.spring.name, "carbody".into(), ground, Some(g.x_m)));
+                }
+            }
+        }
+        for e in &self.equipment {
+            for (m, x) in e.mounts.iter().zip(&e.mounts_x_m) {
+                let to = End::Equipment(e.name.clone()).label();
+                out.push(ends(&m.name, "carbody".into(), to, Some(*x)));
+            }
+        }
+        for l in &self.elements {
+            out.push(ends(
+                &format!("element-{}", l.name),
+                l.from.label(),
+                l.to.label(),
+                l.x_m,
+            ));
+        }
+        out
+    }
+}

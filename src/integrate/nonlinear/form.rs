@@ -70,7 +70,8 @@ pub struct NonlinearForm {
 /// 1/kg) whose contact the step `dt_s` does not resolve ([`MAX_CONTACT_OMEGA_DT`]).
 fn check_contact(name: &str, k: f64, inv_mass: f64, dt_s: f64) -> Result<()> {
     let omega = (k * inv_mass).sqrt();
-    if !(omega * dt_s <= MAX_CONTACT_OMEGA_DT) {
+    // A NaN (a non-finite mass or stiffness) is refused too.
+    if omega.is_nan() || omega * dt_s > MAX_CONTACT_OMEGA_DT {
         let fs = 1.0 / dt_s;
         let mass = 1.0 / inv_mass;
         let f_c = omega / (2.0 * std::f64::consts::PI);

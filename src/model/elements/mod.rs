@@ -202,6 +202,12 @@ pub trait ForceElement: std::fmt::Debug + Send + Sync {
     fn series_stiffness(&self) -> Option<f64> {
         None
     }
+    /// Its non-linear law, for a type whose force is not linear (a bump stop): the time
+    /// integration's force input, its statistical linearisation, its run-summary statistics
+    /// ([`Nonlinear`]); `at` is where its extra unknowns start. Default: linear, none.
+    fn law(&self, _at: Indices) -> Option<Nonlinear> {
+        None
+    }
 }
 
 /// One element type of the registry: its name in a vehicle file, its parameter keys and the
@@ -224,6 +230,7 @@ pub const TYPES: &[ElementType] = &[
     air_spring::TYPE,
     inerter::TYPE,
     inerter_damper::TYPE,
+    bump_stop::TYPE,
 ];
 
 /// The registered type called `name`.
@@ -324,6 +331,15 @@ impl Nonlinear {
         match self {
             Nonlinear::BumpStop(_) => f != 0.0,
             Nonlinear::DamperCurve { curve, .. } => curve.beyond_knee(r),
+        }
+    }
+
+    /// A contact law's stiffness at the closing, N/m (what the step must resolve:
+    /// `integrate::nonlinear::MAX_CONTACT_OMEGA_DT`); `None` for others.
+    pub fn contact_stiffness(&self) -> Option<f64> {
+        match self {
+            Nonlinear::BumpStop(s) => Some(s.stiffness_n_m),
+            Nonlinear::DamperCurve { .. } => None,
         }
     }
 

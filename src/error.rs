@@ -1,25 +1,12 @@
 //! The crate error and the shared "invalid input" record.
 //!
-//! Every module has its own `thiserror` enum; they are gathered in [`Error`]. Bad input of any
-//! kind (a file, a field, an option) is reported through [`Invalid`], which names where the value
-//! came from, the field, the value and the rule it breaks. The CLI maps invalid input to exit
-//! status 2 and everything else to 1.
-
-mod comfort;
-mod io;
-mod model;
-mod signal;
-mod sim;
-mod track;
-pub use comfort::ComfortError;
-pub use io::IoError;
-pub use model::ModelError;
-pub use signal::SignalError;
-pub use sim::SimError;
-pub use track::TrackError;
+//! One [`Error`] for the whole library, with a few kinds: invalid input ([`Invalid`]: where the
+//! value came from, the field, the value and the rule it breaks), a numerical failure (which
+//! computation failed), a non-finite result (which quantity, when), and I/O (which file, what
+//! failed). The CLI maps invalid input to exit status 2 and everything else to 1.
 
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The source of an invalid option (the CLI turns it into `command line` and the field into
 /// its flag).
@@ -130,24 +117,35 @@ pub enum Error {
     /// Invalid input: exit status 2.
     #[error("{0}")]
     Invalid(#[from] Invalid),
-    /// Vehicle model construction or analysis.
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// Track synthesis or track files.
-    #[error(transparent)]
-    Track(#[from] TrackError),
-    /// Signal processing.
-    #[error(transparent)]
-    Signal(#[from] SignalError),
-    /// Comfort evaluation.
-    #[error(transparent)]
-    Comfort(#[from] ComfortError),
-    /// Simulation runs and sweeps.
-    #[error(transparent)]
-    Sim(#[from] SimError),
-    /// Writing outputs.
-    #[error(transparent)]
-    Output(#[from] IoError),
+    /// A numerical step failed (an eigenproblem, a linear solve, a non-finite response).
+    #[error("numerical failure: {what}")]
+    Numerical {
+        /// What failed, e.g. `carbody eigenproblem (mass matrix not positive definite)`.
+        what: String,
+    },
+    /// A run produced a non-finite value.
+    #[error(
+        "non-finite value of `{quantity}` at t = {time_s:.6} s (the model or its input is unstable or ill-conditioned)"
+    )]
+    NonFinite {
+        /// Simulated time since the start of the record (negative during settling), s.
+        time_s: f64,
+        /// The channel or state quantity.
+        quantity: String,
+    },
+    /// A value given to an output is not finite (only continuous-comfort channels may be
+    /// undefined).
+    #[error("{}: channel `{channel}` = {value} at t = {t_s} s: recorded values must be finite", path.display())]
+    NonFiniteRecord {
+        /// The output being written.
+        path: PathBuf,
+        /// The channel's CSV name.
+        channel: String,
+        /// The value.
+        value: f64,
+        /// Simulated time of the sample, s.
+        t_s: f64,
+    },
     /// A file could not be read.
     #[error("{}: cannot read: {source}", path.display())]
     Read {
@@ -156,34 +154,72 @@ pub enum Error {
         /// The cause.
         source: std::io::Error,
     },
+    /// Writing a file failed part-way.
+    #[error("{}: write failed: {}", path.display(), describe(source))]
+    Write {
+        /// The requested output path.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The MCAP writer failed.
+    #[error("{}: MCAP write failed: {}", path.display(), describe_mcap(source))]
+    Mcap {
+        /// The requested output path.
+        path: PathBuf,
+        /// The cause.
+        source: Box<::mcap::McapError>,
+    },
+    /// Drawing a plot failed.
+    #[error("{}: plot failed: {message}", path.display())]
+    Plot {
+        /// The requested output path.
+        path: PathBuf,
+        /// The cause, as the plotting library reports it.
+        message: String,
+    },
+    /// An output was driven against its contract (sample before `begin`, wrong number of
+    /// values, times not increasing, duplicate field names): a bug in the caller.
+    #[error("{}: {message}", path.display())]
+    Protocol {
+        /// The output being written.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// An I/O error in words; a full disk says so first.
+fn describe(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::StorageFull => format!("the disk is full ({e}); nothing was left"),
+        std::io::ErrorKind::Interrupted => {
+            "interrupted; the temporary file was removed".to_string()
+        }
+        _ => e.to_string(),
+    }
+}
+
+/// An MCAP writer's error in words: its I/O errors as [`describe`] says them (a full disk).
+fn describe_mcap(e: &::mcap::McapError) -> String {
+    match e {
+        ::mcap::McapError::Io(io) => describe(io),
+        other => other.to_string(),
+    }
 }
 
 impl Error {
-    /// True when the error is bad input (the CLI exits with status 2).
+    /// True when the error is bad input (the CLI exits with status 2). A file that cannot be
+    /// read is bad input too.
     pub fn is_invalid_input(&self) -> bool {
-        match self {
-            Error::Invalid(_) => true,
-            Error::Model(e) => e.is_invalid_input(),
-            Error::Track(e) => e.is_invalid_input(),
-            Error::Signal(e) => e.is_invalid_input(),
-            Error::Comfort(e) => e.is_invalid_input(),
-            Error::Sim(e) => e.is_invalid_input(),
-            Error::Output(e) => e.is_invalid_input(),
-            Error::Read { .. } => true,
-        }
+        matches!(self, Error::Invalid(_) | Error::Read { .. })
     }
 
-    /// The invalid-input record, wherever the error carries one (the CLI rewrites option
-    /// fields into flags through it).
+    /// The invalid-input record, when the error is one (the CLI rewrites option fields into
+    /// flags through it).
     pub fn invalid_mut(&mut self) -> Option<&mut Invalid> {
         match self {
-            Error::Invalid(i)
-            | Error::Model(ModelError::Invalid(i))
-            | Error::Track(TrackError::Invalid(i))
-            | Error::Signal(SignalError::Invalid(i))
-            | Error::Comfort(ComfortError::Invalid(i))
-            | Error::Sim(SimError::Invalid(i))
-            | Error::Output(IoError::Invalid(i)) => Some(i),
+            Error::Invalid(i) => Some(i),
             _ => None,
         }
     }
@@ -191,6 +227,35 @@ impl Error {
     /// Process exit status for this error: 2 for invalid input, 1 otherwise.
     pub fn exit_code(&self) -> i32 {
         if self.is_invalid_input() { 2 } else { 1 }
+    }
+
+    /// A numerical failure: `what` says which computation failed.
+    pub fn numerical(what: impl Into<String>) -> Self {
+        Error::Numerical { what: what.into() }
+    }
+
+    /// A failed write to `path`.
+    pub fn write(path: &Path, source: std::io::Error) -> Self {
+        Error::Write {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// A failed MCAP write to `path`.
+    pub fn mcap(path: &Path, source: ::mcap::McapError) -> Self {
+        Error::Mcap {
+            path: path.to_path_buf(),
+            source: Box::new(source),
+        }
+    }
+
+    /// An output used against its contract.
+    pub fn protocol(path: &Path, message: impl Into<String>) -> Self {
+        Error::Protocol {
+            path: path.to_path_buf(),
+            message: message.into(),
+        }
     }
 }
 

@@ -169,10 +169,9 @@ pub fn frf(vehicle: &Vehicle, options: &FrfOptions) -> Result<FrfResult> {
     let mags: Vec<f64> = values.iter().map(|v| v.norm()).collect();
     let phases: Vec<f64> = values.iter().map(|v| v.arg().to_degrees()).collect();
     if mags.iter().any(|m| !m.is_finite()) {
-        return Err(crate::model::ModelError::Numerical(
-            "frequency response is not finite (singular dynamic stiffness)".into(),
-        )
-        .into());
+        return Err(crate::Error::Numerical {
+            what: "frequency response is not finite (singular dynamic stiffness)".into(),
+        });
     }
     let peaks = lin::peaks(&freqs, &mags, |f| h(f).norm())
         .into_iter()

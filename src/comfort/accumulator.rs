@@ -3,8 +3,8 @@
 use crate::comfort::stats::{quantile_linear, sperling_wz_lines, sperling_wz_rms};
 use crate::comfort::windows::FiveSecondWindows;
 use crate::comfort::{
-    ComfortError, P95, PositionComfort, SPECTRAL_BAND_HZ, block_len, comfort_welch_segment,
-    en12299_scale, iso2631_scale, sperling_comfort_scale,
+    P95, PositionComfort, SPECTRAL_BAND_HZ, block_len, comfort_welch_segment, en12299_scale,
+    iso2631_scale, sperling_comfort_scale,
 };
 use crate::error::Invalid;
 use crate::numeric::lanes::L4;
@@ -45,7 +45,7 @@ fn invalid(
     value: impl std::fmt::Display,
     rule: impl Into<String>,
 ) -> crate::Error {
-    ComfortError::from(Invalid::new(source, field, value, rule)).into()
+    crate::Error::from(Invalid::new(source, field, value, rule))
 }
 
 impl ComfortAccumulator {

@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use crate::comfort::stats::quantile_linear;
 use crate::comfort::windows::FiveSecondWindows;
-use crate::comfort::{ComfortError, P95, block_len, en12299_scale};
+use crate::comfort::{P95, block_len, en12299_scale};
 use crate::error::Invalid;
 use crate::signal::{SosFilter, Weighting};
 
@@ -84,13 +84,12 @@ impl HorizontalAccumulator {
     /// (its 100 Hz band limit: `fs > 200 Hz`).
     pub fn new(fs_hz: f64) -> crate::Result<Self> {
         if !(fs_hz.is_finite() && fs_hz > 0.0) {
-            return Err(ComfortError::from(Invalid::new(
+            return Err(crate::Error::from(Invalid::new(
                 "comfort",
                 "fs_hz",
                 fs_hz,
                 "sample rate must be finite and > 0",
-            ))
-            .into());
+            )));
         }
         let wd = Weighting::EnWd.digital(fs_hz)?;
         let n_block = block_len(fs_hz);
@@ -138,7 +137,7 @@ impl HorizontalAccumulator {
     /// The statistics so far. Errors on a non-finite sample or a record shorter than 5 s.
     pub fn finish(&self) -> crate::Result<HorizontalComfort> {
         let invalid = |field: String, value: String, rule: String| -> crate::Error {
-            ComfortError::from(Invalid::new(&self.source, field, value, rule)).into()
+            crate::Error::from(Invalid::new(&self.source, field, value, rule))
         };
         if let Some((i, v)) = self.first_nonfinite {
             return Err(invalid(

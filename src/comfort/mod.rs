@@ -24,7 +24,6 @@ mod spectral;
 mod stats;
 mod windows;
 
-pub use crate::error::ComfortError;
 pub use accumulator::{ComfortAccumulator, evaluate};
 pub use group::ComfortGroup;
 pub use horizontal::{HorizontalAccumulator, HorizontalComfort, MeanComfort};

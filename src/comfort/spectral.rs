@@ -2,14 +2,13 @@
 
 use crate::comfort::stats::{sperling_wz_lines, sperling_wz_rms, weight_psd, weighted_mean_square};
 use crate::comfort::{
-    ComfortError, PositionComfort, SPECTRAL_BAND_HZ, en12299_scale, iso2631_scale,
-    sperling_comfort_scale,
+    PositionComfort, SPECTRAL_BAND_HZ, en12299_scale, iso2631_scale, sperling_comfort_scale,
 };
 use crate::error::Invalid;
 use crate::signal::{Psd, Weighting};
 
 fn invalid(field: &str, value: impl std::fmt::Display, rule: impl Into<String>) -> crate::Error {
-    ComfortError::from(Invalid::new("comfort (spectral)", field, value, rule)).into()
+    crate::Error::from(Invalid::new("comfort (spectral)", field, value, rule))
 }
 
 /// Comfort indices from a one-sided acceleration PSD `psd_m2_s4_per_hz` ((m/s²)²/Hz) on the

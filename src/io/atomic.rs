@@ -13,7 +13,6 @@ use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};
 
 use crate::error::{Invalid, Result};
-use crate::io::IoError;
 
 /// Live temporary files, and whether the process has given up on them (interrupted).
 struct Registry {
@@ -36,9 +35,9 @@ fn registry() -> MutexGuard<'static, Registry> {
 pub(crate) fn create_temporary(temp: &Path, target: &Path) -> Result<File> {
     let mut reg = registry();
     if reg.abandoned {
-        return Err(IoError::write(target, interrupted()).into());
+        return Err(crate::Error::write(target, interrupted()));
     }
-    let file = File::create(temp).map_err(|e| IoError::write(target, e))?;
+    let file = File::create(temp).map_err(|e| crate::Error::write(target, e))?;
     reg.live.push(temp.to_path_buf());
     Ok(file)
 }
@@ -215,7 +214,7 @@ impl AtomicFile {
         temp_name.push(format!(".tmp-{}", std::process::id()));
         let temp = path.with_file_name(temp_name);
         let file = create_temporary(&temp, path).map_err(|e| match e {
-            crate::Error::Output(IoError::Write { source, .. })
+            crate::Error::Write { source, .. }
                 if source.kind() != std::io::ErrorKind::Interrupted =>
             {
                 Invalid::option(
@@ -243,17 +242,17 @@ impl AtomicFile {
     /// Flushes, syncs and renames the temporary file to the requested name. On any failure the
     /// temporary file is removed (by `Drop`) and the error names the requested file.
     pub fn commit(mut self) -> Result<()> {
-        let err = |e| IoError::write(&self.target, e);
+        let err = |e| crate::Error::write(&self.target, e);
         let writer = self
             .writer
             .as_mut()
-            .ok_or_else(|| IoError::protocol(&self.target, "committed twice"))?;
+            .ok_or_else(|| crate::Error::protocol(&self.target, "committed twice"))?;
         writer.flush().map_err(err)?;
         writer.get_ref().sync_all().map_err(err)?;
         self.writer = None;
         let mut reg = registry();
         if reg.abandoned {
-            return Err(err(interrupted()).into());
+            return Err(err(interrupted()));
         }
         std::fs::rename(&self.temp, &self.target).map_err(err)?;
         reg.live.retain(|p| p != &self.temp);
@@ -299,6 +298,6 @@ impl Drop for AtomicFile {
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     let mut file = AtomicFile::create(path)?;
     file.write_all(contents)
-        .map_err(|e| IoError::write(path, e))?;
+        .map_err(|e| crate::Error::write(path, e))?;
     file.commit()
 }

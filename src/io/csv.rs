@@ -12,7 +12,6 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::Result;
-use crate::io::IoError;
 use crate::io::atomic::AtomicFile;
 use crate::io::format::push_f64;
 use crate::model::system::ChannelGroup;
@@ -52,25 +51,24 @@ impl CsvSink {
         let path = &self.path;
         self.file
             .as_mut()
-            .ok_or_else(|| IoError::protocol(path, "CSV sink used after finish").into())
+            .ok_or_else(|| crate::Error::protocol(path, "CSV sink used after finish"))
     }
 
     fn write_line(&mut self) -> Result<()> {
         let line = std::mem::take(&mut self.line);
         let result = self.file()?.write_all(line.as_bytes());
         self.line = line;
-        result.map_err(|e| IoError::write(&self.path, e).into())
+        result.map_err(|e| crate::Error::write(&self.path, e))
     }
 }
 
 impl TraceSink for CsvSink {
     fn begin(&mut self, _info: &RunInfo, layout: &TraceLayout) -> Result<()> {
         if self.began {
-            return Err(IoError::protocol(
+            return Err(crate::Error::protocol(
                 &self.path,
                 "CSV sink holds one run; begin called twice",
-            )
-            .into());
+            ));
         }
         self.began = true;
         self.nullable = layout
@@ -91,18 +89,17 @@ impl TraceSink for CsvSink {
 
     fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()> {
         if !self.began {
-            return Err(IoError::protocol(&self.path, "sample before begin").into());
+            return Err(crate::Error::protocol(&self.path, "sample before begin"));
         }
         if values.len() != self.names.len() {
-            return Err(IoError::protocol(
+            return Err(crate::Error::protocol(
                 &self.path,
                 format!(
                     "sample has {} values, layout has {} channels",
                     values.len(),
                     self.names.len()
                 ),
-            )
-            .into());
+            ));
         }
         self.line.clear();
         push_f64(&mut self.line, t_s);
@@ -111,13 +108,12 @@ impl TraceSink for CsvSink {
             if v.is_finite() {
                 push_f64(&mut self.line, v);
             } else if !(v.is_nan() && self.nullable[i]) {
-                return Err(IoError::NonFinite {
+                return Err(crate::Error::NonFiniteRecord {
                     path: self.path.clone(),
                     channel: self.names[i].clone(),
                     value: v,
                     t_s,
-                }
-                .into());
+                });
             }
         }
         self.line.push('\n');
@@ -128,7 +124,7 @@ impl TraceSink for CsvSink {
         let file = self
             .file
             .take()
-            .ok_or_else(|| IoError::protocol(&self.path, "CSV sink finished twice"))?;
+            .ok_or_else(|| crate::Error::protocol(&self.path, "CSV sink finished twice"))?;
         file.commit()
     }
 }

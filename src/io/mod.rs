@@ -13,5 +13,3 @@ pub mod mcap;
 pub mod plot;
 pub mod psd_csv;
 pub mod record;
-
-pub use crate::error::IoError;

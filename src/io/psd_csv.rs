@@ -4,7 +4,6 @@
 use std::io::Write;
 
 use crate::error::Result;
-use crate::io::IoError;
 use crate::io::atomic::AtomicFile;
 use crate::io::format::push_f64;
 use crate::sim::trace::PositionSpectrum;
@@ -32,6 +31,6 @@ pub fn write_psd_csv(mut file: AtomicFile, spectra: &[PositionSpectrum]) -> Resu
         s.push('\n');
     }
     file.write_all(s.as_bytes())
-        .map_err(|e| IoError::write(file.path(), e))?;
+        .map_err(|e| crate::Error::write(file.path(), e))?;
     file.commit()
 }

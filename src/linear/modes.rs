@@ -15,7 +15,6 @@
 use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::integrate::state_space::StateSpace;
-use crate::model::ModelError;
 use crate::model::system::{LinearSystem, ModeClass};
 
 /// Relative distance below which two eigenvalues are treated as one degenerate cluster.
@@ -45,7 +44,7 @@ pub struct SystemMode {
 /// two, Parlett–Reinsch: the eigenvalues are exactly those of `a`), as LAPACK's `dgeev` does by
 /// default. The unbalanced form stays the first try, so that models that converged before
 /// keep their eigenvalues bit for bit.
-fn state_schur(a: DMatrix<f64>) -> Result<nalgebra::Schur<f64, nalgebra::Dyn>, ModelError> {
+fn state_schur(a: DMatrix<f64>) -> Result<nalgebra::Schur<f64, nalgebra::Dyn>, crate::Error> {
     if let Some(s) = nalgebra::Schur::try_new(a.clone(), 1e-14, 100_000) {
         return Ok(s);
     }
@@ -64,24 +63,27 @@ fn state_schur(a: DMatrix<f64>) -> Result<nalgebra::Schur<f64, nalgebra::Dyn>, M
             return Ok(s);
         }
     }
-    Err(ModelError::Numerical(format!(
-        "the state matrix's eigenvalues did not converge ({n} states, entries over {spread:.0} orders of magnitude): \
+    Err(crate::Error::Numerical {
+        what: format!(
+            "the state matrix's eigenvalues did not converge ({n} states, entries over {spread:.0} orders of magnitude): \
          a very light body on a very stiff or heavily damped element (equipment mounts, bump stops, contact springs) makes the model too stiff; \
          check those elements' mass, stiffness and damping"
-    )))
+        ),
+    })
 }
 
 /// The system modes, sorted by frequency. `classes` gives the class of each coordinate.
 pub fn system_modes(
     sys: &LinearSystem,
     classes: &[ModeClass],
-) -> Result<Vec<SystemMode>, ModelError> {
+) -> Result<Vec<SystemMode>, crate::Error> {
     let n = sys.dof();
     if n == 0 {
         return Ok(Vec::new());
     }
-    let ss = StateSpace::new(sys, &[])
-        .map_err(|_| ModelError::Numerical("mass matrix not positive definite".into()))?;
+    let ss = StateSpace::new(sys, &[]).map_err(|_| crate::Error::Numerical {
+        what: "mass matrix not positive definite".into(),
+    })?;
     let schur = state_schur(ss.a)?;
     let eig = schur.complex_eigenvalues();
     let mass = sys.mass.map(|v| Complex::new(v, 0.0));
@@ -127,16 +129,16 @@ pub fn system_modes(
 }
 
 /// The condensed quadratic matrix `λ²M + λC + K − K_qz (K_zz + λC_z)⁻¹ K_qzᵀ` at `s`.
-fn quadratic(sys: &LinearSystem, s: Complex<f64>) -> Result<DMatrix<Complex<f64>>, ModelError> {
+fn quadratic(sys: &LinearSystem, s: Complex<f64>) -> Result<DMatrix<Complex<f64>>, crate::Error> {
     let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
     let mut q = c(&sys.mass) * (s * s) + c(&sys.damping_time) * s + c(&sys.stiffness);
     if sys.internal_states() > 0 {
         let st = &sys.internal;
         let w = c(&st.stiffness) + c(&st.damping) * s;
         let kqz = c(&st.coupling);
-        let w_inv = w
-            .try_inverse()
-            .ok_or_else(|| ModelError::Numerical("internal-state matrix singular".into()))?;
+        let w_inv = w.try_inverse().ok_or_else(|| crate::Error::Numerical {
+            what: "internal-state matrix singular".into(),
+        })?;
         q -= &kqz * w_inv * kqz.transpose();
     }
     Ok(q)
@@ -149,11 +151,13 @@ fn null_vector(
     lam: Complex<f64>,
     mass: &DMatrix<Complex<f64>>,
     previous: &[&DVector<Complex<f64>>],
-) -> Result<DVector<Complex<f64>>, ModelError> {
+) -> Result<DVector<Complex<f64>>, crate::Error> {
     let n = sys.dof();
     let s = lam * (1.0 + 1e-9);
     let lu = quadratic(sys, s)?.lu();
-    let failed = || ModelError::Numerical("mode shape inverse iteration failed".into());
+    let failed = || crate::Error::Numerical {
+        what: "mode shape inverse iteration failed".into(),
+    };
     let mut x = DVector::from_fn(n, |i, _| {
         Complex::new(1.0 + 0.1 * i as f64, 0.05 * i as f64)
     });

@@ -24,7 +24,6 @@ pub mod structure;
 pub mod system;
 mod vehicle;
 
-pub use crate::error::ModelError;
 pub use design::{BarDesign, design_bars};
 pub use vehicle::{Parts, VehicleModel, build, expanded_toml, parse_spec, read_spec};
 

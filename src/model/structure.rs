@@ -4,7 +4,6 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::ModelError;
 use super::beam::{self, Structure};
 use super::params::{BarParams, BeamParams, ModalDamping};
 use crate::numeric::eigen::generalized_symmetric;
@@ -98,7 +97,7 @@ pub fn free_free_modes(
     beam_params: &BeamParams,
     bars: Option<&BarParams>,
     support_points: &[f64],
-) -> Result<CarbodyModes, ModelError> {
+) -> Result<CarbodyModes, crate::Error> {
     let s = beam::assemble(beam_params, bars, support_points);
     let n = s.dof_x.len();
     // Rigid bars on rigid anchors: θ(x2) = θ(x1), eliminated by q = T q_r.
@@ -124,26 +123,29 @@ pub fn free_free_modes(
         .as_ref()
         .map(|t| (t.transpose() * &s.k * t, t.transpose() * &s.m * t));
     let (kr, mr) = reduced.as_ref().map_or((&s.k, &s.m), |(k, m)| (k, m));
-    let (values, vectors) = generalized_symmetric(kr, mr).ok_or_else(|| {
-        ModelError::Numerical("carbody eigenproblem (mass matrix not positive definite)".into())
-    })?;
+    let (values, vectors) =
+        generalized_symmetric(kr, mr).ok_or_else(|| crate::Error::Numerical {
+            what: "carbody eigenproblem (mass matrix not positive definite)".into(),
+        })?;
     // Without the constraint the transformation is the identity and is not formed.
     let vectors = match &t {
         Some(t) => t * vectors,
         None => vectors,
     };
     if values.len() < 3 {
-        return Err(ModelError::Numerical(
-            "carbody has fewer than three DOFs".into(),
-        ));
+        return Err(crate::Error::Numerical {
+            what: "carbody has fewer than three DOFs".into(),
+        });
     }
     // A connected free–free beam has exactly two rigid modes (eigenvalues 0 up to round-off);
     // they are replaced by the exact rigid modes below.
     if values[2] <= 0.0 {
-        return Err(ModelError::Numerical(format!(
-            "carbody free–free eigenproblem: third eigenvalue {:.3e} is not positive",
-            values[2]
-        )));
+        return Err(crate::Error::Numerical {
+            what: format!(
+                "carbody free–free eigenproblem: third eigenvalue {:.3e} is not positive",
+                values[2]
+            ),
+        });
     }
     let (mass, cg, inertia, r1, r2) = rigid_modes(&s);
     let two_pi = 2.0 * std::f64::consts::PI;

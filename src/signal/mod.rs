@@ -19,7 +19,6 @@ mod sos;
 mod weighting;
 mod welch;
 
-pub use crate::error::SignalError;
 pub use bank::FilterBank;
 pub use biquad::{AnalogSection, Biquad};
 pub use sos::{AnalogSos, Discretisation, SosFilter};

@@ -16,7 +16,6 @@
 use rustfft::num_complex::Complex64;
 
 use crate::error::Invalid;
-use crate::signal::SignalError;
 use crate::signal::biquad::{AnalogSection, Biquad};
 use crate::signal::matched::{group_delay_all_pass, matched_biquad};
 
@@ -80,7 +79,7 @@ impl AnalogSos {
     /// Checks `fs_hz` for either discretisation: finite, positive, and above twice every
     /// section's natural frequency (a section at or above Nyquist cannot be pre-warped, and
     /// the weighting's band — e.g. the 100 Hz band limit — is not resolved by either method).
-    fn check_rate(&self, fs_hz: f64, what: &str) -> Result<(), SignalError> {
+    fn check_rate(&self, fs_hz: f64, what: &str) -> Result<(), crate::Error> {
         if !(fs_hz.is_finite() && fs_hz > 0.0) {
             return Err(
                 Invalid::new(what, "fs_hz", fs_hz, "sample rate must be finite and > 0").into(),
@@ -112,7 +111,7 @@ impl AnalogSos {
     /// Errors when `fs_hz` is not finite and positive, or when a section's pre-warping frequency
     /// is at or above the Nyquist frequency (it cannot be pre-warped there, and the weighting's
     /// band is not resolved).
-    pub fn bilinear(&self, fs_hz: f64, what: &str) -> Result<SosFilter, SignalError> {
+    pub fn bilinear(&self, fs_hz: f64, what: &str) -> Result<SosFilter, crate::Error> {
         self.check_rate(fs_hz, what)?;
         let biquads = self
             .sections
@@ -138,7 +137,7 @@ impl AnalogSos {
     /// Errors as [`bilinear`](Self::bilinear) for the sample rate (same minimum), and when a
     /// section has no real minimum-phase numerator meeting its magnitude targets (not the case
     /// for any comfort weighting above its minimum rate).
-    pub fn matched(&self, fs_hz: f64, what: &str) -> Result<SosFilter, SignalError> {
+    pub fn matched(&self, fs_hz: f64, what: &str) -> Result<SosFilter, crate::Error> {
         self.check_rate(fs_hz, what)?;
         let mut biquads = Vec::with_capacity(self.sections.len() + 1);
         let mut deficit = 0.0;
@@ -168,7 +167,7 @@ impl AnalogSos {
         fs_hz: f64,
         method: Discretisation,
         what: &str,
-    ) -> Result<SosFilter, SignalError> {
+    ) -> Result<SosFilter, crate::Error> {
         match method {
             Discretisation::Matched => self.matched(fs_hz, what),
             Discretisation::PrewarpedBilinear => self.bilinear(fs_hz, what),

@@ -315,6 +315,6 @@ impl Weighting {
     ///
     /// Errors when `fs_hz` is not above [`min_sample_rate_hz`](Self::min_sample_rate_hz).
     pub fn digital_with(&self, fs_hz: f64, method: Discretisation) -> crate::Result<SosFilter> {
-        Ok(self.sections().discretise(fs_hz, method, self.name())?)
+        self.sections().discretise(fs_hz, method, self.name())
     }
 }

@@ -31,7 +31,6 @@ use rustfft::num_complex::Complex64;
 
 use crate::error::Invalid;
 use crate::numeric::lanes::{Lane, avx_dispatch};
-use crate::signal::SignalError;
 use crate::signal::fft::{Cx, L4, LaneFft};
 
 /// A one-sided power spectral density.
@@ -120,7 +119,7 @@ impl fmt::Debug for WelchAccumulator {
 }
 
 fn invalid(field: &str, value: impl fmt::Display, rule: impl Into<String>) -> crate::Error {
-    SignalError::from(Invalid::new("welch", field, value, rule)).into()
+    crate::Error::from(Invalid::new("welch", field, value, rule))
 }
 
 impl WelchAccumulator {

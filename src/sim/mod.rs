@@ -10,5 +10,3 @@ pub mod spectral;
 mod stepping;
 pub mod sweep;
 pub mod trace;
-
-pub use crate::error::SimError;

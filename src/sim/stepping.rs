@@ -14,7 +14,6 @@ use crate::error::Result;
 use crate::integrate::Integrator;
 use crate::integrate::block::{BLOCK_STEPS as L, BlockForm, BlockWorkspace};
 use crate::integrate::nonlinear::{NonlinearForm, NonlinearWorkspace};
-use crate::sim::SimError;
 use crate::sim::bars::BarMonitor;
 use crate::sim::trace::{TraceLayout, TraceSink};
 use crate::track::stream::ProfileStream;
@@ -395,11 +394,10 @@ impl Loop<'_> {
             k0 += count;
             if !recorded {
                 if !stepper.is_finite() {
-                    return Err(SimError::NonFinite {
+                    return Err(crate::Error::NonFinite {
                         time_s: self.record_time(k0),
                         quantity: "state".into(),
-                    }
-                    .into());
+                    });
                 }
                 continue;
             }
@@ -456,11 +454,10 @@ impl Loop<'_> {
                 values[base + np + i] = buf.cc[i * L + b];
             }
             if let Some(i) = values[..base + np].iter().position(|x| !x.is_finite()) {
-                return Err(SimError::NonFinite {
+                return Err(crate::Error::NonFinite {
                     time_s: self.record_time(k),
                     quantity: layout.channels[i].name.clone(),
-                }
-                .into());
+                });
             }
             sink.sample(self.record_time(k), values)?;
         }
@@ -593,11 +590,10 @@ impl ComfortSide<'_, '_> {
                 .find(|&(b, i)| !wb(i)[b].is_finite())
                 .expect("a non-finite weighted sample");
             let channel = layout.acceleration_channel(i).unwrap_or(0);
-            return Err(SimError::NonFinite {
+            return Err(crate::Error::NonFinite {
                 time_s: lp.record_time(first + b),
                 quantity: layout.channels[channel].name.clone(),
-            }
-            .into());
+            });
         }
         if let Some(f) = self.bars.as_mut() {
             let force = &channel(f.slots[0])[..count];

@@ -31,7 +31,6 @@ pub mod stream;
 pub mod synth;
 mod validate;
 
-pub use crate::error::TrackError;
 pub use defect::{Defect, DefectShape};
 pub use model::{
     DEFAULT_LAMBDA_MAX_M, DEFAULT_LAMBDA_MIN_M, DEFAULT_SAMPLES_PER_LAMBDA_MIN, Excitation,

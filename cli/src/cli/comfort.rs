@@ -5,7 +5,6 @@ use std::io::Write as _;
 use std::path::PathBuf;
 
 use railride::comfort::record::Axis;
-use railride::io::IoError;
 use railride::io::atomic::AtomicFile;
 use railride::io::record::{
     RecordOptions, RecordReport, STANDARD_GRAVITY_M_S2, TimeSource, prepare,
@@ -129,7 +128,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let record = prepare(&args.file, &options)?;
     let names = cc_names(&record.channels());
     let csv_path = args.csv.clone().unwrap_or_default();
-    let write_err = |e| -> railride::Error { IoError::write(&csv_path, e).into() };
+    let write_err = |e| -> railride::Error { railride::Error::write(&csv_path, e) };
     if let Some(file) = csv.as_mut() {
         let header = std::iter::once("t_s".to_string())
             .chain(names.iter().cloned())

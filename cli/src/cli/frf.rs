@@ -208,8 +208,7 @@ fn plot(
 /// them by their flags (the one table, [`super::FLAGS`]), model errors included.
 fn to_flag(e: railride::Error) -> railride::Error {
     match e {
-        railride::Error::Invalid(mut i)
-        | railride::Error::Model(railride::model::ModelError::Invalid(mut i)) => {
+        railride::Error::Invalid(mut i) => {
             super::name_flag(&mut i);
             railride::Error::Invalid(i)
         }

@@ -247,7 +247,7 @@ pub fn emit(out: Out<'_>, text: &str) -> Result<()> {
     match out.write_all(text.as_bytes()) {
         // The reader went away (`railride … | head`): nothing left to say to it.
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(railride::io::IoError::write(Path::new("<stdout>"), e).into()),
+        Err(e) => Err(railride::Error::write(Path::new("<stdout>"), e)),
         Ok(()) => Ok(()),
     }
 }
@@ -290,9 +290,6 @@ pub fn output_option<T>(result: Result<T>, option: &str) -> Result<T> {
     }
     result.map_err(|e| match e {
         railride::Error::Invalid(i) => railride::Error::Invalid(rename(i, option)),
-        railride::Error::Output(railride::io::IoError::Invalid(i)) => {
-            railride::Error::Invalid(rename(i, option))
-        }
         other => other,
     })
 }

@@ -5,7 +5,6 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use railride::io::IoError;
 use railride::io::atomic::AtomicFile;
 use railride::sim::merge::merge;
 use railride::sim::sweep::{BASE, Method, Shard, Sweep, SweepOutput, parse_speeds};
@@ -288,13 +287,13 @@ fn finish_outputs(result: &SweepOutput, files: OpenFiles<'_>) -> Result<()> {
     if let Some(mut file) = output {
         let text = serde_json::to_string_pretty(result).expect("sweep output serialises");
         file.write_all(text.as_bytes())
-            .map_err(|e| IoError::write(file.path(), e))?;
+            .map_err(|e| railride::Error::write(file.path(), e))?;
         file.commit()?;
     }
     if let Some(mut file) = csv {
         let text = csv_rows(result);
         file.write_all(text.as_bytes())
-            .map_err(|e| IoError::write(file.path(), e))?;
+            .map_err(|e| railride::Error::write(file.path(), e))?;
         file.commit()?;
     }
     if let Some(path) = plot {

@@ -5,7 +5,6 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::PathBuf;
 
-use railride::io::IoError;
 use railride::io::atomic::AtomicFile;
 use railride::track::check::{self, CheckReport};
 use railride::track::{Excitation, Extension, TrackModel};
@@ -111,7 +110,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             let _ = writeln!(text, "{},{}", xs(i), z);
         }
         file.write_all(text.as_bytes())
-            .map_err(|e| IoError::write(&path, e))?;
+            .map_err(|e| railride::Error::write(&path, e))?;
         file.commit()?;
     }
 

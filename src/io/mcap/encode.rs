@@ -5,7 +5,6 @@ use std::collections::BTreeMap;
 
 use serde_json::{Value, json};
 
-use crate::io::IoError;
 use crate::model::system::ChannelGroup;
 use crate::sim::trace::{PositionSpectrum, RunInfo, TraceLayout};
 
@@ -71,7 +70,7 @@ pub(crate) fn sample_topics(
     prefix: &str,
     layout: &TraceLayout,
     path: &std::path::Path,
-) -> Result<(Vec<Topic>, Vec<GroupEncoder>), IoError> {
+) -> Result<(Vec<Topic>, Vec<GroupEncoder>), crate::Error> {
     let mut groups: Vec<ChannelGroup> = Vec::new();
     for c in &layout.channels {
         if !groups.contains(&c.group) {
@@ -96,7 +95,7 @@ pub(crate) fn sample_topics(
             .filter(|(_, c)| c.group == g)
         {
             if c.field == "t_s" || properties.contains_key(&c.field) {
-                return Err(IoError::protocol(
+                return Err(crate::Error::protocol(
                     path,
                     format!("duplicate field `{}` in group {}", c.field, g.topic()),
                 ));
@@ -179,14 +178,14 @@ pub(crate) fn spectrum_topic(prefix: &str, position: &str) -> Topic {
 pub(crate) fn spectrum_message(
     s: &PositionSpectrum,
     path: &std::path::Path,
-) -> Result<Vec<u8>, IoError> {
+) -> Result<Vec<u8>, crate::Error> {
     for (name, v) in [
         ("frequency_hz", &s.frequency_hz),
         ("psd", &s.psd),
         ("psd_wb", &s.psd_wb),
     ] {
         if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-            return Err(IoError::NonFinite {
+            return Err(crate::Error::NonFiniteRecord {
                 path: path.to_path_buf(),
                 channel: format!("spectrum {} {name}", s.position),
                 value: *x,

@@ -7,7 +7,6 @@ use super::spool::Spool;
 use super::writer::McapWriter;
 use super::{McapOptions, check_options, log_time_ns};
 use crate::error::Result;
-use crate::io::IoError;
 use crate::io::decimate::{Decimator, decimation_factor};
 use crate::model::system::ChannelGroup;
 use crate::sim::trace::{RunInfo, RunSummary, TraceLayout, TraceSink};
@@ -87,15 +86,17 @@ impl McapSink {
     /// [`McapWriter::append`] instead).
     pub fn close(self) -> Result<()> {
         if self.run.is_some() {
-            return Err(IoError::protocol(&self.path, "close: a run is still in progress").into());
+            return Err(crate::Error::protocol(
+                &self.path,
+                "close: a run is still in progress",
+            ));
         }
         match self.out {
             Output::File(w) => w.close(),
-            Output::Spool(_) => Err(IoError::protocol(
+            Output::Spool(_) => Err(crate::Error::protocol(
                 &self.path,
                 "close: a spooled sink is written with McapWriter::append",
-            )
-            .into()),
+            )),
         }
     }
 
@@ -122,24 +123,22 @@ impl McapSink {
         if let Some(last) = run.last_log_time
             && log_time <= last
         {
-            return Err(IoError::protocol(
+            return Err(crate::Error::protocol(
                 &self.path,
                 format!("sample times must increase by ≥ 1 ns (t = {t_s} s)"),
-            )
-            .into());
+            ));
         }
         run.last_log_time = Some(log_time);
         for g in 0..run.encoders.len() {
             let run = self.run.as_mut().expect("run in progress");
             let values = run.decimator.output();
             if let Err(i) = encode::sample_message(&mut run.buf, &run.encoders[g], t_s, values) {
-                return Err(IoError::NonFinite {
+                return Err(crate::Error::NonFiniteRecord {
                     path: self.path.clone(),
                     channel: run.names[i].clone(),
                     value: values[i],
                     t_s,
-                }
-                .into());
+                });
             }
             let topic = run.encoders[g].topic;
             self.emit(topic, log_time)?;
@@ -151,7 +150,10 @@ impl McapSink {
 impl TraceSink for McapSink {
     fn begin(&mut self, info: &RunInfo, layout: &TraceLayout) -> Result<()> {
         if self.run.is_some() {
-            return Err(IoError::protocol(&self.path, "begin: previous run not finished").into());
+            return Err(crate::Error::protocol(
+                &self.path,
+                "begin: previous run not finished",
+            ));
         }
         let factor = match self.options.rate_hz {
             Some(r) => decimation_factor(layout.sample_rate_hz, r)?,
@@ -200,31 +202,29 @@ impl TraceSink for McapSink {
 
     fn sample(&mut self, t_s: f64, values: &[f64]) -> Result<()> {
         let Some(run) = self.run.as_mut() else {
-            return Err(IoError::protocol(&self.path, "sample before begin").into());
+            return Err(crate::Error::protocol(&self.path, "sample before begin"));
         };
         if values.len() != run.names.len() {
-            return Err(IoError::protocol(
+            return Err(crate::Error::protocol(
                 &self.path,
                 format!(
                     "sample has {} values, layout has {} channels",
                     values.len(),
                     run.names.len()
                 ),
-            )
-            .into());
+            ));
         }
         if let Some(i) = values
             .iter()
             .zip(&run.nullable)
             .position(|(v, &nullable)| !(v.is_finite() || (nullable && v.is_nan())))
         {
-            return Err(IoError::NonFinite {
+            return Err(crate::Error::NonFiniteRecord {
                 path: self.path.clone(),
                 channel: run.names[i].clone(),
                 value: values[i],
                 t_s,
-            }
-            .into());
+            });
         }
         run.last_input_t = t_s;
         if let Some(t) = run.decimator.push(t_s, values) {
@@ -235,7 +235,7 @@ impl TraceSink for McapSink {
 
     fn finish(&mut self, summary: &RunSummary) -> Result<()> {
         if self.run.is_none() {
-            return Err(IoError::protocol(&self.path, "finish before begin").into());
+            return Err(crate::Error::protocol(&self.path, "finish before begin"));
         }
         while let Some(t) = self.run.as_mut().expect("run").decimator.drain() {
             self.write_sample(t)?;

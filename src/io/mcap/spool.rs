@@ -8,7 +8,6 @@ use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::Result;
-use crate::io::IoError;
 
 /// A temporary spool file, removed when dropped.
 pub(crate) struct Spool {
@@ -38,22 +37,23 @@ impl Spool {
         let w = self
             .writer
             .as_mut()
-            .ok_or_else(|| IoError::protocol(&self.target, "spool written after replay"))?;
+            .ok_or_else(|| crate::Error::protocol(&self.target, "spool written after replay"))?;
         let len = u32::try_from(data.len())
-            .map_err(|_| IoError::protocol(&self.target, "message larger than 4 GiB"))?;
+            .map_err(|_| crate::Error::protocol(&self.target, "message larger than 4 GiB"))?;
         let mut head = [0u8; 14];
         head[0..2].copy_from_slice(&(topic as u16).to_le_bytes());
         head[2..10].copy_from_slice(&log_time.to_le_bytes());
         head[10..14].copy_from_slice(&len.to_le_bytes());
         w.write_all(&head)
             .and_then(|_| w.write_all(data))
-            .map_err(|e| IoError::write(&self.target, e).into())
+            .map_err(|e| crate::Error::write(&self.target, e))
     }
 
     /// Flushes the buffered records to the temporary file.
     pub fn flush(&mut self) -> Result<()> {
         if let Some(w) = self.writer.as_mut() {
-            w.flush().map_err(|e| IoError::write(&self.target, e))?;
+            w.flush()
+                .map_err(|e| crate::Error::write(&self.target, e))?;
         }
         Ok(())
     }
@@ -62,7 +62,7 @@ impl Spool {
     pub fn replay(mut self, mut f: impl FnMut(usize, u64, &[u8]) -> Result<()>) -> Result<()> {
         self.flush()?;
         self.writer = None;
-        let err = |e| IoError::write(&self.target, e);
+        let err = |e| crate::Error::write(&self.target, e);
         let mut r = BufReader::new(File::open(&self.temp).map_err(err)?);
         let mut head = [0u8; 14];
         let mut data = Vec::new();
@@ -70,7 +70,7 @@ impl Spool {
             match r.read_exact(&mut head) {
                 Ok(()) => {}
                 Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => break,
-                Err(e) => return Err(err(e).into()),
+                Err(e) => return Err(err(e)),
             }
             let topic = u16::from_le_bytes([head[0], head[1]]) as usize;
             let log_time = u64::from_le_bytes(head[2..10].try_into().expect("8 bytes"));

@@ -13,7 +13,6 @@ use super::encode::{self, RunPlan};
 use super::sink::{McapSink, Output};
 use super::{McapOptions, check_options};
 use crate::error::Result;
-use crate::io::IoError;
 use crate::io::atomic::AtomicFile;
 
 /// An MCAP file being written. `Send`: it may be moved to a writer thread or kept behind a
@@ -40,7 +39,9 @@ impl McapWriter {
             .library(format!("railride {}", env!("CARGO_PKG_VERSION")))
             // Single-threaded zstd: deterministic, and no extra threads in parallel sweeps.
             .compression_threads(0);
-        let inner = options.create(file).map_err(|e| IoError::mcap(path, e))?;
+        let inner = options
+            .create(file)
+            .map_err(|e| crate::Error::mcap(path, e))?;
         Ok(McapWriter {
             path: path.to_path_buf(),
             inner: Some(inner),
@@ -72,16 +73,16 @@ impl McapWriter {
             ..
         } = sink;
         let Output::Spool(spools) = out else {
-            return Err(IoError::protocol(
+            return Err(crate::Error::protocol(
                 &self.path,
                 "append takes a spooled sink (McapSpooler::sink)",
-            )
-            .into());
+            ));
         };
         if !finished {
-            return Err(
-                IoError::protocol(&path, "append: the spooled run has not finished").into(),
-            );
+            return Err(crate::Error::protocol(
+                &path,
+                "append: the spooled run has not finished",
+            ));
         }
         for (plan, spool) in spools {
             let ids = self.register(&plan)?;
@@ -97,7 +98,9 @@ impl McapWriter {
     /// Writes the summary and renames the file into place.
     pub fn close(mut self) -> Result<()> {
         let mut inner = self.inner.take().expect("writer present until close");
-        inner.finish().map_err(|e| IoError::mcap(&self.path, e))?;
+        inner
+            .finish()
+            .map_err(|e| crate::Error::mcap(&self.path, e))?;
         inner.into_inner().commit()
     }
 
@@ -109,7 +112,7 @@ impl McapWriter {
     /// ids in topic order.
     pub(super) fn register(&mut self, plan: &RunPlan) -> Result<Vec<u16>> {
         let path = self.path.clone();
-        let err = |e| IoError::mcap(&path, e);
+        let err = |e| crate::Error::mcap(&path, e);
         let ids = self.add_topics(&plan.topics)?;
         self.writer()
             .write_metadata(&Metadata {
@@ -137,7 +140,7 @@ impl McapWriter {
 
     pub(super) fn add_topics(&mut self, topics: &[encode::Topic]) -> Result<Vec<u16>> {
         let path = self.path.clone();
-        let err = |e| IoError::mcap(&path, e);
+        let err = |e| crate::Error::mcap(&path, e);
         let w = self.writer();
         topics
             .iter()
@@ -145,10 +148,8 @@ impl McapWriter {
                 let schema = w
                     .add_schema(&t.schema_name, encode::SCHEMA_ENCODING, &t.schema)
                     .map_err(err)?;
-                Ok(
-                    w.add_channel(schema, &t.name, encode::MESSAGE_ENCODING, &BTreeMap::new())
-                        .map_err(err)?,
-                )
+                w.add_channel(schema, &t.name, encode::MESSAGE_ENCODING, &BTreeMap::new())
+                    .map_err(err)
             })
             .collect()
     }
@@ -169,7 +170,7 @@ impl McapWriter {
         let path = self.path.clone();
         self.writer()
             .write_to_known_channel(&header, data)
-            .map_err(|e| IoError::mcap(&path, e).into())
+            .map_err(|e| crate::Error::mcap(&path, e))
     }
 }
 

@@ -12,7 +12,6 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::Result;
-use crate::io::IoError;
 use crate::io::atomic::write_atomic;
 
 mod linear;
@@ -59,8 +58,8 @@ pub(crate) fn colour(i: usize) -> RGBColor {
     COLOURS[i % COLOURS.len()]
 }
 
-pub(crate) fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> IoError + '_ {
-    move |e| IoError::Plot {
+pub(crate) fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> crate::Error + '_ {
+    move |e| crate::Error::Plot {
         path: path.to_path_buf(),
         message: format!("{e:?}"),
     }
@@ -173,11 +172,10 @@ pub(crate) fn positive(f: &[f64], v: &[f64]) -> Vec<(f64, f64)> {
 
 /// The error of a plot with no drawable data (`what` says which).
 pub(crate) fn nothing(path: &Path, what: &str) -> crate::Error {
-    IoError::Plot {
+    crate::Error::Plot {
         path: path.to_path_buf(),
         message: format!("nothing to plot ({what})"),
     }
-    .into()
 }
 
 /// Range `[lo, hi]` of finite values, padded by 5 % (or ±0.5 around a single value).

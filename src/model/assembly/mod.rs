@@ -26,10 +26,10 @@ use nalgebra::{DMatrix, DVector};
 pub use carbody::CarbodyRep;
 pub use registry::Registry;
 
+use super::Position;
 use super::elements::{Element, Indices, Joint, Nonlinear, Stamp};
 use super::params::{ElementParams, EquipmentParams, Supports};
 use super::system::{ChannelGroup, InternalStates, LinearSystem, ModeClass, OutputDef, Quantity};
-use super::{ModelError, Position};
 use crate::numeric::eigen::generalized_symmetric;
 
 /// The assembled system with its classes, labels and outputs.
@@ -170,7 +170,7 @@ pub fn assemble(
     positions: &[Position],
     equipment: &[EquipmentParams],
     list: &[ElementParams],
-) -> Result<Assembled, ModelError> {
+) -> Result<Assembled, crate::Error> {
     // Bodies: coordinates first.
     let mut reg = Registry::default();
     let body = carbody::add(&mut reg, carbody);
@@ -273,9 +273,10 @@ pub fn assemble(
         }
         Supports::Ground(_) => Vec::new(),
     };
-    let (values, vectors) = generalized_symmetric(&st.k, &st.m).ok_or_else(|| {
-        ModelError::Numerical("system eigenproblem (mass matrix not positive definite)".into())
-    })?;
+    let (values, vectors) =
+        generalized_symmetric(&st.k, &st.m).ok_or_else(|| crate::Error::Numerical {
+            what: "system eigenproblem (mass matrix not positive definite)".into(),
+        })?;
     let max_frequency_hz =
         values.last().copied().unwrap_or(0.0).max(0.0).sqrt() / (2.0 * std::f64::consts::PI);
     let damping_time = &st.c + hysteretic_equivalent(&st.m, &st.kh, &values, &vectors);

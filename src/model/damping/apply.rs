@@ -4,7 +4,6 @@ use nalgebra::{DMatrix, DVector};
 
 use super::spec::{ElementDamping, NamedMode, SystemDampingParams};
 use crate::error::{Invalid, Result};
-use crate::model::ModelError;
 use crate::model::assembly::{Assembled, CarbodyRep};
 use crate::model::elements::Nonlinear;
 use crate::model::system::{Coordinate, ModeClass};
@@ -139,7 +138,9 @@ fn symmetric_motion(
 fn basis(a: &Assembled, carbody: &CarbodyRep) -> Result<Basis> {
     let sys = &a.system;
     let (values, vectors) = generalized_symmetric(&sys.stiffness, &sys.mass).ok_or_else(|| {
-        ModelError::Numerical("system eigenproblem (mass matrix not positive definite)".into())
+        crate::Error::Numerical {
+            what: "system eigenproblem (mass matrix not positive definite)".into(),
+        }
     })?;
     let n = sys.dof();
     let mut classes = Vec::with_capacity(n);

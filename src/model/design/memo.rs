@@ -6,7 +6,6 @@
 
 use std::sync::Mutex;
 
-use super::ModelError;
 use crate::error::Result;
 use crate::model::params::VehicleParams;
 use crate::model::vehicle::build;
@@ -40,11 +39,11 @@ impl Evaluations {
         if let Some(f) = self.lookup(&q) {
             return Ok(f);
         }
-        let f = build(&q)?.first_bending_hz.ok_or_else(|| {
-            crate::Error::from(ModelError::Numerical(
-                "no mode dominated by symmetric carbody bending".into(),
-            ))
-        })?;
+        let f = build(&q)?
+            .first_bending_hz
+            .ok_or_else(|| crate::Error::Numerical {
+                what: "no mode dominated by symmetric carbody bending".into(),
+            })?;
         *self.builds.lock().unwrap_or_else(|e| e.into_inner()) += 1;
         self.done
             .lock()

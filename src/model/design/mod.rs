@@ -18,7 +18,6 @@ mod section;
 pub use memo::Evaluations;
 pub use section::{SectionReach, section_reach};
 
-use super::ModelError;
 use super::params::{self, BarParams, CarbodyParams, VehicleParams};
 use super::vehicle::{read_spec, support_points};
 use crate::error::{Invalid, Result};
@@ -244,10 +243,9 @@ pub fn size_bars(
     let br = bracket(ev, p, target_hz, source, field)?;
     let (u_max, f_lo, f_hi) = (br.u_max, br.f_lo, br.f_hi);
     let k_of = |u: f64| br.k_of(u);
-    let bars = p
-        .bars
-        .as_ref()
-        .ok_or_else(|| ModelError::Numerical("bar sizing without bars".into()))?;
+    let bars = p.bars.as_ref().ok_or_else(|| crate::Error::Numerical {
+        what: "bar sizing without bars".into(),
+    })?;
     let mut evaluations = 2;
     let (mut lo, mut hi) = (0.0, u_max);
     let (mut u, mut f) = if (target_hz - f_hi).abs() <= FREQUENCY_TOLERANCE * target_hz {

@@ -52,8 +52,8 @@ pub fn frequency_at(ev: &Evaluations, p: &VehicleParams, bars: &BarParams, d: f6
 }
 
 fn bars_of(p: &VehicleParams) -> Result<&BarParams> {
-    p.bars.as_ref().ok_or_else(|| {
-        crate::model::ModelError::Numerical("section sizing without bars".into()).into()
+    p.bars.as_ref().ok_or_else(|| crate::Error::Numerical {
+        what: "section sizing without bars".into(),
     })
 }
 

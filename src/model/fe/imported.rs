@@ -26,7 +26,6 @@ use super::bar_beam::BarBeamCoupling;
 use super::classify::{LINE_SAMPLES, MASS_CHECK_TOLERANCE, beam_like, line_share};
 use super::{LineModes, LineSpline};
 use crate::error::{Error, Invalid};
-use crate::model::ModelError;
 use crate::model::params::{BarParams, ModalDamping};
 use crate::model::structure::{CarbodyModeKind, classify_shape, modal_damping};
 use crate::numeric::eigen::generalized_symmetric;
@@ -331,10 +330,8 @@ pub fn build(
         Some(c) => c.follow(&base, &v),
         None => v,
     };
-    let (lam, vec) = generalized_symmetric(&k, &m).ok_or_else(|| {
-        Error::from(ModelError::Numerical(
-            "imported carbody eigenproblem (mass matrix not positive definite)".into(),
-        ))
+    let (lam, vec) = generalized_symmetric(&k, &m).ok_or_else(|| crate::Error::Numerical {
+        what: "imported carbody eigenproblem (mass matrix not positive definite)".into(),
     })?;
     // Exact rigid modes of the coupled body (translation and rotation about its centre of mass),
     // as in the beam model; elastic modes from the eigenproblem.

@@ -102,12 +102,9 @@ impl VehicleModel {
         }
         // A numerical failure names the file and variant it came from.
         let parts = build(&p).map_err(|e| match e {
-            Error::Model(crate::model::ModelError::Numerical(m)) => {
-                Error::Model(crate::model::ModelError::Numerical(format!(
-                    "{} (variant {variant}): {m}",
-                    path.display()
-                )))
-            }
+            crate::Error::Numerical { what: m } => crate::Error::Numerical {
+                what: format!("{} (variant {variant}): {m}", path.display()),
+            },
             other => other,
         })?;
         Ok(VehicleModel {

@@ -1,7 +1,11 @@
 //! Speed of a time-domain run and of the spectral method on the shipped coach.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railride::integrate::{IntegratorKind, build};
+use railride::integrate::IntegratorKind;
+use railride::integrate::block::{BLOCK_STEPS as L, FormChoice, block_form};
+use railride::integrate::exact::Discretisation;
+use railride::integrate::scheme::Scheme;
+use railride::integrate::state_space::StateSpace;
 use railride::linear::spectrum::SpectralGrid;
 use railride::model::VehicleModel;
 use railride::sim::run::{RunOptions, Simulator};
@@ -96,19 +100,29 @@ fn bench(c: &mut Criterion) {
         );
         let v = VehicleModel::from_text(t, &path, Some("bars-12hz")).unwrap();
         let outputs = v.outputs();
-        let mut integ = build(IntegratorKind::Exact, v.system(), &outputs, 1e-3).unwrap();
+        let ss = StateSpace::new(v.system(), &outputs).unwrap();
+        let disc = Discretisation::first_order_hold(&ss.a, &ss.b, 1e-3);
+        let scheme = Scheme::Exact(block_form(&ss, &disc, FormChoice::Auto));
+        let n = v.system().dof();
         let nw = v.system().wheelsets();
         let state = v.system().state_size();
-        let mut y = vec![0.0; outputs.len()];
-        let mut u = vec![0.0; 2 * nw];
+        let rows: Vec<usize> = (0..outputs.len()).collect();
+        let zeros = (vec![0.0; n], vec![0.0; nw]);
+        let mut stepper = scheme.start(
+            &ss,
+            outputs.len(),
+            (&zeros.0, &zeros.0),
+            (&zeros.1, &zeros.1),
+        );
+        let mut eta = vec![0.0; nw * L];
+        let etad = vec![0.0; nw * L];
         let mut k = 0u64;
         steps.bench_function(format!("state {state}, {} outputs", outputs.len()), |b| {
             b.iter(|| {
                 k += 1;
-                u[0] = (k as f64 * 1e-3).sin() * 1e-3;
-                integ.step(&u);
-                integ.outputs(&mut y);
-                y[0]
+                eta[0] = (k as f64 * 1e-3).sin() * 1e-3;
+                stepper.advance(&eta, &etad, 1, &rows);
+                stepper.output(0)[0]
             })
         });
     }

@@ -1,9 +1,7 @@
-//! Today's dense exact stepper against the block stepper (modal and dense forms), side by side
-//! in one group, per step and per 300-s run at 1 kHz, for state sizes 20 / 28 / 44 (the coach
-//! with mode cut-offs of 100, 300 and 1000 Hz).
+//! The block stepper's modal and dense forms side by side in one group, per step and per 300-s
+//! run at 1 kHz, for state sizes 20 / 28 / 44 (the coach with mode cut-offs of 100, 300 and
+//! 1000 Hz).
 //!
-//! - `sample dense, all outputs`: `ExactIntegrator::step` + `outputs` (every channel), what a
-//!   run did before the block stepper;
 //! - `block modal, comfort outputs`: what a run without a trace does now (the comfort
 //!   positions' accelerations only);
 //! - `block modal, all outputs` and `block dense, comfort outputs`: the two halves of the gain.
@@ -16,10 +14,9 @@
 //! Short settings suffice: `cargo bench --bench stepper -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use railride::integrate::Integrator;
 use railride::integrate::block::{BLOCK_STEPS as L, BlockForm, Run};
 use railride::integrate::block::{FormChoice, block_form};
-use railride::integrate::exact::{Discretisation, ExactIntegrator};
+use railride::integrate::exact::Discretisation;
 use railride::integrate::state_space::StateSpace;
 use railride::model::VehicleModel;
 use railride::model::system::ChannelGroup;
@@ -62,29 +59,6 @@ fn comfort_rows(v: &VehicleModel) -> Vec<usize> {
         .map(|(i, _)| i)
         .take(v.positions().len())
         .collect()
-}
-
-fn run_sample(
-    table: &Table,
-    integ: &mut ExactIntegrator,
-    nw: usize,
-    n_out: usize,
-    steps: usize,
-) -> f64 {
-    let mut u = vec![0.0; 2 * nw];
-    let mut y = vec![0.0; n_out];
-    let mut acc = 0.0;
-    for k in 1..=steps {
-        for j in 0..nw {
-            let (e, d) = input(table, k, j);
-            u[j] = e;
-            u[nw + j] = d;
-        }
-        integ.step(&u);
-        integ.outputs(&mut y);
-        acc += y[0];
-    }
-    acc
 }
 
 /// The steps through `advance` (the instructions chosen at run time: AVX where present), or
@@ -176,7 +150,6 @@ fn bench(c: &mut Criterion) {
             );
             let v = VehicleModel::from_text(t, &path, Some("bars-12hz")).unwrap();
             let outputs = v.outputs();
-            let n_out = outputs.len();
             let all: Vec<usize> = (0..outputs.len()).collect();
             let comfort = comfort_rows(&v);
             let nw = v.system().wheelsets();
@@ -191,12 +164,6 @@ fn bench(c: &mut Criterion) {
                 modal.info()
             );
             let dense = block_form(&ss, &disc, FormChoice::Dense);
-            let mut integ = ExactIntegrator::from_parts(ss.clone(), disc.clone());
-            group.bench_with_input(
-                BenchmarkId::new("sample dense, all outputs", ns),
-                &ns,
-                |b, _| b.iter(|| run_sample(&table, &mut integ, nw, n_out, steps)),
-            );
             group.bench_with_input(
                 BenchmarkId::new("block dense, comfort outputs", ns),
                 &ns,

@@ -1,9 +1,11 @@
-//! Time integrators against closed forms and against each other.
+//! Time integrators against closed forms and against each other, run on the steppers the
+//! simulator ships (the exact block form in modal and dense coordinates, the non-linear form
+//! with its element inactive, HHT-α) and on the plain dense oracle of `common::steppers`.
 
 mod common;
 
+use common::steppers::{Kind, Run, energy, state_outputs};
 use nalgebra::{Complex, DMatrix, DVector};
-use railride::integrate::{IntegratorKind, build};
 use railride::model::system::LinearSystem;
 
 /// Complex steady-state response `X` of the coordinates to `η = Re(e^{iωt})`.
@@ -25,19 +27,13 @@ fn steady_state(sys: &LinearSystem, omega: f64) -> DVector<Complex<f64>> {
 /// Runs `steps` steps of a harmonic track `η = A cos(ωt)` from the exact steady state and
 /// returns the largest deviation of the body acceleration from `Re(-ω² X A e^{iωt})`, relative
 /// to its amplitude.
-fn harmonic_error(
-    kind: IntegratorKind,
-    sys: &LinearSystem,
-    f_hz: f64,
-    dt: f64,
-    steps: usize,
-) -> f64 {
+fn harmonic_error(kind: Kind, sys: &LinearSystem, f_hz: f64, dt: f64, steps: usize) -> f64 {
     harmonic_error_of(kind, sys, f_hz, dt, steps, true)
 }
 
 /// As [`harmonic_error`], for the body acceleration (`acceleration`) or displacement.
 fn harmonic_error_of(
-    kind: IntegratorKind,
+    kind: Kind,
     sys: &LinearSystem,
     f_hz: f64,
     dt: f64,
@@ -54,7 +50,7 @@ fn harmonic_error_of(
     };
     // Acceleration is −ω² times displacement.
     let gain = if acceleration { -omega * omega } else { 1.0 };
-    let mut integ = build(kind, sys, &outputs, dt).unwrap();
+    let mut integ = Run::new(kind, sys, &outputs, dt);
     let u_at = |t: f64| [amp * (omega * t).cos(), -amp * omega * (omega * t).sin()];
     let q0: Vec<f64> = x.iter().map(|c| amp * c.re).collect();
     let qd0: Vec<f64> = x.iter().map(|c| amp * (-omega * c.im)).collect();
@@ -79,27 +75,56 @@ fn harmonic_error_of(
 #[test]
 fn exact_matches_harmonic_steady_state() {
     let sys = common::base_oscillator(1000.0, 2.0e3, 4.0e6); // f0 ≈ 10 Hz, ζ ≈ 1.6 %
-    for f in [1.0, 5.0, 10.07, 20.0] {
-        let err = harmonic_error(IntegratorKind::Exact, &sys, f, 1e-3, 3000);
-        eprintln!("oscillator, {f} Hz: relative error {err:.2e}");
-        assert!(err < 5e-3, "f = {f} Hz: relative error {err}");
-    }
     let car = common::quarter_car(400.0, 2.0e4, 1.5e3, 40.0, 2.0e5, 0.0);
-    for f in [1.1, 3.0, 11.5] {
-        let err = harmonic_error(IntegratorKind::Exact, &car, f, 1e-3, 3000);
-        eprintln!("quarter car, {f} Hz: relative error {err:.2e}");
-        assert!(err < 5e-3, "quarter car, f = {f} Hz: relative error {err}");
+    for kind in Kind::EXACT {
+        for f in [1.0, 5.0, 10.07, 20.0] {
+            let err = harmonic_error(kind, &sys, f, 1e-3, 3000);
+            eprintln!("{kind:?}, oscillator, {f} Hz: relative error {err:.2e}");
+            assert!(err < 5e-3, "{kind:?}, f = {f} Hz: relative error {err}");
+        }
+        for f in [1.1, 3.0, 11.5] {
+            let err = harmonic_error(kind, &car, f, 1e-3, 3000);
+            eprintln!("{kind:?}, quarter car, {f} Hz: relative error {err:.2e}");
+            assert!(
+                err < 5e-3,
+                "{kind:?}, quarter car, f = {f} Hz: relative error {err}"
+            );
+        }
     }
 }
 
 /// The first-order-hold discretisation is exact for an input linear in time: a ramp of the
-/// track under a static spring gives exactly the ramp response computed at half the step.
+/// track under a static spring gives exactly the ramp response computed at a quarter of the
+/// step, on every exact stepper; and the shipped ones give the oracle's numbers.
 #[test]
 fn exact_is_step_independent_for_piecewise_linear_input() {
     let sys = common::quarter_car(400.0, 2.0e4, 1.5e3, 40.0, 2.0e5, 3.0e2);
     let outputs = vec![common::disp_output(&sys, 0)];
+    let oracle = ramp(Kind::Oracle, &sys, &outputs);
+    for kind in Kind::EXACT {
+        let (coarse, fine) = ramp(kind, &sys, &outputs);
+        // Both are exact for a ramp; they differ only by round-off.
+        assert!(
+            (coarse - fine).abs() < 1e-12 * fine.abs().max(1e-6),
+            "{kind:?}: {coarse} vs {fine}"
+        );
+        // The same discretisation as the oracle's, in other coordinates or summation order.
+        assert!(
+            (coarse - oracle.0).abs() < 1e-12 * oracle.0.abs().max(1e-6),
+            "{kind:?}: {coarse} vs the oracle's {}",
+            oracle.0
+        );
+    }
+}
+
+/// The displacement after a 2-s ramp at steps 10 ms and 2.5 ms.
+fn ramp(
+    kind: Kind,
+    sys: &LinearSystem,
+    outputs: &[railride::model::system::OutputDef],
+) -> (f64, f64) {
     let run = |dt: f64, t_end: f64| {
-        let mut integ = build(IntegratorKind::Exact, &sys, &outputs, dt).unwrap();
+        let mut integ = Run::new(kind, sys, outputs, dt);
         integ.set_state(&[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.01]);
         let steps = (t_end / dt).round() as usize;
         for k in 1..=steps {
@@ -110,13 +135,7 @@ fn exact_is_step_independent_for_piecewise_linear_input() {
         integ.outputs(&mut y);
         y[0]
     };
-    let coarse = run(0.01, 2.0);
-    let fine = run(0.0025, 2.0);
-    // Both are exact for a ramp; they differ only by round-off.
-    assert!(
-        (coarse - fine).abs() < 1e-12 * fine.abs().max(1e-6),
-        "{coarse} vs {fine}"
-    );
+    (run(0.01, 2.0), run(0.0025, 2.0))
 }
 
 /// Exact and Newmark agree on a linear model, and Newmark's error falls at second order with
@@ -124,7 +143,7 @@ fn exact_is_step_independent_for_piecewise_linear_input() {
 #[test]
 fn newmark_converges_to_exact_at_second_order() {
     let sys = common::quarter_car(400.0, 2.0e4, 1.5e3, 40.0, 2.0e5, 1.0e2);
-    let newmark = IntegratorKind::Newmark { alpha: 0.0 };
+    let newmark = Kind::Newmark { alpha: 0.0 };
     let f = 3.0;
     let errors: Vec<f64> = [2e-3, 1e-3, 5e-4]
         .iter()
@@ -140,8 +159,10 @@ fn newmark_converges_to_exact_at_second_order() {
     }
     // At 1 kHz both are within 0.5 % of the closed form at 3 Hz, so they agree with each other.
     assert!(errors[1] < 5e-3, "{errors:?}");
-    let exact = harmonic_error(IntegratorKind::Exact, &sys, f, 1e-3, 2000);
-    assert!(exact < 5e-3, "exact {exact}");
+    for kind in Kind::EXACT {
+        let exact = harmonic_error(kind, &sys, f, 1e-3, 2000);
+        assert!(exact < 5e-3, "{kind:?} {exact}");
+    }
 }
 
 /// HHT-α with α > 0 keeps second-order displacements (error ratio ≈ 4 on halving the step);
@@ -150,7 +171,7 @@ fn newmark_converges_to_exact_at_second_order() {
 #[test]
 fn hht_alpha_is_second_order_in_displacement() {
     let sys = common::base_oscillator(1000.0, 2.0e3, 4.0e6);
-    let hht = IntegratorKind::Newmark { alpha: 0.1 };
+    let hht = Kind::Newmark { alpha: 0.1 };
     let e1 = harmonic_error_of(hht, &sys, 2.0, 1e-3, 2000, false);
     let e2 = harmonic_error_of(hht, &sys, 2.0, 5e-4, 4000, false);
     let ratio = e1 / e2;
@@ -158,59 +179,61 @@ fn hht_alpha_is_second_order_in_displacement() {
 }
 
 /// Passivity: in free decay from any initial state the mechanical energy
-/// `½ q̇ᵀMq̇ + ½ qᵀKq` never increases, for both integrators.
+/// `½ q̇ᵀMq̇ + ½ qᵀKq` never increases, for every stepper.
 #[test]
 fn free_decay_never_gains_energy() {
     let sys = common::quarter_car(400.0, 2.0e4, 1.5e3, 40.0, 2.0e5, 50.0);
-    let energy = |q: &[f64], qd: &[f64]| {
-        let q = DVector::from_column_slice(q);
-        let v = DVector::from_column_slice(qd);
-        0.5 * (v.transpose() * &sys.mass * &v)[0] + 0.5 * (q.transpose() * &sys.stiffness * &q)[0]
-    };
-    for kind in [
-        IntegratorKind::Exact,
-        IntegratorKind::Newmark { alpha: 0.0 },
-    ] {
-        let mut integ = build(kind, &sys, &[], 1e-3).unwrap();
-        integ.set_state(&[0.01, -0.002], &[0.0, 0.3], &[0.0, 0.0]);
-        let mut last = energy(&integ.q(), &integ.qd());
+    let outputs = state_outputs(&sys);
+    let kinds = Kind::EXACT
+        .into_iter()
+        .chain([Kind::Newmark { alpha: 0.0 }]);
+    for kind in kinds {
+        let mut integ = Run::new(kind, &sys, &outputs, 1e-3);
+        let rest = [0.0, 0.0];
+        integ.set_state(&[0.01, -0.002], &[0.0, 0.3], &rest);
+        let mut y = vec![0.0; outputs.len()];
+        integ.observe(&rest, &mut y);
+        let mut last = energy(&sys, &y);
         let start = last;
+        assert!(start > 0.0, "{kind:?}");
         for _ in 0..5000 {
-            integ.step(&[0.0, 0.0]);
-            let e = energy(&integ.q(), &integ.qd());
+            integ.step(&rest);
+            integ.outputs(&mut y);
+            let e = energy(&sys, &y);
             assert!(
                 e <= last * (1.0 + 1e-12),
-                "{}: energy rose {last} → {e}",
-                kind.name()
+                "{kind:?}: energy rose {last} → {e}"
             );
             last = e;
         }
         assert!(
             last < 0.5 * start,
-            "{}: damped system must lose energy",
-            kind.name()
+            "{kind:?}: damped system must lose energy"
         );
     }
 }
 
 proptest::proptest! {
-    /// Passivity for random positive damping and stiffness: the exact integrator never gains
-    /// energy in free decay.
+    /// Passivity for random positive damping and stiffness: the shipped exact steppers never
+    /// gain energy in free decay.
     #[test]
     fn exact_free_decay_is_passive(k1 in 1e3f64..1e6, c1 in 0.0f64..1e4, k2 in 1e4f64..1e7, c2 in 0.0f64..1e3) {
         let sys = common::quarter_car(300.0, k1, c1, 30.0, k2, c2);
-        let mut integ = build(IntegratorKind::Exact, &sys, &[], 1e-3).unwrap();
-        integ.set_state(&[0.01, 0.0], &[0.0, -0.1], &[0.0, 0.0]);
-        let energy = |q: &[f64], qd: &[f64]| {
-            0.5 * (300.0 * qd[0] * qd[0] + 30.0 * qd[1] * qd[1])
-                + 0.5 * (k1 * (q[0] - q[1]).powi(2) + k2 * q[1] * q[1])
-        };
-        let mut last = energy(&integ.q(), &integ.qd());
-        for _ in 0..500 {
-            integ.step(&[0.0, 0.0]);
-            let e = energy(&integ.q(), &integ.qd());
-            proptest::prop_assert!(e <= last * (1.0 + 1e-10) + 1e-18);
-            last = e;
+        let outputs = state_outputs(&sys);
+        for kind in [Kind::Modal, Kind::Dense, Kind::Nonlinear] {
+            let mut integ = Run::new(kind, &sys, &outputs, 1e-3);
+            let rest = [0.0, 0.0];
+            integ.set_state(&[0.01, 0.0], &[0.0, -0.1], &rest);
+            let mut y = vec![0.0; outputs.len()];
+            integ.observe(&rest, &mut y);
+            let mut last = energy(&sys, &y);
+            for _ in 0..500 {
+                integ.step(&rest);
+                integ.outputs(&mut y);
+                let e = energy(&sys, &y);
+                proptest::prop_assert!(e <= last * (1.0 + 1e-10) + 1e-18, "{:?}", kind);
+                last = e;
+            }
         }
     }
 }

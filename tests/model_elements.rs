@@ -3,8 +3,10 @@
 //! analytic dynamic stiffness; a two-mass tuned absorber against its closed-form FRF and Den
 //! Hartog's fixed points; HHT-α with first-order internal states at second order.
 
+mod common;
+
+use common::steppers::{Kind, Run};
 use nalgebra::{Complex, DVector};
-use railride::integrate::{IntegratorKind, build};
 use railride::linear::frf::{force_response, track_response};
 use railride::model::VehicleModel;
 use railride::model::elements::{AirSpring, ForceElement, Indices, Joint, Kelvin, Maxwell, Stamp};
@@ -203,8 +205,8 @@ fn hht_with_internal_states_is_second_order() {
     let (amp, w) = (1e-3, 2.0 * PI * 4.0);
     let u = |t: f64| [amp * (1.0 - (w * t).cos()), amp * w * (w * t).sin()];
     let t_end = 1.0;
-    let run = |kind: IntegratorKind, dt: f64| -> Vec<f64> {
-        let mut integ = build(kind, &sys, std::slice::from_ref(&disp), dt).unwrap();
+    let run = |kind: Kind, dt: f64| -> Vec<f64> {
+        let mut integ = Run::new(kind, &sys, std::slice::from_ref(&disp), dt);
         integ.set_state(&[0.0], &[0.0], &u(0.0));
         let steps = (t_end / dt).round() as usize;
         let mut y = [0.0];
@@ -217,12 +219,12 @@ fn hht_with_internal_states_is_second_order() {
         out
     };
     let fine = 2e-3 / 64.0;
-    let reference = run(IntegratorKind::Exact, fine);
+    let reference = run(Kind::Dense, fine);
     for alpha in [0.0, 0.1] {
         let errors: Vec<f64> = [2e-3, 1e-3, 5e-4]
             .iter()
             .map(|&dt| {
-                let y = run(IntegratorKind::Newmark { alpha }, dt);
+                let y = run(Kind::Newmark { alpha }, dt);
                 let stride = (dt / fine).round() as usize;
                 y.iter()
                     .enumerate()

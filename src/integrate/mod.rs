@@ -1,11 +1,14 @@
 //! Time integration of the assembled linear system ([`LinearSystem`]).
 //!
-//! Two schemes share one model and one input convention:
-//! - [`exact::ExactIntegrator`] (default): the state-space form discretised exactly for an input
-//!   that is piecewise linear in time (first-order hold), `x_{k+1} = Φ x_k + Γ0 u_k + Γ1 u_{k+1}`,
-//!   with `Φ, Γ0, Γ1` from one augmented matrix exponential computed once per run.
-//! - [`newmark::NewmarkIntegrator`]: Newmark-β / HHT-α on the second-order form, for checking
-//!   and for elements that are not linear.
+//! The schemes share one model and one input convention; a run's is chosen once, as a
+//! [`scheme::Scheme`], and stepped through its [`scheme::Stepper`]:
+//! - exact (default): the state-space form discretised exactly for an input that is piecewise
+//!   linear in time (first-order hold), `x_{k+1} = Φ x_k + Γ0 u_k + Γ1 u_{k+1}`, with `Φ, Γ0,
+//!   Γ1` from one augmented matrix exponential ([`exact::Discretisation`]) computed once per
+//!   simulator, stepped in block form ([`block::BlockForm`], modal or dense);
+//! - exact with non-linear force inputs ([`nonlinear::NonlinearForm`]: bump stops, damper
+//!   curves);
+//! - [`newmark::NewmarkIntegrator`]: Newmark-β / HHT-α on the second-order form, for checking.
 //!
 //! The input at each time step is `u = [η_1 … η_nw, η̇_1 … η̇_nw]`: the track elevation (m) and its
 //! time derivative (m/s) under each wheelset. Each step is a few dense mat-vec products on
@@ -18,9 +21,8 @@ pub mod exact;
 pub mod modal;
 pub mod newmark;
 pub mod nonlinear;
+pub mod scheme;
 pub mod state_space;
-
-use crate::error::Result;
 
 /// Which time integrator a run uses.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,7 +47,8 @@ impl IntegratorKind {
     }
 }
 
-/// A time integrator of the assembled system, owning only its state and scratch.
+/// A time integrator of the assembled system stepped one sample at a time, owning only its
+/// state and scratch (HHT-α; [`scheme::Stepper::Sample`] drives it).
 pub trait Integrator: Send {
     /// Sets the state: coordinates `q`, velocities `q̇` and the input `u` at the current time.
     fn set_state(&mut self, q: &[f64], qd: &[f64], u: &[f64]);
@@ -60,19 +63,4 @@ pub trait Integrator: Send {
     fn qd(&self) -> Vec<f64>;
     /// True when every state component is finite.
     fn is_finite(&self) -> bool;
-}
-
-/// Builds the integrator of `kind` for `system` at step `dt_s`, with the given outputs.
-pub fn build(
-    kind: IntegratorKind,
-    system: &crate::model::system::LinearSystem,
-    outputs: &[crate::model::system::OutputDef],
-    dt_s: f64,
-) -> Result<Box<dyn Integrator>> {
-    Ok(match kind {
-        IntegratorKind::Exact => Box::new(exact::ExactIntegrator::new(system, outputs, dt_s)?),
-        IntegratorKind::Newmark { alpha } => Box::new(newmark::NewmarkIntegrator::new(
-            system, outputs, dt_s, alpha,
-        )?),
-    })
 }

@@ -77,6 +77,11 @@ pub struct NewmarkIntegrator {
 }
 
 impl NewmarkIntegrator {
+    /// The HHT parameter α.
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+
     /// Builds the integrator for `system` at step `dt_s` with HHT parameter `alpha` in
     /// `[0, 1/3]`. The state starts at rest with zero input.
     pub fn new(

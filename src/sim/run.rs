@@ -13,18 +13,18 @@ use serde::Serialize;
 use crate::comfort::{ComfortAccumulator, PositionComfort};
 use crate::error::{Invalid, Result};
 use crate::integrate::IntegratorKind;
-use crate::integrate::block::BlockForm;
 use crate::integrate::block::{FormChoice, block_form};
 use crate::integrate::exact::Discretisation;
 use crate::integrate::modal::StepperInfo;
 use crate::integrate::newmark::NewmarkIntegrator;
 use crate::integrate::nonlinear::{NonlinearForm, NonlinearStats};
+use crate::integrate::scheme::{Scheme, Stepper};
 use crate::integrate::state_space::StateSpace;
 use crate::model::VehicleModel;
 use crate::model::system::Quantity;
 use crate::model::system::{ChannelGroup, OutputDef};
 use crate::sim::bars::BarMonitor;
-use crate::sim::stepping::{Loop, Stepper};
+use crate::sim::stepping::Loop;
 use crate::sim::trace::{Channel, PositionSpectrum, RunInfo, RunSummary, TraceLayout, TraceSink};
 use crate::track::TrackModel;
 
@@ -191,10 +191,9 @@ pub struct Simulator<'a> {
     vehicle: &'a VehicleModel,
     outputs: Vec<OutputDef>,
     ss: StateSpace,
-    form: Option<BlockForm>,
-    /// The stepping form with non-linear force inputs (a vehicle with bump stops or curves).
-    nonlinear: Option<(NonlinearForm, StepperInfo)>,
-    integrator: IntegratorKind,
+    /// How runs step: chosen once, from the integrator and whether the vehicle has
+    /// non-linear elements (bump stops, damper curves).
+    scheme: Scheme,
     sample_rate_hz: f64,
     slowest_decay_s: f64,
     /// Whether a run without a trace evaluates comfort on a second thread.
@@ -256,9 +255,7 @@ impl<'a> Simulator<'a> {
         let outputs = vehicle.outputs();
         let ss = StateSpace::new(vehicle.system(), &outputs)?;
         let dt = 1.0 / sample_rate_hz;
-        let nonlinear = if vehicle.nonlinear().is_empty() {
-            None
-        } else {
+        let scheme = if !vehicle.nonlinear().is_empty() {
             if integrator != IntegratorKind::Exact {
                 return Err(Invalid::option(
                     "integrator",
@@ -278,25 +275,28 @@ impl<'a> Simulator<'a> {
                     form.elements()
                 )),
             };
-            Some((form, info))
-        };
-        let form = match integrator {
-            _ if nonlinear.is_some() => None,
-            IntegratorKind::Exact => Some(block_form(
-                &ss,
-                &Discretisation::first_order_hold(&ss.a, &ss.b, dt),
-                choice,
-            )),
-            IntegratorKind::Newmark { .. } => None,
+            Scheme::Nonlinear { form, info }
+        } else {
+            match integrator {
+                IntegratorKind::Exact => Scheme::Exact(block_form(
+                    &ss,
+                    &Discretisation::first_order_hold(&ss.a, &ss.b, dt),
+                    choice,
+                )),
+                IntegratorKind::Newmark { alpha } => Scheme::Newmark(NewmarkIntegrator::new(
+                    vehicle.system(),
+                    &outputs,
+                    dt,
+                    alpha,
+                )?),
+            }
         };
         let slowest_decay_s = slowest_time_constant(&ss);
         Ok(Simulator {
             vehicle,
             outputs,
             ss,
-            form,
-            nonlinear,
-            integrator,
+            scheme,
             sample_rate_hz,
             slowest_decay_s,
             pipeline: false,
@@ -315,15 +315,12 @@ impl<'a> Simulator<'a> {
     /// True when the vehicle has non-linear elements: its runs step one at a time through the
     /// non-linear form and must not be batched with others or use linear shortcuts.
     pub fn has_nonlinear(&self) -> bool {
-        self.nonlinear.is_some()
+        matches!(self.scheme, Scheme::Nonlinear { .. })
     }
 
     /// The exact integrator's stepping form (`None` for HHT-α).
     pub fn stepper(&self) -> Option<&StepperInfo> {
-        match &self.nonlinear {
-            Some((_, info)) => Some(info),
-            None => self.form.as_ref().map(|f| f.info()),
-        }
+        self.scheme.info()
     }
 
     /// The vehicle.
@@ -349,7 +346,7 @@ impl<'a> Simulator<'a> {
                 unit: o.unit,
             })
             .collect();
-        if let Some((form, _)) = &self.nonlinear {
+        if let Scheme::Nonlinear { form, .. } = &self.scheme {
             // Right after the linear outputs: the stepper computes them as its further rows.
             for name in form.names() {
                 let slug = name.replace(' ', "-");
@@ -443,7 +440,8 @@ impl<'a> Simulator<'a> {
     /// The steps and the stretch of track of a run with `options` (checked).
     fn span(&self, options: &RunOptions) -> Result<Span> {
         options.validate()?;
-        if options.sample_rate_hz != self.sample_rate_hz || options.integrator != self.integrator {
+        if options.sample_rate_hz != self.sample_rate_hz || options.integrator != self.scheme.kind()
+        {
             return Err(Invalid::option(
                 "sample_rate_hz",
                 options.sample_rate_hz,
@@ -512,51 +510,13 @@ impl<'a> Simulator<'a> {
         let mut etad0 = vec![0.0; nw];
         lp.input_at(&mut profile, 0, &mut eta0, &mut etad0);
         let q0 = self.static_equilibrium(&eta0);
-        let n = q0.len();
-        let n_out = match &self.nonlinear {
-            Some((form, _)) => form.rows(),
-            None => self.outputs.len(),
-        };
-        let mut u0 = eta0.clone();
-        u0.extend_from_slice(&etad0);
-        let mut stepper = match (&self.form, self.integrator) {
-            _ if self.nonlinear.is_some() => {
-                let (form, _) = self.nonlinear.as_ref().expect("checked");
-                let x0 = self.ss.state_from(q0.as_slice(), &vec![0.0; n], &u0);
-                let mut ws = Box::new(form.workspace());
-                form.set_state(&mut ws, x0.as_slice(), &u0);
-                Stepper::Nonlinear { form, ws }
-            }
-            (Some(form), _) => {
-                // x = [q; q̇ − M⁻¹E_v η] at rest on the initial elevations.
-                let mut u0 = eta0.clone();
-                u0.extend_from_slice(&etad0);
-                let x0 = self.ss.state_from(q0.as_slice(), &vec![0.0; n], &u0);
-                let mut ws = Box::new(form.workspace());
-                form.set_state(&mut ws, x0.as_slice(), &eta0, &etad0);
-                Stepper::Block { form, ws }
-            }
-            (None, IntegratorKind::Newmark { alpha }) => {
-                let mut integ = Box::new(NewmarkIntegrator::new(
-                    self.vehicle.system(),
-                    &self.outputs,
-                    dt,
-                    alpha,
-                )?);
-                let mut u0 = eta0.clone();
-                u0.extend_from_slice(&etad0);
-                crate::integrate::Integrator::set_state(
-                    integ.as_mut(),
-                    q0.as_slice(),
-                    &vec![0.0; n],
-                    &u0,
-                );
-                Stepper::sample(integ, n_out, nw)
-            }
-            (None, IntegratorKind::Exact) => {
-                unreachable!("the exact integrator always has a stepping form")
-            }
-        };
+        let n_out = self.scheme.rows(self.outputs.len());
+        let mut stepper = self.scheme.start(
+            &self.ss,
+            n_out,
+            (q0.as_slice(), &vec![0.0; q0.len()]),
+            (&eta0, &etad0),
+        );
 
         let layout = self.layout();
         let info = RunInfo {
@@ -565,7 +525,7 @@ impl<'a> Simulator<'a> {
             track: track.name().to_string(),
             seed: options.seed,
             speed_kmh: options.speed_kmh,
-            integrator: self.integrator.name().to_string(),
+            integrator: self.scheme.kind().name().to_string(),
             duration_s: n_record as f64 * dt,
             sample_rate_hz: fs,
             vehicle_file: Some((

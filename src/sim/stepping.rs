@@ -2,8 +2,9 @@
 //! for the block, advance the integrator over the block, compute the outputs the run needs,
 //! feed the comfort accumulators the block, and hand the sink its samples when it keeps them.
 //!
-//! The exact integrator steps through [`BlockForm`] (modal or dense, products over the block);
-//! the HHT-α integrator steps sample by sample behind the same interface. Nothing allocates in
+//! The run's [`Stepper`] is its scheme's: the exact integrator's block form (modal or dense,
+//! products over the block), the non-linear form, or HHT-α sample by sample behind the same
+//! interface. Nothing allocates in
 //! the loop: every buffer is sized before the first block.
 
 use std::ops::ControlFlow;
@@ -11,122 +12,11 @@ use std::sync::mpsc;
 
 use crate::comfort::{ComfortAccumulator, ComfortGroup};
 use crate::error::Result;
-use crate::integrate::Integrator;
-use crate::integrate::block::{BLOCK_STEPS as L, BlockForm, BlockWorkspace};
-use crate::integrate::nonlinear::{NonlinearForm, NonlinearWorkspace};
+use crate::integrate::block::BLOCK_STEPS as L;
+use crate::integrate::scheme::Stepper;
 use crate::sim::bars::BarMonitor;
 use crate::sim::trace::{TraceLayout, TraceSink};
 use crate::track::stream::ProfileStream;
-
-/// What advances the state over a block.
-pub(crate) enum Stepper<'f> {
-    /// Exact discretisation, block products.
-    Block {
-        form: &'f BlockForm,
-        ws: Box<BlockWorkspace>,
-    },
-    /// Exact linear part with non-linear force inputs (Newton per step).
-    Nonlinear {
-        form: &'f NonlinearForm,
-        ws: Box<NonlinearWorkspace>,
-    },
-    /// Any [`Integrator`], one sample at a time.
-    Sample {
-        integ: Box<dyn Integrator>,
-        /// Outputs of the block, output-major (n_y × L).
-        y: Vec<f64>,
-        u: Vec<f64>,
-        out: Vec<f64>,
-        count: usize,
-    },
-}
-
-impl Stepper<'_> {
-    /// A sample-by-sample stepper around `integ` with `n_out` outputs and `nw` wheelsets.
-    pub(crate) fn sample(integ: Box<dyn Integrator>, n_out: usize, nw: usize) -> Self {
-        Stepper::Sample {
-            integ,
-            y: vec![0.0; n_out * L],
-            u: vec![0.0; 2 * nw],
-            out: vec![0.0; n_out],
-            count: 0,
-        }
-    }
-
-    fn advance(&mut self, eta: &[f64], etad: &[f64], count: usize, rows: &[usize]) {
-        match self {
-            Stepper::Block { form, ws } => form.advance(ws, eta, etad, count, rows),
-            Stepper::Nonlinear { form, ws } => form.advance(ws, eta, etad, count, rows),
-            Stepper::Sample {
-                integ,
-                y,
-                u,
-                out,
-                count: c,
-            } => {
-                let nw = u.len() / 2;
-                for b in 0..count {
-                    for j in 0..nw {
-                        u[j] = eta[j * L + b];
-                        u[nw + j] = etad[j * L + b];
-                    }
-                    integ.step(u);
-                    if !rows.is_empty() {
-                        integ.outputs(out);
-                        for (slot, &o) in rows.iter().enumerate() {
-                            y[slot * L + b] = out[o];
-                        }
-                    }
-                }
-                *c = count;
-            }
-        }
-    }
-
-    /// The outputs `rows` at the current state (no step), into column 0.
-    fn observe(&mut self, eta: &[f64], etad: &[f64], rows: &[usize]) {
-        match self {
-            Stepper::Block { form, ws } => form.observe(ws, eta, etad, rows),
-            Stepper::Nonlinear { form, ws } => form.observe(ws, rows),
-            Stepper::Sample {
-                integ,
-                y,
-                out,
-                count,
-                ..
-            } => {
-                integ.outputs(out);
-                for (slot, &o) in rows.iter().enumerate() {
-                    y[slot * L] = out[o];
-                }
-                *count = 1;
-            }
-        }
-    }
-
-    fn output(&self, o: usize) -> &[f64] {
-        match self {
-            Stepper::Block { ws, .. } => ws.output(o),
-            Stepper::Nonlinear { ws, .. } => ws.output(o),
-            Stepper::Sample { y, count, .. } => &y[o * L..o * L + count],
-        }
-    }
-
-    /// The record starts: statistics count from here.
-    fn start_record(&mut self) {
-        if let Stepper::Nonlinear { ws, .. } = self {
-            ws.reset_stats();
-        }
-    }
-
-    fn is_finite(&self) -> bool {
-        match self {
-            Stepper::Block { ws, .. } => ws.is_finite(),
-            Stepper::Nonlinear { ws, .. } => ws.is_finite(),
-            Stepper::Sample { integ, .. } => integ.is_finite(),
-        }
-    }
-}
 
 /// The geometry of a run's time loop.
 pub(crate) struct Loop<'a> {
@@ -633,6 +523,7 @@ struct Buffers {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrate::Integrator;
     use crate::model::system::ChannelGroup;
     use crate::sim::trace::Channel;
     use crate::sim::trace::NullSink;

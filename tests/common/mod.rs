@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod calculix;
+pub mod steppers;
 
 use nalgebra::{DMatrix, DVector};
 use railride::model::system::{

@@ -9,6 +9,7 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use railride::numeric::memory::PagePool;
 use railride::track::{TrackModel, synth};
 use rustfft::{FftDirection, FftPlannerScalar};
 
@@ -33,14 +34,27 @@ fn synthesis(c: &mut Criterion) {
         b.iter(|| synth::random_phase_series_full(|o| psd.spatial(o), band, n, 0.1, 1))
     });
     group.bench_function("decimated, D = 4", |b| {
-        b.iter(|| synth::random_phase_series(|o| psd.spatial(o), band, n, 0.1, 1))
+        b.iter(|| {
+            synth::random_phase_series(|o| psd.spatial(o), band, n, 0.1, 1, &PagePool::default())
+        })
     });
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
     group.bench_function("decimated, D = 4, one thread", |b| {
-        b.iter(|| one.install(|| synth::random_phase_series(|o| psd.spatial(o), band, n, 0.1, 1)))
+        b.iter(|| {
+            one.install(|| {
+                synth::random_phase_series(
+                    |o| psd.spatial(o),
+                    band,
+                    n,
+                    0.1,
+                    1,
+                    &PagePool::default(),
+                )
+            })
+        })
     });
     group.bench_function("plan N = 259 200", |b| {
         b.iter(|| FftPlannerScalar::<f64>::new().plan_fft(n, FftDirection::Inverse))

@@ -5,6 +5,7 @@
 
 use std::f64::consts::PI;
 
+use railride::numeric::memory::PagePool;
 use railride::track::Psd;
 use railride::track::synth;
 use rand_chacha::rand_core::Rng;
@@ -63,7 +64,9 @@ fn decimated_equals_full_transform() {
         assert_eq!(synth::decimation(n, kh), want_d, "N = {n}, k_hi = {kh}");
         let psd = |o: f64| ore.spatial(o);
         let (zf, mf) = synth::random_phase_series_full(psd, band, n, dx, 9);
-        let (zd, md) = on_threads(1, || synth::random_phase_series(psd, band, n, dx, 9));
+        let (zd, md) = on_threads(1, || {
+            synth::random_phase_series(psd, band, n, dx, 9, &PagePool::default())
+        });
         let (ez, em) = (rms(&zf), rms(&mf));
         let dz = zd
             .iter()
@@ -85,7 +88,9 @@ fn decimated_equals_full_transform() {
             assert_eq!(bits(&md), bits(&mf), "N = {n}: D = 1 is the full transform");
         }
         for threads in [2, 3] {
-            let (z, m) = on_threads(threads, || synth::random_phase_series(psd, band, n, dx, 9));
+            let (z, m) = on_threads(threads, || {
+                synth::random_phase_series(psd, band, n, dx, 9, &PagePool::default())
+            });
             assert_eq!(bits(&z), bits(&zd), "N = {n}, {threads} threads");
             assert_eq!(bits(&m), bits(&md), "N = {n}, {threads} threads");
         }
@@ -99,7 +104,8 @@ fn reused_buffers_are_overwritten() {
     let ore = Psd::ore_b176_low();
     let band = (2.0 * PI / 150.0, 2.0 * PI);
     let n = 1 << 14;
-    let (fresh_z, fresh_m) = synth::random_phase_series(|o| ore.spatial(o), band, n, 0.1, 4);
+    let (fresh_z, fresh_m) =
+        synth::random_phase_series(|o| ore.spatial(o), band, n, 0.1, 4, &PagePool::default());
     let (mut z, mut m) = (vec![f64::NAN; n], vec![1e300; n]);
     for seed in [3, 4] {
         synth::random_phase_nodes(
@@ -109,6 +115,7 @@ fn reused_buffers_are_overwritten() {
             &mut synth::phase_rng(seed),
             &mut z,
             &mut m,
+            &PagePool::default(),
         );
     }
     assert_eq!(bits(&z), bits(&fresh_z));
@@ -126,7 +133,15 @@ fn phase_stream_is_unchanged() {
         let band = (2.0 * PI / 150.0, 2.0 * PI / lmin);
         let mut skipped = synth::phase_rng(21);
         let (mut z, mut m) = (vec![0.0; n], vec![0.0; n]);
-        synth::random_phase_nodes(|o| ore.spatial(o), band, 0.1, &mut skipped, &mut z, &mut m);
+        synth::random_phase_nodes(
+            |o| ore.spatial(o),
+            band,
+            0.1,
+            &mut skipped,
+            &mut z,
+            &mut m,
+            &PagePool::default(),
+        );
         let mut drawn = synth::phase_rng(21);
         for _ in 1..n / 2 {
             synth::unit_uniform(&mut drawn);

@@ -17,13 +17,60 @@
 //! ordinary zeroed `Vec`. Only the placement changes: the values, and so every result, are the
 //! same bits either way.
 //!
-//! **Reuse.** A dropped mapping is kept by its thread, up to [`SPARE`] of them, and handed to
-//! that thread's next buffer that fits, zeroed again (its pages are already there: a `memset`,
-//! no faults). A sweep worker, whose runs make the same buffers over and over, so faults once,
-//! as the heap allocator's reuse of freed memory did before; unmapping and faulting afresh
-//! every run made the 145-run sweep 12 % slower (4.05 against 3.61 s).
+//! **Reuse.** A buffer is made from a [`PagePool`], an explicit workspace that a run or a
+//! sweep owns and passes down (to the track synthesis): a dropped mapping goes back to its
+//! pool, which keeps up to its capacity of them and hands them to the next buffer that fits,
+//! zeroed again (its pages are already there: a `memset`, no faults). A sweep, whose runs make
+//! the same buffers over and over, so faults once per buffer its threads hold at a time, as the
+//! heap allocator's reuse of freed memory did before; unmapping and faulting afresh every run
+//! made the 145-run sweep 12 % slower (docs/performance.md). Nothing is kept outside a pool:
+//! when the last handle to a pool goes, so do its mappings.
 
 use std::ops::{Deref, DerefMut};
+use std::sync::{Arc, Mutex};
+
+/// Dropped mappings kept for reuse by the buffers made from this pool (a handle: clones share
+/// one pool, across threads). A run or a sweep owns one and passes it down.
+#[derive(Clone)]
+pub struct PagePool {
+    #[cfg(target_os = "linux")]
+    spare: Arc<Mutex<Vec<mapped::Mapping>>>,
+    #[cfg(not(target_os = "linux"))]
+    spare: Arc<Mutex<Vec<()>>>,
+    capacity: usize,
+}
+
+impl PagePool {
+    /// A pool keeping up to `capacity` dropped mappings.
+    pub fn with_capacity(capacity: usize) -> PagePool {
+        PagePool {
+            spare: Arc::new(Mutex::new(Vec::new())),
+            capacity,
+        }
+    }
+
+    /// Mappings kept now.
+    pub fn kept(&self) -> usize {
+        self.spare.lock().map_or(0, |s| s.len())
+    }
+}
+
+impl Default for PagePool {
+    /// [`SPARE`] mappings for each thread of the current rayon pool (each runs a run, or a
+    /// synthesis task, at a time).
+    fn default() -> PagePool {
+        PagePool::with_capacity(SPARE * rayon::current_num_threads().max(1))
+    }
+}
+
+impl std::fmt::Debug for PagePool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PagePool")
+            .field("kept", &self.kept())
+            .field("capacity", &self.capacity)
+            .finish()
+    }
+}
 
 /// A fixed-length, zero-initialised `f64` buffer (see the [module docs](self)); dereferences
 /// to a slice.
@@ -31,17 +78,20 @@ pub struct PageBuffer(Repr);
 
 enum Repr {
     Heap(Vec<f64>),
+    /// A mapping and the pool it goes back to.
     #[cfg(target_os = "linux")]
-    Mapped(mapped::Mapping),
+    Mapped(mapped::Mapping, PagePool),
 }
 
 impl PageBuffer {
-    /// `len` zeros.
-    pub fn zeroed(len: usize) -> PageBuffer {
+    /// `len` zeros, in a mapping from `pool` when it has one that fits.
+    pub fn zeroed(len: usize, pool: &PagePool) -> PageBuffer {
         #[cfg(target_os = "linux")]
-        if let Some(m) = mapped::Mapping::zeroed(len) {
-            return PageBuffer(Repr::Mapped(m));
+        if let Some(m) = mapped::Mapping::zeroed(len, pool) {
+            return PageBuffer(Repr::Mapped(m, pool.clone()));
         }
+        #[cfg(not(target_os = "linux"))]
+        let _ = pool;
         PageBuffer(Repr::Heap(vec![0.0; len]))
     }
 
@@ -65,7 +115,7 @@ impl Deref for PageBuffer {
         match &self.0 {
             Repr::Heap(v) => v,
             #[cfg(target_os = "linux")]
-            Repr::Mapped(m) => m.as_slice(),
+            Repr::Mapped(m, _) => m.as_slice(),
         }
     }
 }
@@ -76,7 +126,7 @@ impl DerefMut for PageBuffer {
         match &mut self.0 {
             Repr::Heap(v) => v,
             #[cfg(target_os = "linux")]
-            Repr::Mapped(m) => m.as_mut_slice(),
+            Repr::Mapped(m, _) => m.as_mut_slice(),
         }
     }
 }
@@ -84,18 +134,23 @@ impl DerefMut for PageBuffer {
 impl Drop for PageBuffer {
     fn drop(&mut self) {
         #[cfg(target_os = "linux")]
-        if let Repr::Mapped(m) = std::mem::replace(&mut self.0, Repr::Heap(Vec::new())) {
-            mapped::keep(m);
+        if let Repr::Mapped(m, pool) = std::mem::replace(&mut self.0, Repr::Heap(Vec::new())) {
+            mapped::keep(m, &pool);
         }
     }
 }
 
-/// Dropped mappings a thread keeps for reuse.
+/// Dropped mappings a pool keeps per thread by default.
 pub const SPARE: usize = 4;
 
 impl Clone for PageBuffer {
+    /// A copy, from the same pool.
     fn clone(&self) -> PageBuffer {
-        let mut copy = PageBuffer::zeroed(self.len());
+        let mut copy = match &self.0 {
+            Repr::Heap(v) => PageBuffer(Repr::Heap(vec![0.0; v.len()])),
+            #[cfg(target_os = "linux")]
+            Repr::Mapped(_, pool) => PageBuffer::zeroed(self.len(), pool),
+        };
         copy.copy_from_slice(self);
         copy
     }
@@ -130,20 +185,13 @@ mod mapped {
         len: usize,
     }
 
-    thread_local! {
-        static SPARE: std::cell::RefCell<Vec<Mapping>> =
-            const { std::cell::RefCell::new(Vec::new()) };
-    }
-
-    /// Keeps `m` for this thread's next buffer, up to [`super::SPARE`] (unmapped beyond, or
-    /// while the thread is ending).
-    pub(super) fn keep(m: Mapping) {
-        let _ = SPARE.try_with(|spare| {
-            let mut spare = spare.borrow_mut();
-            if spare.len() < super::SPARE {
-                spare.push(m);
-            }
-        });
+    /// Keeps `m` in `pool` for its next buffer, up to its capacity (unmapped beyond).
+    pub(super) fn keep(m: Mapping, pool: &super::PagePool) {
+        if let Ok(mut spare) = pool.spare.lock()
+            && spare.len() < pool.capacity
+        {
+            spare.push(m);
+        }
     }
 
     // SAFETY: the mapping is owned by this value alone (like a `Vec`'s allocation): shared
@@ -154,7 +202,7 @@ mod mapped {
     impl Mapping {
         /// `None` below half a huge page, or when the kernel refuses the mapping (the caller
         /// then allocates on the heap).
-        pub(super) fn zeroed(len: usize) -> Option<Mapping> {
+        pub(super) fn zeroed(len: usize, pool: &super::PagePool) -> Option<Mapping> {
             let bytes = len.checked_mul(size_of::<f64>())?;
             if bytes < HUGE / 2 {
                 return None;
@@ -163,16 +211,12 @@ mod mapped {
             let spanned = bytes.checked_next_multiple_of(HUGE)?;
             let map_len = spanned.checked_add(HUGE)?;
             // A kept mapping with room (the smallest), zeroed again.
-            let reused = SPARE
-                .try_with(|spare| {
-                    let mut spare = spare.borrow_mut();
-                    let best = (0..spare.len())
-                        .filter(|&i| spare[i].spanned >= spanned)
-                        .min_by_key(|&i| spare[i].spanned)?;
-                    Some(spare.swap_remove(best))
-                })
-                .ok()
-                .flatten();
+            let reused = pool.spare.lock().ok().and_then(|mut spare| {
+                let best = (0..spare.len())
+                    .filter(|&i| spare[i].spanned >= spanned)
+                    .min_by_key(|&i| spare[i].spanned)?;
+                Some(spare.swap_remove(best))
+            });
             if let Some(mut m) = reused {
                 m.len = len;
                 m.as_mut_slice().fill(0.0);
@@ -244,6 +288,7 @@ mod tests {
     /// its own mapping starting on a huge-page boundary.
     #[test]
     fn buffers_are_zeroed_writable_and_compare_by_value() {
+        let pool = PagePool::with_capacity(SPARE);
         for len in [
             0usize,
             1,
@@ -253,7 +298,7 @@ mod tests {
             259_200,
             600_000,
         ] {
-            let mut b = PageBuffer::zeroed(len);
+            let mut b = PageBuffer::zeroed(len, &pool);
             assert_eq!(b.len(), len);
             assert!(b.iter().all(|&x| x == 0.0));
             for (i, x) in b.iter_mut().enumerate() {
@@ -276,23 +321,35 @@ mod tests {
             #[cfg(not(target_os = "linux"))]
             let _ = large;
         }
-        // A dropped mapping comes back to the next buffer that fits, zeroed.
+        // A dropped mapping goes back to its pool and comes to the pool's next buffer that
+        // fits, zeroed, on any thread; another pool does not see it; a pool keeps at most its
+        // capacity.
         #[cfg(target_os = "linux")]
-        std::thread::spawn(|| {
-            let mut a = PageBuffer::zeroed(300_000);
+        {
+            let pool = PagePool::with_capacity(1);
+            let mut a = PageBuffer::zeroed(300_000, &pool);
             a.fill(1.0);
             let ptr = a.as_ptr();
             drop(a);
-            let b = PageBuffer::zeroed(200_000);
+            assert_eq!(pool.kept(), 1);
+            let other = PagePool::with_capacity(1);
+            let elsewhere = PageBuffer::zeroed(200_000, &other);
+            assert_ne!(elsewhere.as_ptr(), ptr);
+            let shared = pool.clone();
+            let b = std::thread::spawn(move || PageBuffer::zeroed(200_000, &shared))
+                .join()
+                .unwrap();
             assert_eq!(b.as_ptr(), ptr);
             assert!(b.iter().all(|&x| x == 0.0));
+            assert_eq!(pool.kept(), 0);
             // Too large for the kept one: a new mapping.
-            let c = PageBuffer::zeroed(600_000);
+            let c = PageBuffer::zeroed(600_000, &pool);
             assert_ne!(c.as_ptr(), ptr);
             assert_eq!(c.len(), 600_000);
-        })
-        .join()
-        .unwrap();
+            drop(b);
+            drop(c);
+            assert_eq!(pool.kept(), 1, "capacity 1");
+        }
         let v = PageBuffer::from(vec![1.0, 2.0]);
         assert!(!v.is_mapped());
         assert_eq!(&v[..], &[1.0, 2.0]);

@@ -23,6 +23,7 @@ use crate::integrate::state_space::StateSpace;
 use crate::model::VehicleModel;
 use crate::model::system::Quantity;
 use crate::model::system::{ChannelGroup, OutputDef};
+use crate::numeric::memory::PagePool;
 use crate::sim::bars::BarMonitor;
 use crate::sim::stepping::Loop;
 use crate::sim::trace::{Channel, PositionSpectrum, RunInfo, RunSummary, TraceLayout, TraceSink};
@@ -198,6 +199,8 @@ pub struct Simulator<'a> {
     slowest_decay_s: f64,
     /// Whether a run without a trace evaluates comfort on a second thread.
     pipeline: bool,
+    /// The runs' page workspace: the track synthesis' large buffers, kept from run to run.
+    pool: PagePool,
 }
 
 /// A run's track profile, made ahead of the run by [`Simulator::track_profile`] and read by
@@ -300,6 +303,7 @@ impl<'a> Simulator<'a> {
             sample_rate_hz,
             slowest_decay_s,
             pipeline: false,
+            pool: PagePool::default(),
         })
     }
 
@@ -309,6 +313,13 @@ impl<'a> Simulator<'a> {
     /// whose runs already fill the cores, leaves it off.
     pub fn with_pipeline(mut self, on: bool) -> Self {
         self.pipeline = on;
+        self
+    }
+
+    /// Takes the track synthesis' large buffers from `pool` (a sweep's, shared by its
+    /// simulators) instead of a pool of its own.
+    pub fn with_pool(mut self, pool: PagePool) -> Self {
+        self.pool = pool;
         self
     }
 
@@ -424,7 +435,8 @@ impl<'a> Simulator<'a> {
     pub fn track_profile(&self, track: &TrackModel, options: &RunOptions) -> Result<RunTrack> {
         let span = self.span(options)?;
         check_run_memory(options.duration_s, self.vehicle.positions().len())?;
-        let profile = track.stream(
+        let profile = track.stream_in(
+            &self.pool,
             span.start_m,
             span.length_m,
             options.seed,

@@ -13,6 +13,7 @@ use crate::error::{Invalid, Result};
 use crate::integrate::modal::StepperInfo;
 use crate::linear::spectrum::SpectralGrid;
 use crate::model::VehicleModel;
+use crate::numeric::memory::PagePool;
 use crate::sim::run::{MAX_SPEED_KMH, PositionResult, RunOptions, Simulator};
 use crate::sim::spectral::spectral_run;
 /// The sink of runs whose traces nobody keeps (defined beside [`TraceSink`]).
@@ -486,6 +487,8 @@ impl Sweep {
         let keys = self.plan.runs();
         let total = keys.len();
         let range = shard.map_or(0..total, |s| s.range(total));
+        // The sweep's page workspace, shared by its runs on every thread.
+        let pool = PagePool::default();
         let simulators = match self.plan.method {
             Method::Time => Some(
                 self.models
@@ -496,6 +499,7 @@ impl Sweep {
                             self.plan.sample_rate_hz,
                             crate::integrate::IntegratorKind::Exact,
                         )
+                        .map(|s| s.with_pool(pool.clone()))
                     })
                     .collect::<Result<Vec<_>>>()?,
             ),

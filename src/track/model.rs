@@ -11,6 +11,7 @@ use super::spec::{PSD_TYPES, TrackSpec};
 use super::synth;
 use super::validate::{defect_model, psd_model};
 use crate::error::{Error, Invalid, Result};
+use crate::numeric::memory::PagePool;
 
 /// Default shortest wavelength of the band, m.
 pub const DEFAULT_LAMBDA_MIN_M: f64 = 1.0;
@@ -346,6 +347,19 @@ impl TrackModel {
         seed: u64,
         spacing_m: Option<f64>,
     ) -> Result<Profile> {
+        self.synthesise_in(&PagePool::default(), start_m, length_m, seed, spacing_m)
+    }
+
+    /// [`synthesise`](Self::synthesise) with the synthesis' large buffers from `pool` (a
+    /// run's or a sweep's workspace).
+    pub fn synthesise_in(
+        &self,
+        pool: &PagePool,
+        start_m: f64,
+        length_m: f64,
+        seed: u64,
+        spacing_m: Option<f64>,
+    ) -> Result<Profile> {
         if !start_m.is_finite() {
             return Err(Invalid::option("start_m", start_m, "must be finite").into());
         }
@@ -379,6 +393,7 @@ impl TrackModel {
                     n,
                     spacing,
                     seed,
+                    pool,
                 );
                 if z.iter().chain(m.iter()).any(|v| !v.is_finite()) {
                     return Err(Invalid::new(

@@ -26,6 +26,8 @@ pub(super) struct Blocks {
     /// Whether block 0 is `first` (rather than a streamed block).
     pub(super) first_is_profile: bool,
     pub(super) slots: [Slot; 2],
+    /// The run's page pool, for the synthesis' buffers.
+    pub(super) pool: crate::numeric::memory::PagePool,
 }
 
 pub(super) struct Slot {
@@ -107,6 +109,7 @@ impl Blocks {
             &mut rng,
             &mut slot.z,
             &mut slot.slope,
+            &self.pool,
         );
         slot.index = Some(k);
         if k >= 2 {

@@ -69,6 +69,7 @@ use super::model::{Excitation, MIN_PERIOD_IN_LAMBDA_MAX, TrackModel, check_spaci
 use super::profile::{Profile, overlay_defects};
 use super::synth;
 use crate::error::{Invalid, Result};
+use crate::numeric::memory::PagePool;
 
 /// A run whose one-shot grid has at most this many points (2¹⁹: 52.4 km at the default 0.1 m
 /// spacing) reads the one-shot synthesis.
@@ -108,6 +109,27 @@ impl TrackModel {
         spacing_m: Option<f64>,
         lookback_m: f64,
     ) -> Result<ProfileStream> {
+        self.stream_in(
+            &PagePool::default(),
+            start_m,
+            length_m,
+            seed,
+            spacing_m,
+            lookback_m,
+        )
+    }
+
+    /// [`stream`](Self::stream) with the synthesis' large buffers from `pool` (a run's or a
+    /// sweep's workspace, which keeps their pages for the next run).
+    pub fn stream_in(
+        &self,
+        pool: &PagePool,
+        start_m: f64,
+        length_m: f64,
+        seed: u64,
+        spacing_m: Option<f64>,
+        lookback_m: f64,
+    ) -> Result<ProfileStream> {
         let block_points = match self.excitation() {
             Excitation::Random { lambda_max_m, .. } => {
                 let dx = spacing_m.unwrap_or_else(|| self.default_spacing_m());
@@ -116,6 +138,7 @@ impl TrackModel {
             Excitation::Measured { .. } => MIN_BLOCK_POINTS,
         };
         self.stream_impl(
+            pool,
             start_m,
             length_m,
             seed,
@@ -139,6 +162,7 @@ impl TrackModel {
         block_points: usize,
     ) -> Result<ProfileStream> {
         self.stream_impl(
+            &PagePool::default(),
             start_m,
             length_m,
             seed,
@@ -152,6 +176,7 @@ impl TrackModel {
     #[allow(clippy::too_many_arguments)]
     fn stream_impl(
         &self,
+        pool: &PagePool,
         start_m: f64,
         length_m: f64,
         seed: u64,
@@ -175,7 +200,7 @@ impl TrackModel {
         let spacing = spacing_m.unwrap_or_else(|| self.default_spacing_m());
         let kind = match self.excitation() {
             Excitation::Measured { .. } => {
-                Kind::Fixed(self.synthesise(start_m, length_m, seed, spacing_m)?)
+                Kind::Fixed(self.synthesise_in(pool, start_m, length_m, seed, spacing_m)?)
             }
             Excitation::Random {
                 psd,
@@ -209,7 +234,7 @@ impl TrackModel {
                     .into());
                 }
                 let (first, first_len_m) = if n_first <= one_shot_points {
-                    let p = self.synthesise(start_m, length_m, seed, spacing_m)?;
+                    let p = self.synthesise_in(pool, start_m, length_m, seed, spacing_m)?;
                     let len = p.end_m() - p.start_m();
                     (Some(p), len)
                 } else {
@@ -232,6 +257,7 @@ impl TrackModel {
                     first_is_profile: first.is_some(),
                     first,
                     slots: [Slot::empty(), Slot::empty()],
+                    pool: pool.clone(),
                 };
                 if !blocks.first_is_profile {
                     blocks.hold(0);

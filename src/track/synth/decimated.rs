@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use rand_chacha::ChaCha20Rng;
 use rustfft::num_complex::Complex64;
 
-use crate::numeric::memory::PageBuffer;
+use crate::numeric::memory::{PageBuffer, PagePool};
 
 /// Largest decimation D considered: D sub-transforms of N/D points.
 pub const MAX_DECIMATION: usize = 8;
@@ -29,7 +29,7 @@ pub fn decimation(n: usize, k_hi: usize) -> usize {
 /// by the band-limited, decimated inverse transform of the [module docs](super). Every node is
 /// overwritten, so buffers can be reused from block to block; the D sub-transforms run as rayon
 /// tasks (on the caller's pool) and the result is the same, bit for bit, for any number of
-/// threads.
+/// threads. The tasks' sub-transform buffers come from `pool`.
 pub fn random_phase_nodes(
     psd: impl Fn(f64) -> f64,
     band: (f64, f64),
@@ -37,6 +37,7 @@ pub fn random_phase_nodes(
     rng: &mut ChaCha20Rng,
     z: &mut [f64],
     slope: &mut [f64],
+    pool: &PagePool,
 ) {
     let n = z.len();
     assert_eq!(slope.len(), n, "elevation and slope buffers of one length");
@@ -75,9 +76,9 @@ pub fn random_phase_nodes(
         // so the result is not copied back into the input (rustfft's in-place transform is
         // this one plus that copy); the scratch is empty for the 5-smooth and power-of-two
         // sizes (mixed-radix and radix-4 plans).
-        // One buffer for both, of fresh pages (2 MB at 300 km/h: a huge page, see `memory`)
-        // written first by the fold and the transform.
-        let mut buffers = PageBuffer::zeroed(4 * m);
+        // One buffer for both, of zero pages from `pool` (2 MB at 300 km/h: a huge page, see
+        // `memory`) written first by the fold and the transform.
+        let mut buffers = PageBuffer::zeroed(4 * m, pool);
         let (spectrum, out) = buffers.split_at_mut(2 * m);
         let (spectrum, out) = (as_complex(spectrum), as_complex(out));
         let mut scratch = vec![zero; plan.get_outofplace_scratch_len()];

@@ -54,7 +54,7 @@ use rand_chacha::ChaCha20Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rustfft::num_complex::Complex64;
 
-use crate::numeric::memory::PageBuffer;
+use crate::numeric::memory::{PageBuffer, PagePool};
 
 mod decimated;
 
@@ -113,11 +113,12 @@ pub fn random_phase_series(
     n: usize,
     spacing_m: f64,
     seed: u64,
+    pool: &PagePool,
 ) -> (PageBuffer, PageBuffer) {
     debug_assert!(n >= 4 && n.is_multiple_of(2));
-    // Fresh zero pages (huge pages when large, see `memory`), written once by the
-    // sub-transforms.
-    let (mut z, mut slope) = (PageBuffer::zeroed(n), PageBuffer::zeroed(n));
+    // Zero pages (huge pages when large, from `pool` when it keeps some, see `memory`),
+    // written once by the sub-transforms.
+    let (mut z, mut slope) = (PageBuffer::zeroed(n, pool), PageBuffer::zeroed(n, pool));
     random_phase_nodes(
         psd,
         band,
@@ -125,6 +126,7 @@ pub fn random_phase_series(
         &mut phase_rng(seed),
         &mut z,
         &mut slope,
+        pool,
     );
     (z, slope)
 }

@@ -13,7 +13,6 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::Result;
-use crate::io::IoError;
 use crate::io::atomic::write_atomic;
 
 /// Writes a finished SVG document to `path` atomically, with its symbols typeset
@@ -73,8 +72,8 @@ pub(crate) fn colour(i: usize) -> RGBColor {
     COLOURS[i % COLOURS.len()]
 }
 
-pub(crate) fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> IoError + '_ {
-    move |e| IoError::Plot {
+pub(crate) fn plot_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> crate::Error + '_ {
+    move |e| crate::Error::Plot {
         path: path.to_path_buf(),
         message: format!("{e:?}"),
     }
@@ -187,11 +186,10 @@ pub(crate) fn positive(f: &[f64], v: &[f64]) -> Vec<(f64, f64)> {
 
 /// The error of a plot with no drawable data (`what` says which).
 pub(crate) fn nothing(path: &Path, what: &str) -> crate::Error {
-    IoError::Plot {
+    crate::Error::Plot {
         path: path.to_path_buf(),
         message: format!("nothing to plot ({what})"),
     }
-    .into()
 }
 
 /// Range `[lo, hi]` of finite values, padded by 5 % (or ±0.5 around a single value).

@@ -71,14 +71,14 @@ fn ranges(axis: &FrequencyAxis, lines: &mut [Line]) -> Option<(Range<f64>, Range
         return None;
     }
     let x = axis.range(lo, hi);
-    if !(x.start < x.end) {
+    if x.start.partial_cmp(&x.end) != Some(std::cmp::Ordering::Less) {
         return None;
     }
     for l in lines.iter_mut() {
         l.points.retain(|p| x.contains(&p.0) || p.0 == x.end);
     }
     let top = all(lines).map(|p| p.1).fold(0.0, f64::max);
-    if !(top > 0.0) {
+    if top.is_nan() || top <= 0.0 {
         return None;
     }
     let y = if axis.linear {

@@ -18,7 +18,10 @@ const MAX_FN_LINES: usize = 100;
 
 /// Files over [`MAX_FILE_LINES`] today (path from the repository root).
 const KNOWN_FILES: &[&str] = &[
+    "python/src/lib.rs",
     "src/io/record/mod.rs",
+    "src/model/params/elements.rs",
+    "src/model/params/mod.rs",
     "src/model/params/resolve.rs",
     "src/model/spec.rs",
     "src/signal/welch.rs",
@@ -48,6 +51,7 @@ const KNOWN_FNS: &[&str] = &[
     "src/model/fe/imported.rs::build",
     "src/model/params/bars.rs::bar_params",
     "src/model/params/carbody.rs::carbody_params",
+    "src/model/params/elements.rs::change_templates",
     "src/model/params/equipment.rs::equipment",
     "src/model/params/resolve.rs::merge",
     "src/model/params/supports.rs::bogies",

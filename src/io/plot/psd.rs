@@ -282,36 +282,18 @@ const PANEL: LogLogStyle = LogLogStyle {
 /// ((m/s²)²/Hz).
 pub type PsdPanel = (String, Vec<f64>, Vec<f64>, Vec<f64>);
 
-/// Raw and Wb-weighted acceleration PSDs, one panel per position (in a row): by default
-/// log–log over the comfort band (0.4–100 Hz, the weightings' band limits) cut to the data, at
-/// most [`PSD_DECADES`] decades below the largest value, every panel on the same axes; on
-/// linear axes each panel has its own PSD scale. Written atomically.
-pub fn plot_psd_panels(
-    path: &Path,
-    title: &str,
-    positions: &[PsdPanel],
+/// One frequency and PSD range for all panels of [`plot_psd_panels`] (on log axes the band's
+/// data, on linear ones `axis`'s), each panel's lines cut to it.
+fn shared_ranges(
+    lines: &mut [Vec<Line>],
     axis: &FrequencyAxis,
-) -> Result<()> {
+) -> Option<(Range<f64>, Range<f64>)> {
     let (lo, hi) = crate::comfort::SPECTRAL_BAND_HZ;
-    let band = FrequencyAxis {
+    let band = &FrequencyAxis {
         fmin_hz: axis.fmin_hz.or((!axis.linear).then_some(lo)),
         fmax_hz: axis.fmax_hz.or((!axis.linear).then_some(hi)),
         linear: axis.linear,
     };
-    let mut lines: Vec<Vec<Line>> = positions
-        .iter()
-        .map(|(_, f, raw, wb)| {
-            [("raw", raw), ("Wb-weighted", wb)]
-                .iter()
-                .enumerate()
-                .map(|(k, (label, v))| Line {
-                    label: label.to_string(),
-                    colour: k,
-                    points: f.iter().copied().zip(v.iter().copied()).collect(),
-                })
-                .collect()
-        })
-        .collect();
     // One range for every panel: pool the lines, then cut each panel's to it.
     let mut pooled: Vec<Line> = lines
         .iter()
@@ -322,9 +304,7 @@ pub fn plot_psd_panels(
             points: l.points.clone(),
         })
         .collect();
-    let Some((x, y)) = ranges(&band, &mut pooled) else {
-        return Err(nothing(path, "no drawable frequency and PSD values"));
-    };
+    let (x, y) = ranges(band, &mut pooled)?;
     // The data's own extent within the band (the pooled lines were cut to it).
     let (dlo, dhi) = pooled
         .iter()
@@ -351,6 +331,36 @@ pub fn plot_psd_panels(
             });
         }
     }
+    Some((x, y))
+}
+
+/// Raw and Wb-weighted acceleration PSDs, one panel per position (in a row): by default
+/// log–log over the comfort band (0.4–100 Hz, the weightings' band limits) cut to the data, at
+/// most [`PSD_DECADES`] decades below the largest value, every panel on the same axes; on
+/// linear axes each panel has its own PSD scale. Written atomically.
+pub fn plot_psd_panels(
+    path: &Path,
+    title: &str,
+    positions: &[PsdPanel],
+    axis: &FrequencyAxis,
+) -> Result<()> {
+    let mut lines: Vec<Vec<Line>> = positions
+        .iter()
+        .map(|(_, f, raw, wb)| {
+            [("raw", raw), ("Wb-weighted", wb)]
+                .iter()
+                .enumerate()
+                .map(|(k, (label, v))| Line {
+                    label: label.to_string(),
+                    colour: k,
+                    points: f.iter().copied().zip(v.iter().copied()).collect(),
+                })
+                .collect()
+        })
+        .collect();
+    let Some((x, y)) = shared_ranges(&mut lines, axis) else {
+        return Err(nothing(path, "no drawable frequency and PSD values"));
+    };
     let n = positions.len().max(1);
     let mut svg = String::new();
     {

@@ -34,7 +34,6 @@ const KNOWN_FILES: &[&str] = &[
 const KNOWN_FNS: &[&str] = &[
     "cli/src/cli/design_bars.rs::run",
     "cli/src/cli/design_search.rs::run",
-    "cli/src/cli/frf.rs::run",
     "cli/src/cli/model.rs::run",
     "cli/src/cli/simulate.rs::run_in_pool",
     "cli/src/cli/sweep.rs::report",

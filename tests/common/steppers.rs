@@ -74,8 +74,10 @@ impl Run {
                 let stop = NonlinearPlaced {
                     name: "inactive stop".into(),
                     law: Nonlinear::BumpStop(BumpStop {
+                        // Never reached; soft enough for the step limit of a stiff stop
+                        // (ω_c·Δt ≤ 0.49) at every step the tests take.
                         clearance_m: 10.0,
-                        stiffness_n_m: 1e7,
+                        stiffness_n_m: 1e3,
                         progressive_n_m3: 0.0,
                         damping_n_s_m: 1e3,
                         rebound_clearance_m: Some(10.0),

@@ -155,7 +155,21 @@ fn shipped_vehicles_give_the_bits_frozen_from_bbf4f64() {
                 lines[i - 1] = prev + "\n";
             }
         }
-        let without: String = lines.concat();
+        let mut without: String = lines.concat();
+        // #28: a spectral run's seed, duration and sample rate are `null` (not applicable),
+        // where bbf4f64 wrote 0: a change on purpose, compared as the old text.
+        if name.contains("spectral") {
+            for (now, then) in [
+                ("      \"seed\": null,", "      \"seed\": 0,"),
+                ("      \"duration_s\": null,", "      \"duration_s\": 0.0,"),
+                (
+                    "      \"sample_rate_hz\": null,",
+                    "      \"sample_rate_hz\": 0.0,",
+                ),
+            ] {
+                without = without.replace(now, then);
+            }
+        }
         if without != frozen(name) {
             differ.push(name.to_string());
         }

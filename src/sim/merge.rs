@@ -319,9 +319,10 @@ fn check_run_matches_plan(name: &str, plan: &SweepPlan, r: &SweepRun) -> Result<
     let (v, rest) = (r.run / per_variant, r.run % per_variant);
     let (s, k) = (rest / plan.seeds.len(), rest % plan.seeds.len());
     let seed = match plan.method {
-        Method::Time => plan.seeds[k],
-        Method::Spectral => 0,
+        Method::Time => Some(plan.seeds[k]),
+        Method::Spectral => None,
     };
+    let seed_text = |s: Option<u64>| s.map_or("none (spectral)".to_string(), |s| s.to_string());
     if r.variant != plan.variants[v]
         || r.speed_kmh.to_bits() != plan.speeds_kmh[s].to_bits()
         || r.seed != seed
@@ -332,11 +333,17 @@ fn check_run_matches_plan(name: &str, plan: &SweepPlan, r: &SweepRun) -> Result<
         return Err(Invalid::new(
             name,
             format!("run {}", r.run),
-            format!("{} at {} km/h seed {}", r.variant, r.speed_kmh, r.seed),
             format!(
-                "must be variant {} at {} km/h seed {seed} ({}, {}), as the plan orders the runs",
+                "{} at {} km/h seed {}",
+                r.variant,
+                r.speed_kmh,
+                seed_text(r.seed)
+            ),
+            format!(
+                "must be variant {} at {} km/h seed {} ({}, {}), as the plan orders the runs",
                 plan.variants[v],
                 plan.speeds_kmh[s],
+                seed_text(seed),
                 method_name(plan.method),
                 plan.track
             ),

@@ -215,16 +215,16 @@ pub struct SweepRun {
     pub variant: String,
     /// Track name.
     pub track: String,
-    /// Seed (0 for the spectral method, which has no randomness).
-    pub seed: u64,
+    /// Seed (`None`, `null` in JSON, for the spectral method, which has no randomness).
+    pub seed: Option<u64>,
     /// Speed, km/h.
     pub speed_kmh: f64,
     /// Method.
     pub method: Method,
-    /// Recorded duration, s (0 for the spectral method).
-    pub duration_s: f64,
-    /// Sample rate, Hz (0 for the spectral method).
-    pub sample_rate_hz: f64,
+    /// Recorded duration, s (`None` for the spectral method: no record).
+    pub duration_s: Option<f64>,
+    /// Sample rate, Hz (`None` for the spectral method: no samples).
+    pub sample_rate_hz: Option<f64>,
     /// The variant's first carbody bending frequency, Hz.
     pub carbody_first_bending_hz: Option<f64>,
     /// Indices per comfort position.
@@ -561,36 +561,41 @@ impl Sweep {
     ) -> Result<SweepRun> {
         let model = &self.models[key.variant];
         let speed = self.plan.speeds_kmh[key.speed];
-        let (seed, duration_s, sample_rate_hz, positions): (u64, f64, f64, Vec<PositionResult>) =
-            match simulators {
-                Some(sims) => {
-                    let seed = self.plan.seeds[key.seed];
-                    let options = RunOptions {
-                        speed_kmh: speed,
-                        duration_s: self.plan.duration_s,
-                        sample_rate_hz: self.plan.sample_rate_hz,
-                        seed,
-                        integrator: crate::integrate::IntegratorKind::Exact,
-                        settle_s: None,
-                    };
-                    let result = match sink {
-                        Some(s) => sims[key.variant].run(&self.track, &options, s)?,
-                        None => sims[key.variant].run(&self.track, &options, &mut NullSink)?,
-                    };
-                    (
-                        seed,
-                        result.duration_s,
-                        result.sample_rate_hz,
-                        result.positions,
-                    )
-                }
-                None => (
-                    0,
-                    0.0,
-                    0.0,
-                    spectral_run(model, &self.track, speed, &SpectralGrid::default())?.positions,
-                ),
-            };
+        #[allow(clippy::type_complexity)]
+        let (seed, duration_s, sample_rate_hz, positions): (
+            Option<u64>,
+            Option<f64>,
+            Option<f64>,
+            Vec<PositionResult>,
+        ) = match simulators {
+            Some(sims) => {
+                let seed = self.plan.seeds[key.seed];
+                let options = RunOptions {
+                    speed_kmh: speed,
+                    duration_s: self.plan.duration_s,
+                    sample_rate_hz: self.plan.sample_rate_hz,
+                    seed,
+                    integrator: crate::integrate::IntegratorKind::Exact,
+                    settle_s: None,
+                };
+                let result = match sink {
+                    Some(s) => sims[key.variant].run(&self.track, &options, s)?,
+                    None => sims[key.variant].run(&self.track, &options, &mut NullSink)?,
+                };
+                (
+                    Some(seed),
+                    Some(result.duration_s),
+                    Some(result.sample_rate_hz),
+                    result.positions,
+                )
+            }
+            None => (
+                None,
+                None,
+                None,
+                spectral_run(model, &self.track, speed, &SpectralGrid::default())?.positions,
+            ),
+        };
         Ok(SweepRun {
             run: key.index,
             vehicle: self.plan.vehicle.clone(),

@@ -325,7 +325,7 @@ pub fn csv_rows(result: &SweepOutput) -> String {
                 r.run,
                 r.variant,
                 r.speed_kmh,
-                r.seed,
+                r.seed.map(|s| s.to_string()).unwrap_or_default(),
                 p.name,
                 p.x_m,
                 p.rms_m_s2,
@@ -419,7 +419,12 @@ fn report(result: &SweepOutput, json: bool, out: Out<'_>) -> Result<()> {
                 let _ = writeln!(
                     s,
                     "{:>4} {:<12} {:>6} km/h seed {:<3} {:<12} N_MV^Z {:.3}",
-                    r.run, r.variant, r.speed_kmh, r.seed, p.name, p.n_mvz
+                    r.run,
+                    r.variant,
+                    r.speed_kmh,
+                    r.seed.map_or("-".to_string(), |s| s.to_string()),
+                    p.name,
+                    p.n_mvz
                 );
             }
         }

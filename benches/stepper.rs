@@ -20,6 +20,9 @@ use railride::integrate::exact::Discretisation;
 use railride::integrate::state_space::StateSpace;
 use railride::model::VehicleModel;
 use railride::model::system::ChannelGroup;
+#[path = "../tests/common/fixed_bars.rs"]
+mod fixed_bars;
+use fixed_bars::fixed_bars;
 
 fn data(path: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
@@ -211,26 +214,3 @@ fn bench(c: &mut Criterion) {
 
 criterion_group!(benches, bench);
 criterion_main!(benches);
-
-/// The coach text, with `bars-12hz`'s bars at the stiffness they are sized to at the default
-/// cut-off (300 Hz) when the file's 12 Hz target is refused at `cutoff`: at 1000 Hz the first
-/// symmetric bending is not continuous in the bar stiffness (another mode takes the label, the
-/// sizing ends at 10.64 Hz); only the state size matters here.
-fn fixed_bars(text: &str, path: &std::path::Path, cutoff: f64) -> String {
-    if VehicleModel::from_text(text.to_string(), path, Some("bars-12hz")).is_ok() {
-        return text.to_string();
-    }
-    assert_eq!(cutoff, 1000.0, "only the 1000 Hz cut-off misses the target");
-    let sized = VehicleModel::load(path, Some("bars-12hz")).unwrap();
-    let k = sized
-        .params()
-        .bars
-        .as_ref()
-        .unwrap()
-        .effective_stiffness_n_m;
-    text.replacen(
-        "target_bending_hz = 12.0",
-        &format!("axial_stiffness_n_m = {k:e}"),
-        1,
-    )
-}

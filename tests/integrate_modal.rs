@@ -230,7 +230,7 @@ fn modal_equals_dense_at_the_benchmark_state_sizes() {
             "mode_cutoff_hz = 300.0",
             &format!("mode_cutoff_hz = {cutoff:.1}"),
         );
-        let t = fixed_bars(&t, &path, cutoff);
+        let t = common::fixed_bars::fixed_bars(&t, &path, cutoff);
         let model = VehicleModel::from_text(t, &path, Some("bars-12hz")).unwrap();
         let sys = model.system();
         let (modal, dense) = forms(sys, &model.outputs(), 1.0 / fs);
@@ -295,27 +295,4 @@ fn chirp(k: usize, eta: &mut [f64], etad: &mut [f64]) {
         eta[j] = 1e-3 * phase.sin();
         etad[j] = 1e-3 * w(t) * phase.cos();
     }
-}
-
-/// The coach text, with `bars-12hz`'s bars at the stiffness they are sized to at the default
-/// cut-off (300 Hz) when the file's 12 Hz target is refused at `cutoff`: at 1000 Hz the first
-/// symmetric bending is not continuous in the bar stiffness (another mode takes the label, the
-/// sizing ends at 10.64 Hz); only the state size matters here.
-fn fixed_bars(text: &str, path: &std::path::Path, cutoff: f64) -> String {
-    if VehicleModel::from_text(text.to_string(), path, Some("bars-12hz")).is_ok() {
-        return text.to_string();
-    }
-    assert_eq!(cutoff, 1000.0, "only the 1000 Hz cut-off misses the target");
-    let sized = VehicleModel::load(path, Some("bars-12hz")).unwrap();
-    let k = sized
-        .params()
-        .bars
-        .as_ref()
-        .unwrap()
-        .effective_stiffness_n_m;
-    text.replacen(
-        "target_bending_hz = 12.0",
-        &format!("axial_stiffness_n_m = {k:e}"),
-        1,
-    )
 }

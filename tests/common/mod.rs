@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod calculix;
+pub mod fixed_bars;
 pub mod steppers;
 
 use nalgebra::{DMatrix, DVector};

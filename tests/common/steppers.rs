@@ -149,11 +149,7 @@ impl Run {
                 rows,
                 ..
             } => {
-                let nw = u_next.len() / 2;
-                for j in 0..nw {
-                    eta[j * L] = u_next[j];
-                    etad[j * L] = u_next[nw + j];
-                }
+                load_input(u_next, eta, etad);
                 stepper.advance(eta, etad, 1, rows);
             }
             Run::Oracle(o) => o.step(u_next),
@@ -183,11 +179,7 @@ impl Run {
                 rows,
                 ..
             } => {
-                let nw = u.len() / 2;
-                for j in 0..nw {
-                    eta[j * L] = u[j];
-                    etad[j * L] = u[nw + j];
-                }
+                load_input(u, eta, etad);
                 stepper.observe(eta, etad, rows);
             }
             Run::Oracle(_) => {}
@@ -258,4 +250,13 @@ pub fn energy(sys: &LinearSystem, y: &[f64]) -> f64 {
     let v = DVector::from_column_slice(&y[n..2 * n]);
     let m: &DMatrix<f64> = &sys.mass;
     0.5 * (v.transpose() * m * &v)[0] + 0.5 * (q.transpose() * &sys.stiffness * &q)[0]
+}
+
+/// `u = [η; η̇]` into the shipped steppers' lane buffers (lane 0 of each wheelset).
+fn load_input(u: &[f64], eta: &mut [f64], etad: &mut [f64]) {
+    let nw = u.len() / 2;
+    for j in 0..nw {
+        eta[j * L] = u[j];
+        etad[j * L] = u[nw + j];
+    }
 }

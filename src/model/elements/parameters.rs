@@ -46,23 +46,22 @@ impl<'a> Parameters<'a> {
 
     /// A required parameter `> 0`.
     pub fn positive(&mut self, key: &'static str) -> Result<f64> {
-        match self.number(key)? {
-            Some(v) => self.check.positive(&self.field(key), v),
-            None => Err(self
-                .check
-                .err(
-                    &self.field(key),
-                    "missing",
-                    "a required parameter of this type",
-                )
-                .into()),
-        }
+        self.required(key, Check::positive)
     }
 
     /// A required parameter `>= 0`.
     pub fn non_negative(&mut self, key: &'static str) -> Result<f64> {
+        self.required(key, Check::non_negative)
+    }
+
+    /// A required parameter, checked by `rule`; missing is an error naming the field.
+    fn required(
+        &mut self,
+        key: &'static str,
+        rule: fn(&Check<'a>, &str, f64) -> Result<f64>,
+    ) -> Result<f64> {
         match self.number(key)? {
-            Some(v) => self.check.non_negative(&self.field(key), v),
+            Some(v) => rule(self.check, &self.field(key), v),
             None => Err(self
                 .check
                 .err(

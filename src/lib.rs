@@ -58,6 +58,7 @@
 pub mod api;
 pub mod comfort;
 pub mod error;
+pub mod identify;
 pub mod input;
 pub mod integrate;
 pub mod io;

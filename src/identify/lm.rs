@@ -125,7 +125,7 @@ impl FreeParameter {
         }
         if !(self.lo <= self.start && self.start <= self.hi) {
             return bad(
-                format!("{}:{}", self.lo, self.hi),
+                format!("{}={}:{}", self.name, self.lo, self.hi),
                 format!(
                     "the bounds must contain the start value {} (the model's value)",
                     self.start

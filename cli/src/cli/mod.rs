@@ -6,6 +6,7 @@ mod comfort;
 mod design_bars;
 mod design_search;
 mod frf;
+mod identify;
 mod model;
 mod modes;
 mod simulate;
@@ -58,6 +59,8 @@ pub enum Command {
     Sweep(sweep::Args),
     /// Joins the outputs of sweep shards into the unsharded result.
     Merge(sweep::MergeArgs),
+    /// Model updating: identify free parameters from measured modes and FRFs.
+    Identify(identify::Args),
 }
 
 /// Parses the command line, runs the command, prints errors, returns the exit status.
@@ -85,6 +88,7 @@ pub fn main() -> ExitCode {
         Command::Comfort(a) => comfort::run(a, cli.json, &mut out),
         Command::Sweep(a) => sweep::run(a, cli.json, &mut out),
         Command::Merge(a) => sweep::run_merge(a, cli.json, &mut out),
+        Command::Identify(a) => identify::run(a, cli.json, &mut out),
     };
     let _ = out.flush();
     match result {
@@ -185,6 +189,8 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("fmin_hz", "--fmin"),
     ("fmax_hz", "--fmax"),
     ("points", "--points"),
+    ("free", "--free"),
+    ("output", "--output"),
 ];
 
 /// Rewrites an invalid option as the user typed it: source `command line`, field its flag.

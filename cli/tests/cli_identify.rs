@@ -5,7 +5,6 @@
 //! with non-increasing frequencies).
 
 #[path = "../../tests/common/mod.rs"]
-#[allow(dead_code)]
 mod common;
 
 use assert_cmd::Command;

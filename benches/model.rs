@@ -60,7 +60,7 @@ fn sweep_variants(c: &mut Criterion) {
     g.bench_function("load_variants", |b| {
         b.iter(|| {
             black_box(
-                VehicleModel::load_variants(black_box(&path), &names)
+                VehicleModel::load_variants(black_box(&path), &names, &[])
                     .unwrap()
                     .len(),
             )

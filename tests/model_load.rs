@@ -53,7 +53,7 @@ fn load_variants_equals_load_one_by_one_on_every_shipped_vehicle() {
         let names = VehicleModel::variant_names(&path).unwrap();
         let mut asked: Vec<Option<&str>> = vec![None];
         asked.extend(names.iter().map(|n| Some(n.as_str())));
-        let together = VehicleModel::load_variants(&path, &asked).unwrap();
+        let together = VehicleModel::load_variants(&path, &asked, &[]).unwrap();
         assert_eq!(together.len(), asked.len());
         for (m, v) in together.iter().zip(&asked) {
             let alone = VehicleModel::load(&path, *v).unwrap();
@@ -69,9 +69,9 @@ fn load_variants_equals_load_one_by_one_on_every_shipped_vehicle() {
 #[test]
 fn evaluations_are_made_once_per_distinct_model() {
     let ev = Evaluations::new();
-    let (_, _, p10) = design::design_params(&coach(), Some("bars-10hz")).unwrap();
-    let (_, _, p14) = design::design_params(&coach(), Some("bars-14hz")).unwrap();
-    let (_, _, p12) = design::design_params(&coach(), Some("bars-12hz")).unwrap();
+    let (_, _, p10) = design::design_params(&coach(), Some("bars-10hz"), &[]).unwrap();
+    let (_, _, p14) = design::design_params(&coach(), Some("bars-14hz"), &[]).unwrap();
+    let (_, _, p12) = design::design_params(&coach(), Some("bars-12hz"), &[]).unwrap();
     design::check_reachable(&ev, &p10, 10.0, "coach", "variant[0]").unwrap();
     assert_eq!(ev.builds(), 2);
     design::check_reachable(&ev, &p14, 14.0, "coach", "variant[2]").unwrap();
@@ -150,14 +150,14 @@ fn an_unreachable_target_fails_the_shared_load() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("coach.toml");
     std::fs::write(&path, text).unwrap();
-    let others = VehicleModel::load_variants(&path, &[None, Some("rigid")])
+    let others = VehicleModel::load_variants(&path, &[None, Some("rigid")], &[])
         .unwrap_err()
         .to_string();
     assert!(
         others.contains("variant[1].bars_target_bending_hz") && others.contains("40"),
         "{others}"
     );
-    let built = VehicleModel::load_variants(&path, &[None, Some("bars-12hz")])
+    let built = VehicleModel::load_variants(&path, &[None, Some("bars-12hz")], &[])
         .unwrap_err()
         .to_string();
     assert!(

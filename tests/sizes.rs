@@ -57,7 +57,6 @@ const KNOWN_FNS: &[&str] = &[
     "src/model/structure.rs::free_free_modes",
     "src/sim/merge.rs::merge",
     "src/sim/run.rs::run_on",
-    "src/sim/sweep.rs::new",
     "src/track/model.rs::from_spec",
     "src/track/model.rs::synthesise_in",
     "src/track/stream/mod.rs::stream_impl",

@@ -29,6 +29,7 @@ pub use crate::comfort::record::Axis;
 pub use crate::error::{Error, Invalid};
 pub use crate::integrate::IntegratorKind;
 pub use crate::io::record::{RecordOptions, STANDARD_GRAVITY_M_S2, TimeSource, evaluate_file};
+pub use crate::model::paths::{Parameter, Setting};
 pub use crate::sim::run::RunOptions;
 pub use crate::sim::sweep::{Method, parse_speeds};
 
@@ -42,26 +43,57 @@ use crate::track::TrackModel;
 pub struct Vehicle {
     model: Arc<VehicleModel>,
     variants: Arc<Vec<String>>,
+    settings: Arc<Vec<Setting>>,
 }
 
 impl Vehicle {
     /// Loads `path` with `variant` (`None` or `base`: the base vehicle).
     pub fn load(path: &Path, variant: Option<&str>) -> Result<Vehicle> {
+        Vehicle::load_set(path, variant, &[])
+    }
+
+    /// As [`load`](Self::load), with parameter `settings` applied
+    /// ([`crate::model::paths`]).
+    pub fn load_set(path: &Path, variant: Option<&str>, settings: &[Setting]) -> Result<Vehicle> {
         let text =
             crate::input::read_text(path, crate::input::limits::MAX_TOML_BYTES, "vehicle file")?;
-        Vehicle::from_toml(text, path, variant)
+        Vehicle::from_toml_set(text, path, variant, settings)
     }
 
     /// Builds vehicle-file `text`; `name` (a path or a name such as `coach.toml`) names it in
     /// errors and gives the model its name (the file stem).
     pub fn from_toml(text: String, name: &Path, variant: Option<&str>) -> Result<Vehicle> {
+        Vehicle::from_toml_set(text, name, variant, &[])
+    }
+
+    /// As [`from_toml`](Self::from_toml), with parameter `settings` applied.
+    pub fn from_toml_set(
+        text: String,
+        name: &Path,
+        variant: Option<&str>,
+        settings: &[Setting],
+    ) -> Result<Vehicle> {
         let spec = crate::model::parse_spec(&text, &name.display().to_string())?;
         let variants = spec.variant.iter().map(|v| v.name.clone()).collect();
-        let model = VehicleModel::from_text(text, name, variant)?;
+        let model = VehicleModel::from_text_set(text, name, variant, settings)?;
         Ok(Vehicle {
             model: Arc::new(model),
             variants: Arc::new(variants),
+            settings: Arc::new(settings.to_vec()),
         })
+    }
+
+    /// The parameter settings the vehicle was built with.
+    pub fn settings(&self) -> &[Setting] {
+        &self.settings
+    }
+
+    /// The numeric parameters of this variant with their paths, values and units.
+    pub fn parameters(&self) -> Result<Vec<Parameter>> {
+        let source = self.model.source_path().display().to_string();
+        let spec = crate::model::parse_spec(self.model.source_text(), &source)?;
+        let variant = Some(self.model.variant()).filter(|v| *v != "base");
+        crate::model::paths::parameters(&spec, variant, &source)
     }
 
     /// Wraps a built model.
@@ -69,15 +101,17 @@ impl Vehicle {
         Vehicle {
             model: Arc::new(model),
             variants: Arc::new(variants),
+            settings: Arc::new(Vec::new()),
         }
     }
 
     /// The same vehicle file with another variant (`None`/`base`: the base vehicle).
     pub fn with_variant(&self, variant: Option<&str>) -> Result<Vehicle> {
-        Vehicle::from_toml(
+        Vehicle::from_toml_set(
             self.model.source_text().to_string(),
             self.model.source_path(),
             variant,
+            &self.settings,
         )
     }
 

@@ -167,7 +167,7 @@ pub fn sweep(vehicle: &Vehicle, track: &Track, options: &SweepOptions) -> Result
             )
         })?;
     pool.install(|| {
-        let sweep = Sweep::new(
+        let sweep = Sweep::with_settings(
             vehicle.model().source_path(),
             track.model().clone(),
             &options.variants,
@@ -176,6 +176,7 @@ pub fn sweep(vehicle: &Vehicle, track: &Track, options: &SweepOptions) -> Result
             options.method,
             options.duration_s,
             options.sample_rate_hz,
+            vehicle.settings(),
         )?;
         sweep.run(None, &|| {})
     })

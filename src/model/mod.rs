@@ -19,6 +19,7 @@ pub mod design;
 pub mod elements;
 pub mod fe;
 pub mod params;
+pub mod paths;
 pub mod spec;
 pub mod structure;
 pub mod system;

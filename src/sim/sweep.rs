@@ -109,6 +109,10 @@ pub struct SweepPlan {
     pub duration_s: f64,
     /// Sample rate, Hz (time method).
     pub sample_rate_hz: f64,
+    /// Parameter settings applied to every variant that has their path (`PATH=VALUE`,
+    /// [`crate::model::paths`]); none when empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub settings: Vec<String>,
     /// Content hashes of the input files and of the options: shards merge only when all agree.
     pub inputs: SweepInputs,
 }
@@ -360,50 +364,34 @@ impl Sweep {
         duration_s: f64,
         sample_rate_hz: f64,
     ) -> Result<Self> {
-        let available = VehicleModel::variant_names(vehicle_path)?;
-        let names: Vec<String> = if variants.trim() == "all" {
-            std::iter::once(BASE.to_string())
-                .chain(available.iter().cloned())
-                .collect()
-        } else if variants.trim() == "default" {
-            VehicleModel::sweep_variants(vehicle_path)?
-        } else {
-            variants.split(',').map(|s| s.trim().to_string()).collect()
-        };
-        if names.is_empty() || names.iter().any(|n| n.is_empty()) {
-            return Err(Invalid::option(
-                "variants",
-                variants,
-                "must be `default`, `all` or a comma-separated list of names",
-            )
-            .into());
-        }
-        for n in &names {
-            if n != BASE && !available.contains(n) {
-                return Err(Invalid::option(
-                    "variants",
-                    n,
-                    format!("unknown variant; valid: {BASE}, {}", available.join(", ")),
-                )
-                .into());
-            }
-        }
-        if let Some((i, n)) = names
-            .iter()
-            .enumerate()
-            .find(|(i, n)| names[..*i].contains(n))
-        {
-            return Err(Invalid::option(
-                "variants",
-                n,
-                format!(
-                    "is given twice (entries {} and {})",
-                    names.iter().position(|m| m == n).unwrap_or(0) + 1,
-                    i + 1
-                ),
-            )
-            .into());
-        }
+        Sweep::with_settings(
+            vehicle_path,
+            track,
+            variants,
+            speeds_kmh,
+            seeds,
+            method,
+            duration_s,
+            sample_rate_hz,
+            &[],
+        )
+    }
+
+    /// [`Sweep::new`] with parameter `settings` applied to every variant that has their path
+    /// (a path none has is refused).
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_settings(
+        vehicle_path: &std::path::Path,
+        track: TrackModel,
+        variants: &str,
+        speeds_kmh: Vec<f64>,
+        seeds: Vec<u64>,
+        method: Method,
+        duration_s: f64,
+        sample_rate_hz: f64,
+        settings: &[crate::model::paths::Setting],
+    ) -> Result<Self> {
+        let names = variant_list(vehicle_path, variants)?;
         if seeds.is_empty() {
             return Err(Invalid::option("seeds", 0, "must be ≥ 1").into());
         }
@@ -425,7 +413,7 @@ impl Sweep {
             .iter()
             .map(|n| (n != BASE).then_some(n.as_str()))
             .collect();
-        let models = VehicleModel::load_variants(vehicle_path, &asked)?;
+        let models = VehicleModel::load_variants(vehicle_path, &asked, settings)?;
         let plan = SweepPlan {
             vehicle: models[0].name().to_string(),
             track: track.name().to_string(),
@@ -435,6 +423,7 @@ impl Sweep {
             method,
             duration_s,
             sample_rate_hz,
+            settings: settings.iter().map(ToString::to_string).collect(),
             inputs: SweepInputs {
                 vehicle_sha256: crate::sim::fingerprint::sha256_hex(
                     models[0].source_text().as_bytes(),
@@ -698,10 +687,60 @@ pub fn compare(plan: &SweepPlan, runs: &[SweepRun]) -> Vec<Comparison> {
     out
 }
 
+/// The variants a sweep's `variants` option names (`default`, `all` or a comma list), each
+/// checked against the file.
+fn variant_list(vehicle_path: &std::path::Path, variants: &str) -> Result<Vec<String>> {
+    let available = VehicleModel::variant_names(vehicle_path)?;
+    let names: Vec<String> = if variants.trim() == "all" {
+        std::iter::once(BASE.to_string())
+            .chain(available.iter().cloned())
+            .collect()
+    } else if variants.trim() == "default" {
+        VehicleModel::sweep_variants(vehicle_path)?
+    } else {
+        variants.split(',').map(|s| s.trim().to_string()).collect()
+    };
+    if names.is_empty() || names.iter().any(|n| n.is_empty()) {
+        return Err(Invalid::option(
+            "variants",
+            variants,
+            "must be `default`, `all` or a comma-separated list of names",
+        )
+        .into());
+    }
+    for n in &names {
+        if n != BASE && !available.contains(n) {
+            return Err(Invalid::option(
+                "variants",
+                n,
+                format!("unknown variant; valid: {BASE}, {}", available.join(", ")),
+            )
+            .into());
+        }
+    }
+    if let Some((i, n)) = names
+        .iter()
+        .enumerate()
+        .find(|(i, n)| names[..*i].contains(n))
+    {
+        return Err(Invalid::option(
+            "variants",
+            n,
+            format!(
+                "is given twice (entries {} and {})",
+                names.iter().position(|m| m == n).unwrap_or(0) + 1,
+                i + 1
+            ),
+        )
+        .into());
+    }
+    Ok(names)
+}
+
 /// SHA-256 of the options that determine a sweep's runs (speeds, variants, seeds, method,
 /// duration, sample rate), written as JSON with exact float text.
 pub fn options_hash(plan: &SweepPlan) -> String {
-    let options = serde_json::json!({
+    let mut options = serde_json::json!({
         "speeds_kmh": plan.speeds_kmh,
         "variants": plan.variants,
         "seeds": plan.seeds,
@@ -709,6 +748,10 @@ pub fn options_hash(plan: &SweepPlan) -> String {
         "duration_s": plan.duration_s,
         "sample_rate_hz": plan.sample_rate_hz,
     });
+    // Without settings the digest is what it was before settings existed.
+    if !plan.settings.is_empty() {
+        options["settings"] = serde_json::json!(plan.settings);
+    }
     crate::sim::fingerprint::sha256_hex(options.to_string().as_bytes())
 }
 

@@ -76,7 +76,7 @@ fn run(args: &[&str]) -> (i32, String, String) {
 /// bisection on the effective stiffness, which alone sets the frequency of massless bars).
 #[test]
 fn massless_rigid_sizing_equals_todays() {
-    let (_, _, d) = design_bars(&coach(), None, 12.0).unwrap();
+    let (_, _, d) = design_bars(&coach(), None, 12.0, &[]).unwrap();
     assert_eq!(d.effective_stiffness_n_m, 240990731.12572592);
     assert_eq!(d.achieved_hz, 11.999451625885293);
     assert_eq!(d.diameter_m, Some(0.1146744950066267));
@@ -96,7 +96,7 @@ fn steel_sizing_monotone_and_mass_lowers_frequency() {
     let file = vehicle_file(dir.path(), EXTRA);
     let mut last = 0.0;
     for target in [9.0, 10.0, 11.0, 12.0, 13.0] {
-        let (_, _, d) = design_bars(&file, Some("steel"), target).unwrap();
+        let (_, _, d) = design_bars(&file, Some("steel"), target, &[]).unwrap();
         assert!(d.mass_consistent);
         let dm = d.diameter_m.unwrap();
         assert!(dm > last, "{target} Hz: {dm} after {last}");
@@ -114,7 +114,7 @@ fn steel_sizing_monotone_and_mass_lowers_frequency() {
         let k = 210e9 * area / 9.0;
         assert!((d.axial_stiffness_n_m.unwrap() - k).abs() / k < 1e-12);
         assert!((d.effective_stiffness_n_m - k).abs() / k < 1e-12);
-        let (_, _, t) = design_bars(&file, Some("tube"), target).unwrap();
+        let (_, _, t) = design_bars(&file, Some("tube"), target, &[]).unwrap();
         let (o, w) = (t.diameter_m.unwrap(), 0.01);
         let tube_area = std::f64::consts::PI * w * (o - w);
         assert!(

@@ -17,6 +17,8 @@ pub struct Args {
     /// Variant whose bar geometry is sized (default: the first variant with bars).
     #[arg(long)]
     pub variant: Option<String>,
+    #[command(flatten)]
+    pub settings: super::settings::SetArgs,
     /// Target first bending frequency, Hz (or `--minimise`).
     #[arg(long, allow_negative_numbers = true)]
     pub target_frequency: Option<f64>,
@@ -76,7 +78,12 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         )
         .into());
     };
-    let (variant, p, d) = design_bars(&args.vehicle, args.variant.as_deref(), target)?;
+    let (variant, p, d) = design_bars(
+        &args.vehicle,
+        args.variant.as_deref(),
+        target,
+        &args.settings.settings()?,
+    )?;
     let reach = if d.mass_consistent {
         Some(section_reach(&p)?)
     } else {

@@ -27,7 +27,11 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     let index = Index::parse(args.minimise.as_deref().unwrap_or("n_mvz"))?;
     let objective = Objective::parse(&args.objective)?;
     let speeds_kmh = parse_speeds(&args.speeds)?;
-    let (variant, text, mut params) = design_params(&args.vehicle, args.variant.as_deref())?;
+    let (variant, text, mut params) = design_params(
+        &args.vehicle,
+        args.variant.as_deref(),
+        &args.settings.settings()?,
+    )?;
     let name = args
         .vehicle
         .file_stem()

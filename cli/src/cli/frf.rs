@@ -17,6 +17,8 @@ pub struct Args {
     /// Variant name (default: the base vehicle).
     #[arg(long)]
     pub variant: Option<String>,
+    #[command(flatten)]
+    pub settings: super::settings::SetArgs,
     /// Response position along the carbody, m.
     #[arg(long, allow_negative_numbers = true)]
     pub response_at: f64,
@@ -97,7 +99,11 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     if let Some(p) = &args.plot {
         drop(output_option(AtomicFile::create(p), "--plot")?);
     }
-    let vehicle = Vehicle::load(&args.vehicle, args.variant.as_deref())?;
+    let vehicle = Vehicle::load_set(
+        &args.vehicle,
+        args.variant.as_deref(),
+        &args.settings.settings()?,
+    )?;
     let r = frf(&vehicle, &options).map_err(to_flag)?;
     if let Some(path) = &args.csv {
         let mut text = String::from("frequency_hz,magnitude,phase_deg\n");

@@ -8,6 +8,7 @@ mod design_search;
 mod frf;
 mod model;
 mod modes;
+mod settings;
 mod simulate;
 mod spectrum;
 mod sweep;
@@ -185,6 +186,7 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("fmin_hz", "--fmin"),
     ("fmax_hz", "--fmax"),
     ("points", "--points"),
+    ("set", "--set"),
 ];
 
 /// Rewrites an invalid option as the user typed it: source `command line`, field its flag.

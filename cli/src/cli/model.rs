@@ -18,17 +18,28 @@ pub struct Args {
     /// Variant name (default: the base vehicle).
     #[arg(long)]
     pub variant: Option<String>,
+    #[command(flatten)]
+    pub settings: super::settings::SetArgs,
     /// Print the expanded model as a vehicle file (TOML) instead.
     #[arg(long)]
     pub toml: bool,
+    /// List every numeric parameter's path (for --set, study and identify) with its value and
+    /// unit instead.
+    #[arg(long, conflicts_with = "toml")]
+    pub params: bool,
 }
 
 /// Runs the command.
 pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
-    let model = VehicleModel::load(&args.vehicle, args.variant.as_deref())?;
+    let settings = args.settings.settings()?;
+    let model = VehicleModel::load_set(&args.vehicle, args.variant.as_deref(), &settings)?;
     if args.toml {
-        let text = railride::model::expanded_toml(&args.vehicle, args.variant.as_deref())?;
+        let text =
+            railride::model::expanded_toml(&args.vehicle, args.variant.as_deref(), &settings)?;
         return emit(out, &text);
+    }
+    if args.params {
+        return parameters(args, &settings, json, out);
     }
     let sys = model.system();
     let labels = model.coordinate_labels();
@@ -124,6 +135,43 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     }
     if !nonlinear.is_empty() {
         text.push_str(&format!("non-linear elements: {}\n", nonlinear.join(", ")));
+    }
+    emit(out, &text)
+}
+
+/// `--params`: every numeric parameter of the variant (with the settings applied).
+fn parameters(
+    args: &Args,
+    settings: &[railride::model::paths::Setting],
+    json: bool,
+    out: Out<'_>,
+) -> Result<()> {
+    let (_, spec) = railride::model::read_spec(&args.vehicle)?;
+    let source = args.vehicle.display().to_string();
+    let variant = args.variant.as_deref();
+    let list = if settings.is_empty() {
+        railride::model::paths::parameters(&spec, variant, &source)?
+    } else {
+        let applied = railride::model::paths::apply(&spec, variant, settings, &source)?;
+        railride::model::paths::parameters(&applied.spec, applied.variant.as_deref(), &source)?
+    };
+    if json {
+        let rows: Vec<_> = list
+            .iter()
+            .map(|p| json!({"path": p.path, "value": p.value, "unit": p.unit}))
+            .collect();
+        return emit_json(
+            out,
+            &json!({"variant": variant.unwrap_or("base"), "parameters": rows}),
+        );
+    }
+    let width = list.iter().map(|p| p.path.len()).max().unwrap_or(4);
+    let mut text = String::new();
+    for p in &list {
+        text.push_str(&format!(
+            "{:<width$}  {:>14}  {}\n",
+            p.path, p.value, p.unit
+        ));
     }
     emit(out, &text)
 }

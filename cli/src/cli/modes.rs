@@ -21,6 +21,8 @@ pub struct Args {
     /// Variant name (default: the base vehicle).
     #[arg(long)]
     pub variant: Option<String>,
+    #[command(flatten)]
+    pub settings: super::settings::SetArgs,
     /// Plot the shapes of the carbody modes along the carbody (anchors and supports marked)
     /// to this SVG file.
     #[arg(long)]
@@ -197,7 +199,11 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
     if let Some(p) = &args.plot {
         drop(output_option(AtomicFile::create(p), "--plot")?);
     }
-    let vehicle = Vehicle::load(&args.vehicle, args.variant.as_deref())?;
+    let vehicle = Vehicle::load_set(
+        &args.vehicle,
+        args.variant.as_deref(),
+        &args.settings.settings()?,
+    )?;
     if let Some(p) = &args.plot {
         plot(p, args, &vehicle)?;
     }

@@ -27,6 +27,8 @@ pub struct Args {
     /// Variant name (default: the base vehicle).
     #[arg(long)]
     pub variant: Option<String>,
+    #[command(flatten)]
+    pub settings: super::settings::SetArgs,
     /// Recorded duration, s (default 300, the EN 12299 5-minute zone).
     #[arg(long, allow_negative_numbers = true, conflicts_with = "length")]
     pub duration: Option<f64>,
@@ -139,8 +141,11 @@ fn run_in_pool(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         e
     })?;
     // With `--jobs 1` the checks are made in the load, on this thread.
-    let (vehicle, checks) =
-        VehicleModel::load_checking_aside(&vehicle_path, args.variant.as_deref())?;
+    let (vehicle, checks) = VehicleModel::load_checking_aside(
+        &vehicle_path,
+        args.variant.as_deref(),
+        &args.settings.settings()?,
+    )?;
     // While the vehicle file's other variants are checked: the track, the output paths, the
     // discretisation, the track synthesis. A failed check is reported first, as a failed load
     // would be.

@@ -23,6 +23,8 @@ pub struct Args {
     /// Variant name (default: the base vehicle).
     #[arg(long)]
     pub variant: Option<String>,
+    #[command(flatten)]
+    pub settings: super::settings::SetArgs,
     /// Write raw and weighted acceleration PSDs per position to this CSV file.
     #[arg(long)]
     pub psd_csv: Option<PathBuf>,
@@ -66,7 +68,11 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             "--plot",
         )?);
     }
-    let vehicle = VehicleModel::load(&vehicle_path, args.variant.as_deref())?;
+    let vehicle = VehicleModel::load_set(
+        &vehicle_path,
+        args.variant.as_deref(),
+        &args.settings.settings()?,
+    )?;
     let result = spectral_run_with(
         &vehicle,
         &track,

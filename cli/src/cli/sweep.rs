@@ -30,6 +30,8 @@ pub struct Args {
     /// `all`, or a comma-separated list (base = no variant).
     #[arg(long, default_value = "default")]
     pub variants: String,
+    #[command(flatten)]
+    pub settings: super::settings::SetArgs,
     /// Seeds per speed and variant (seeds SEED, SEED+1, …).
     #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::whole_number::<u64>)]
     pub seeds: u64,
@@ -171,7 +173,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
         method,
     )?;
     let sweep = pool.install(|| {
-        Sweep::new(
+        Sweep::with_settings(
             &vehicle_path,
             track,
             &args.variants,
@@ -180,6 +182,7 @@ pub fn run(args: &Args, json: bool, out: Out<'_>) -> Result<()> {
             method,
             args.duration,
             args.sample_rate,
+            &args.settings.settings()?,
         )
     })?;
 

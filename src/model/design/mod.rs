@@ -349,8 +349,9 @@ pub fn design_bars(
     path: &Path,
     variant: Option<&str>,
     target_hz: f64,
+    settings: &[crate::model::paths::Setting],
 ) -> Result<(String, VehicleParams, BarDesign)> {
-    let (chosen, _, p) = design_params(path, variant)?;
+    let (chosen, _, p) = design_params(path, variant, settings)?;
     let d = size_bars(
         &Evaluations::new(),
         &p,
@@ -369,10 +370,12 @@ pub fn design_bars(
 }
 
 /// The variant whose bars are designed (`variant`, else the first variant with bars, else the
-/// base vehicle), the file's text and the variant's parameters with the bars unsized.
+/// base vehicle), the file's text and the variant's parameters (with `settings` applied) with
+/// the bars unsized.
 pub fn design_params(
     path: &Path,
     variant: Option<&str>,
+    settings: &[crate::model::paths::Setting],
 ) -> Result<(String, String, VehicleParams)> {
     let (text, spec) = read_spec(path)?;
     let source = path.display().to_string();
@@ -393,7 +396,9 @@ pub fn design_params(
                 )
             })?,
     };
-    let mut p = params::resolve(&spec, Some(&chosen), &source)?;
+    params::resolve(&spec, Some(&chosen), &source)?;
+    crate::model::paths::check_settings(&spec, &[Some(&chosen)], settings, &source)?;
+    let mut p = crate::model::paths::resolve_with(&spec, Some(&chosen), settings, &source)?;
     if let Some(b) = p.bars.as_mut() {
         b.target_bending_hz = None;
     }

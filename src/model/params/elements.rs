@@ -251,7 +251,17 @@ pub(super) fn change_templates(
             return Err(unknown_type(check, &f("type"), &kind));
         };
         let element = (ty.parse)(&mut Parameters::new(&table, &prefix, check))?;
-        if slot.curve {
+        // The curve's element keeps its damping (the curve's slope); its other parameters
+        // may change.
+        let damping = |e: &Element| {
+            e.parameters()
+                .into_iter()
+                .find(|(k, _)| *k == "damping_n_s_m")
+                .map(|(_, v)| v.to_bits())
+        };
+        if slot.curve
+            && (element.type_name() != old.type_name() || damping(&element) != damping(old))
+        {
             return Err(check
                 .err(
                     &f("name"),

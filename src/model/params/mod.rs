@@ -450,6 +450,25 @@ pub struct ElementEnds {
 }
 
 impl VehicleParams {
+    /// Every force element the templates made (`[bogies]`' suspensions and contact springs,
+    /// ground springs, equipment mounts), in template order.
+    pub fn template_elements(&self) -> Vec<&NamedElement> {
+        let mut out: Vec<&NamedElement> = Vec::new();
+        match &self.supports {
+            Supports::Bogies(b) => {
+                for s in b.secondary.iter().chain(&b.primary) {
+                    out.extend(&s.parts);
+                }
+                out.extend(&b.contact);
+            }
+            Supports::Ground(springs) => out.extend(springs.iter().map(|g| &g.spring)),
+        }
+        for e in &self.equipment {
+            out.extend(&e.mounts);
+        }
+        out
+    }
+
     /// The ends of every element the templates and the list place, in no particular order:
     /// what `railride model` prints beside each element (the template's geometry: a secondary
     /// at its pivot `L/2 ∓ p/2`, a primary at its wheelset `pivot ∓ w/2`, a mount at its `x`).

@@ -12,14 +12,25 @@ use super::{VehicleModel, build, parse_spec, read_spec};
 use crate::error::{Error, Result};
 use crate::model::design::{self, Evaluations};
 use crate::model::params::{self, BarParams, CarbodyParams, VehicleParams};
+use crate::model::paths::{self, Setting};
 use crate::model::spec::VehicleSpec;
 
 impl VehicleModel {
     /// Reads, parses, validates and builds `path` with `variant` (`None` or `base`: the base
     /// vehicle). An unknown variant is invalid input listing the valid ones.
     pub fn load(path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
+        VehicleModel::load_set(path, variant, &[])
+    }
+
+    /// As [`load`](Self::load), with `settings` (parameter paths and values,
+    /// [`crate::model::paths`]) applied to the variant, validated as the file is.
+    pub fn load_set(
+        path: &Path,
+        variant: Option<&str>,
+        settings: &[Setting],
+    ) -> Result<VehicleModel> {
         let text = read_text(path)?;
-        VehicleModel::from_text(text, path, variant)
+        VehicleModel::from_text_set(text, path, variant, settings)
     }
 
     /// As [`load`](Self::load), returning while the reachability checks of the file's other
@@ -30,27 +41,43 @@ impl VehicleModel {
     pub fn load_checking_aside(
         path: &Path,
         variant: Option<&str>,
+        settings: &[Setting],
     ) -> Result<(VehicleModel, VariantChecks)> {
-        File::load_aside(read_text(path)?, path, variant)
+        File::load_aside(read_text(path)?, path, variant, settings)
     }
 
     /// Reads the file once and builds each of `variants` (`None` or `base`: the base vehicle),
     /// in parallel, in the order given: every variant validated once, each variant asked for
     /// sized and built once, evaluations shared. The models equal those of
-    /// [`VehicleModel::load`] one by one.
-    pub fn load_variants(path: &Path, variants: &[Option<&str>]) -> Result<Vec<VehicleModel>> {
+    /// [`VehicleModel::load`] one by one. `settings` apply to each variant that has their path
+    /// (one that none has is refused).
+    pub fn load_variants(
+        path: &Path,
+        variants: &[Option<&str>],
+        settings: &[Setting],
+    ) -> Result<Vec<VehicleModel>> {
         let text = read_text(path)?;
-        let file = File::parse(&text, path, variants)?;
+        let file = File::parse(&text, path, variants, settings)?;
         variants
             .par_iter()
-            .map(|v| file.model(*v, text.clone()))
+            .map(|v| file.model(*v, text.clone(), settings))
             .collect()
     }
 
     /// Parses, validates and builds vehicle-file text as if read from `path` (which names the
     /// file in errors and gives the model its name).
     pub fn from_text(text: String, path: &Path, variant: Option<&str>) -> Result<VehicleModel> {
-        let (model, checks) = File::load_aside(text, path, variant)?;
+        VehicleModel::from_text_set(text, path, variant, &[])
+    }
+
+    /// As [`from_text`](Self::from_text), with `settings` applied to the variant.
+    pub fn from_text_set(
+        text: String,
+        path: &Path,
+        variant: Option<&str>,
+        settings: &[Setting],
+    ) -> Result<VehicleModel> {
+        let (model, checks) = File::load_aside(text, path, variant, settings)?;
         checks.wait()?;
         Ok(model)
     }
@@ -194,18 +221,30 @@ impl File {
     /// whether a bar target frequency can be reached (two model builds each, no bisection). The
     /// variants in `built` are not checked for reachability here: their sizing refuses an
     /// unreachable target, naming `bars.target_bending_hz`.
-    fn parse(text: &str, path: &Path, built: &[Option<&str>]) -> Result<File> {
-        let (file, pending) = File::parse_unchecked(text, path, built)?;
+    fn parse(
+        text: &str,
+        path: &Path,
+        built: &[Option<&str>],
+        settings: &[Setting],
+    ) -> Result<File> {
+        let (file, pending) = File::parse_unchecked(text, path, built, settings)?;
         file.check(pending)?;
         Ok(file)
     }
 
     /// [`parse`](Self::parse) without the reachability checks, which are returned: the
     /// variants' parameters are resolved in file order up to the first that fails.
-    fn parse_unchecked(text: &str, path: &Path, built: &[Option<&str>]) -> Result<(File, Pending)> {
+    /// The settings' paths are checked against the variants in `built`.
+    fn parse_unchecked(
+        text: &str,
+        path: &Path,
+        built: &[Option<&str>],
+        settings: &[Setting],
+    ) -> Result<(File, Pending)> {
         let source = path.display().to_string();
         let spec = parse_spec(text, &source)?;
         params::resolve(&spec, None, &source)?;
+        paths::check_settings(&spec, built, settings, &source)?;
         let mut pending = Pending {
             checks: Vec::new(),
             bad: None,
@@ -259,16 +298,17 @@ impl File {
         text: String,
         path: &Path,
         variant: Option<&str>,
+        settings: &[Setting],
     ) -> Result<(VehicleModel, VariantChecks)> {
-        let (file, pending) = File::parse_unchecked(&text, path, &[variant])?;
+        let (file, pending) = File::parse_unchecked(&text, path, &[variant], settings)?;
         if pending.checks.is_empty() || rayon::current_num_threads() == 1 {
             file.check(pending)?;
-            return Ok((file.model(variant, text)?, VariantChecks(None)));
+            return Ok((file.model(variant, text, settings)?, VariantChecks(None)));
         }
         let file = Arc::new(file);
         let checking = Arc::clone(&file);
         let checks = VariantChecks(Some(std::thread::spawn(move || checking.check(pending))));
-        match file.model(variant, text) {
+        match file.model(variant, text, settings) {
             Ok(model) => Ok((model, checks)),
             Err(e) => {
                 checks.wait()?;
@@ -277,9 +317,14 @@ impl File {
         }
     }
 
-    /// Sizes and builds `variant`; `text` becomes the model's source text.
-    fn model(&self, variant: Option<&str>, text: String) -> Result<VehicleModel> {
-        let p = params::resolve(&self.spec, variant, &self.source)?;
+    /// Sizes and builds `variant` with `settings`; `text` becomes the model's source text.
+    fn model(
+        &self,
+        variant: Option<&str>,
+        text: String,
+        settings: &[Setting],
+    ) -> Result<VehicleModel> {
+        let p = paths::resolve_with(&self.spec, variant, settings, &self.source)?;
         let name = self
             .path
             .file_stem()

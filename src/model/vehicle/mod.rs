@@ -73,10 +73,24 @@ pub fn parse_spec(text: &str, source: &str) -> Result<VehicleSpec> {
 /// templates and the element list with the variant's overrides applied
 /// ([`crate::model::params::expanded_spec`]). Parsed as if it were the file at `path` (relative
 /// paths inside it resolve the same way), it builds the same model.
-pub fn expanded_toml(path: &Path, variant: Option<&str>) -> Result<String> {
+/// `settings` ([`crate::model::paths`]) are written into it; a path the variant has not is
+/// refused.
+pub fn expanded_toml(
+    path: &Path,
+    variant: Option<&str>,
+    settings: &[super::paths::Setting],
+) -> Result<String> {
     let (_, spec) = read_spec(path)?;
     let source = path.display().to_string();
-    let expanded = super::params::expanded_spec(&spec, variant, &source)?;
+    super::paths::check_settings(&spec, &[variant], settings, &source)?;
+    let expanded = if settings.is_empty() {
+        super::params::expanded_spec(&spec, variant, &source)?
+    } else {
+        let applied = super::paths::apply(&spec, variant, settings, &source)?;
+        // Validated as the load validates it, errors naming the setting.
+        super::paths::resolve_with(&spec, variant, settings, &source)?;
+        applied.spec
+    };
     toml::to_string(&expanded).map_err(|e| {
         crate::Error::from(Invalid::new(
             source,

@@ -45,6 +45,7 @@
 //!  track        irregularity models, synthesis, streaming       uses signal
 //!  comfort      EN 12299 / ISO 2631 / Sperling accumulators     uses signal
 //!  signal       weighting filters, FFT, Welch PSD
+//!  study        distributions, designs, Sobol' indices, SRC     (no other module)
 //!  numeric      eigen solver, golden section, SIMD lanes, page buffers
 //!  error        the error types and the invalid-input record
 //! ```
@@ -66,6 +67,7 @@ pub mod model;
 pub mod numeric;
 pub mod signal;
 pub mod sim;
+pub mod study;
 pub mod track;
 
 pub use error::{Error, Invalid, Result};

@@ -100,7 +100,10 @@ fn scrambling_keeps_the_net() {
         let scrambled = design::sobol_scrambled(256, 64, seed).unwrap();
         for p in [&plain, &scrambled] {
             for a in 0..=8 {
-                assert!(box_counts(p, 0, 1, a, 8 - a).iter().all(|&c| c == 1), "a = {a}");
+                assert!(
+                    box_counts(p, 0, 1, a, 8 - a).iter().all(|&c| c == 1),
+                    "a = {a}"
+                );
             }
             for j in 0..64 {
                 assert!(box_counts(p, j, j, 8, 0).iter().all(|&c| c == 1), "dim {j}");

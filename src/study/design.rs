@@ -136,7 +136,10 @@ mod tests {
             assert_eq!(Design::parse(d.name(), "design").unwrap(), d);
         }
         let e = Design::parse("halton", "design").unwrap_err().to_string();
-        assert!(e.contains("design") && e.contains("halton") && e.contains("lhs"), "{e}");
+        assert!(
+            e.contains("design") && e.contains("halton") && e.contains("lhs"),
+            "{e}"
+        );
     }
 
     /// Empty designs are refused.

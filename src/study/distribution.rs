@@ -93,10 +93,20 @@ impl Distribution {
             };
         }
         let dist = match name {
-            "normal" => Distribution::Normal { mu: x[0], sigma: x[1] },
-            "lognormal" => Distribution::Lognormal { mu: x[0], sigma: x[1] },
+            "normal" => Distribution::Normal {
+                mu: x[0],
+                sigma: x[1],
+            },
+            "lognormal" => Distribution::Lognormal {
+                mu: x[0],
+                sigma: x[1],
+            },
             "uniform" => Distribution::Uniform { a: x[0], b: x[1] },
-            _ => Distribution::Triangular { a: x[0], c: x[1], b: x[2] },
+            _ => Distribution::Triangular {
+                a: x[0],
+                c: x[1],
+                b: x[2],
+            },
         };
         dist.check().map_err(invalid)?;
         Ok(dist)

@@ -6,6 +6,10 @@
 //! 1e-16 over the whole range, without a refinement step. The coefficients are the published
 //! ones (checked against the quantiles of `tests/study_distributions.rs`).
 
+// The coefficients are written with the paper's digits (more than an f64 holds) so that the
+// transcription can be checked against it line by line.
+#![allow(clippy::excessive_precision)]
+
 /// Split between the central and the tail approximations, in `|p − ½|`.
 const SPLIT1: f64 = 0.425;
 /// Split between the two tail approximations, in `r`.

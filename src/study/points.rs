@@ -11,7 +11,7 @@ impl Points {
     /// Points from row-major `values` of `dims` coordinates each (`values.len()` a multiple of
     /// `dims`, `dims ≥ 1`).
     pub(crate) fn from_values(dims: usize, values: Vec<f64>) -> Points {
-        debug_assert!(dims >= 1 && values.len() % dims == 0);
+        debug_assert!(dims >= 1 && values.len().is_multiple_of(dims));
         Points { dims, values }
     }
 

@@ -55,23 +55,31 @@ pub fn src<R: AsRef<[f64]>>(x: &[R], y: &[f64]) -> Result<Src> {
         return Err(Invalid::option(
             "samples",
             n,
-            format!("a regression on {k} parameters needs at least {} runs", k + 2),
+            format!(
+                "a regression on {k} parameters needs at least {} runs",
+                k + 2
+            ),
         )
         .into());
     }
-    if y.iter().chain(x.iter().flat_map(|r| r.as_ref())).any(|v| !v.is_finite()) {
+    if y.iter()
+        .chain(x.iter().flat_map(|r| r.as_ref()))
+        .any(|v| !v.is_finite())
+    {
         return Err(Invalid::option("outputs", "a non-finite value", "must be finite").into());
     }
     let (my, sy) = mean_std(y.iter().copied());
-    if !(sy > 0.0) {
-        return Err(Error::numerical("regression: the output is constant"));
+    if sy <= 0.0 || !sy.is_finite() {
+        return Err(Error::numerical(
+            "regression: the output is constant (or its spread overflows)",
+        ));
     }
     let mut z = DMatrix::zeros(n, k);
     for j in 0..k {
         let (m, s) = mean_std(x.iter().map(|r| r.as_ref()[j]));
-        if !(s > 0.0) {
+        if s <= 0.0 || !s.is_finite() {
             return Err(Error::numerical(format!(
-                "regression: parameter column {j} is constant"
+                "regression: parameter column {j} is constant (or its spread overflows)"
             )));
         }
         for (i, r) in x.iter().enumerate() {
@@ -81,7 +89,7 @@ pub fn src<R: AsRef<[f64]>>(x: &[R], y: &[f64]) -> Result<Src> {
     let ys = DVector::from_iterator(n, y.iter().map(|v| (v - my) / sy));
     let svd = z.clone().svd(true, true);
     let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
-    if !(smin > MIN_CONDITION_RATIO * smax) {
+    if smin <= MIN_CONDITION_RATIO * smax {
         return Err(Error::numerical(format!(
             "regression: the parameters are collinear (singular values {smin:e} to {smax:e})"
         )));

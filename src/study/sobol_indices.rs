@@ -203,8 +203,14 @@ mod tests {
             y.extend([a1[r], b1[r], a1[r], b1[r]]); // A, AB_1, AB_2, B
         }
         let s = analyze(&y, 2, 10, 1).unwrap();
-        assert!((s.st[0] - 1.0).abs() < 1e-12 && s.st[1].abs() < 1e-15, "{s:?}");
-        assert!((s.s1[0] - 1.0).abs() < 1e-12 && s.s1[1].abs() < 1e-15, "{s:?}");
+        assert!(
+            (s.st[0] - 1.0).abs() < 1e-12 && s.st[1].abs() < 1e-15,
+            "{s:?}"
+        );
+        assert!(
+            (s.s1[0] - 1.0).abs() < 1e-12 && s.s1[1].abs() < 1e-15,
+            "{s:?}"
+        );
         assert_eq!((s.base_rows, s.dropped_rows), (4, 0));
     }
 

@@ -167,9 +167,13 @@ mod tests {
         for (i, &(d, s, a, m)) in DIRECTIONS.iter().enumerate() {
             assert_eq!(d, i + 2);
             assert_eq!(m.len(), s as usize);
-            assert!(a < 1 << (s - 1).max(0), "dimension {d}");
+            assert!(a < 1 << (s - 1), "dimension {d}");
             for (k, &mk) in m.iter().enumerate() {
-                assert!(mk % 2 == 1 && mk < 1 << (k + 1), "dimension {d}, m_{}", k + 1);
+                assert!(
+                    mk % 2 == 1 && mk < 1 << (k + 1),
+                    "dimension {d}, m_{}",
+                    k + 1
+                );
             }
         }
     }

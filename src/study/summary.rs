@@ -54,7 +54,8 @@ impl Summary {
         } else {
             0.0
         };
-        let fraction = |f: fn(&f64) -> bool| values.iter().filter(|v| f(v)).count() as f64 / n as f64;
+        let fraction =
+            |f: fn(&f64) -> bool| values.iter().filter(|v| f(v)).count() as f64 / n as f64;
         Ok(Summary {
             count: n,
             mean,

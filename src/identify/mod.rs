@@ -23,7 +23,6 @@ pub mod lm;
 pub mod measure;
 pub mod output;
 pub mod problem;
-pub mod shim;
 pub mod stats;
 pub mod targets;
 

@@ -13,9 +13,9 @@
 //! The file's comments are not carried over (their derivations are of the old values).
 
 use super::Identified;
-use super::shim::{self as paths, Setting};
 use crate::error::{Invalid, Result};
 use crate::model::VehicleModel;
+use crate::model::paths::{self, Setting};
 
 /// The key path `path` in `v` (tables by key; lists by an entry's `name`, or by index).
 fn at_path<'a>(v: &'a mut toml::Value, path: &str) -> Option<&'a mut toml::Value> {

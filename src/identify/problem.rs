@@ -14,10 +14,10 @@ use rayon::prelude::*;
 
 use super::lm::{Evaluate, FreeParameter};
 use super::measure::{Measured, measure};
-use super::shim::{self as paths, Setting};
 use super::targets::{FreeSpec, Target};
 use crate::error::{Invalid, Result};
 use crate::model::VehicleModel;
+use crate::model::paths::{self, Setting};
 
 /// A free parameter resolved on the vehicle.
 #[derive(Debug, Clone, PartialEq)]
@@ -200,7 +200,7 @@ impl Problem {
         (0..self.variants.len())
             .into_par_iter()
             .map(|k| {
-                paths::from_text_set(
+                VehicleModel::from_text_set(
                     self.text.clone(),
                     &self.path,
                     self.variants[k].as_deref(),

@@ -9,6 +9,7 @@ mod frf;
 mod identify;
 mod model;
 mod modes;
+mod settings;
 mod simulate;
 mod spectrum;
 mod sweep;
@@ -189,6 +190,7 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("fmin_hz", "--fmin"),
     ("fmax_hz", "--fmax"),
     ("points", "--points"),
+    ("set", "--set"),
     ("free", "--free"),
     ("output", "--output"),
 ];

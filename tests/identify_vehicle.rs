@@ -267,3 +267,79 @@ fn updated_vehicle_file() {
         assert!((got / f - 1.0).abs() < 1e-6, "{variant:?}: {got} vs {f}");
     }
 }
+
+/// A mode named by its measured shape: the demonstrator's first symmetric bending sampled at
+/// seven sensors is matched to that mode with MAC 1 (to rounding), and a shape that is no mode
+/// (alternating signs at the seven sensors, with min_mac 0.99) is refused naming the target's shape and the best
+/// MAC; an FRF peak target (the first bending's peak of the mid-length accelerance) is met
+/// exactly at the file's values.
+#[test]
+fn mode_by_shape_and_frf_peak() {
+    let (text, path) = demonstrator();
+    let model = VehicleModel::from_text(text.clone(), &path, None).unwrap();
+    let m = &model.modes()[0];
+    let xs = [0.1, 0.5, 0.9, 1.3, 1.7, 2.1, 2.5];
+    let w: Vec<f64> = xs
+        .iter()
+        .map(|&x| {
+            let row = model.point_force_input(x, "x").unwrap();
+            row.iter().zip(m.shape.iter()).map(|(r, s)| s.re * r).sum()
+        })
+        .collect();
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let f = m.frequency_hz;
+    let h = |x: f64| {
+        let force = model.point_force_input(1.3, "x").unwrap();
+        let out = model.acceleration_output(1.3, "x").unwrap();
+        railride::linear::frf::force_response(model.system(), std::slice::from_ref(&out), &force, x)
+            [0]
+        .norm()
+    };
+    // The peak of a lightly damped mode lies within 0.01 % of its natural frequency.
+    let peak = (0..2001)
+        .map(|i| f * (0.999 + 0.000001 * i as f64))
+        .map(h)
+        .fold(0.0, f64::max);
+    let targets = format!(
+        "[[target]]\nkind = \"frequency\"\nsensors_m = [{}]\nshape = [{}]\nvalue = {f}\nsigma = 0.05\n\n\
+         [[target]]\nkind = \"frf_peak\"\nforce_at_m = 1.3\nresponse_at_m = 1.3\nfmin_hz = 6.0\nfmax_hz = 12.0\nfrequency_hz = {f}\nfrequency_sigma_hz = 0.05\nmagnitude = {peak}\nmagnitude_relative_sigma = 0.05\n",
+        list(&xs),
+        list(&w)
+    );
+    let id = fit(&targets, &[EI]);
+    let rows = &id.report.targets;
+    assert_eq!(
+        rows[0].mode.as_deref(),
+        Some("carbody bending 1 (symmetric)")
+    );
+    assert!(rows[0].mac.unwrap() > 1.0 - 1e-9, "{:?}", rows[0].mac);
+    // At the file's values every residual is small: the peak is at the natural frequency to
+    // within the damping's shift (f√(1 − 2ζ²), 4e-6 relative) and the grid's refinement.
+    for r in rows {
+        assert!(r.residual_start.abs() < 0.01, "{r:?}");
+    }
+    let t = format!(
+        "[[target]]\nkind = \"frequency\"\nsensors_m = [{}]\nshape = [1, -1, 1, -1, 1, -1, 1]\nvalue = {f}\nsigma = 0.05\nmin_mac = 0.99\n",
+        list(&xs)
+    );
+    let targets = Targets::parse(&t, "shape.toml", Path::new(".")).unwrap();
+    let e = identify_text(
+        text,
+        &path,
+        &targets,
+        &[free(EI)],
+        None,
+        &LmOptions::default(),
+    )
+    .unwrap_err();
+    let s = e.to_string();
+    assert!(
+        s.contains("shape.toml") && s.contains("target[0].shape") && s.contains("best MAC"),
+        "{s}"
+    );
+}

@@ -130,6 +130,15 @@ impl Problem {
                 )
                 .into());
             };
+            if first.integer {
+                return Err(Invalid::new(
+                    from,
+                    field,
+                    &f.path,
+                    "is a count (a whole number): a fit varies its parameters continuously",
+                )
+                .into());
+            }
             for (k, p) in found.iter().enumerate() {
                 if let Some(p) = p
                     && strict

@@ -20,6 +20,63 @@ pub const MAX_CURVE_BYTES: u64 = 64 << 20;
 /// curve is a few hundred to a few thousand points; 100 000 bounds the work of one evaluation.
 pub const MAX_CURVE_ROWS: usize = 100_000;
 
+/// The column names, for messages.
+const NAMES: [&str; 3] = ["frequency_hz", "magnitude", "phase_deg"];
+
+/// The row's fields as finite numbers (missing phase 0); `at` names a field of the row.
+fn numbers(fields: &[&str], source: &str, at: &dyn Fn(&str) -> String) -> Result<[f64; 3]> {
+    let mut values = [0.0; 3];
+    for (k, f) in fields.iter().enumerate() {
+        let v = f.parse::<f64>().map_err(|_| {
+            Invalid::new(
+                source,
+                at(NAMES[k]),
+                format!("`{}`", crate::error::shorten(f, 40)),
+                "must be a number",
+            )
+        })?;
+        if !v.is_finite() {
+            return Err(Invalid::new(source, at(NAMES[k]), v, "must be finite").into());
+        }
+        values[k] = v;
+    }
+    Ok(values)
+}
+
+/// A row's rules: frequency positive and above the row before's (`prev`), magnitude positive.
+fn check_row(
+    f: f64,
+    m: f64,
+    prev: Option<f64>,
+    source: &str,
+    at: &dyn Fn(&str) -> String,
+) -> Result<()> {
+    if f <= 0.0 {
+        return Err(Invalid::new(source, at(NAMES[0]), f, "must be > 0 Hz").into());
+    }
+    if let Some(prev) = prev
+        && f <= prev
+    {
+        return Err(Invalid::new(
+            source,
+            at(NAMES[0]),
+            f,
+            format!("frequencies must increase strictly (the row before is at {prev} Hz)"),
+        )
+        .into());
+    }
+    if m <= 0.0 {
+        return Err(Invalid::new(
+            source,
+            at(NAMES[1]),
+            m,
+            "must be > 0 (the fit compares the logarithms of the magnitudes)",
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// A measured frequency-response curve as read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeasuredCurve {
@@ -51,7 +108,6 @@ impl MeasuredCurve {
         let mut phases: Vec<f64> = Vec::new();
         let mut columns: Option<usize> = None;
         let mut seen_line = false;
-        const NAMES: [&str; 3] = ["frequency_hz", "magnitude", "phase_deg"];
         for (number, raw) in text.lines().enumerate() {
             let line = raw.trim();
             if line.is_empty() || line.starts_with('#') {
@@ -97,45 +153,9 @@ impl MeasuredCurve {
                 )
                 .into());
             }
-            let mut values = [0.0; 3];
-            for (k, f) in fields.iter().enumerate() {
-                let v = f.parse::<f64>().map_err(|_| {
-                    Invalid::new(
-                        source,
-                        at(NAMES[k]),
-                        format!("`{}`", crate::error::shorten(f, 40)),
-                        "must be a number",
-                    )
-                })?;
-                if !v.is_finite() {
-                    return Err(Invalid::new(source, at(NAMES[k]), v, "must be finite").into());
-                }
-                values[k] = v;
-            }
+            let values = numbers(&fields, source, &at)?;
             let [f, m, p] = values;
-            if f <= 0.0 {
-                return Err(Invalid::new(source, at(NAMES[0]), f, "must be > 0 Hz").into());
-            }
-            if let Some(&prev) = curve.frequency_hz.last()
-                && f <= prev
-            {
-                return Err(Invalid::new(
-                    source,
-                    at(NAMES[0]),
-                    f,
-                    format!("frequencies must increase strictly (the row before is at {prev} Hz)"),
-                )
-                .into());
-            }
-            if m <= 0.0 {
-                return Err(Invalid::new(
-                    source,
-                    at(NAMES[1]),
-                    m,
-                    "must be > 0 (the fit compares the logarithms of the magnitudes)",
-                )
-                .into());
-            }
+            check_row(f, m, curve.frequency_hz.last().copied(), source, &at)?;
             curve.frequency_hz.push(f);
             curve.magnitude.push(m);
             curve.line.push(number + 1);

@@ -283,6 +283,54 @@ fn chi2(r: &[f64]) -> f64 {
     r.iter().map(|v| v * v).sum()
 }
 
+/// An accepted step from `u` (residuals `r`, `χ²` `cost`, Jacobian `jac`): the trial point,
+/// its residuals and `χ²`, and the step's size; `λ` raised until one lowers `χ²` (`None` past
+/// 1e12) and lowered after it.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn damped_step(
+    counted: &Counted<'_>,
+    jac: &DMatrix<f64>,
+    u: &[f64],
+    r: &[f64],
+    cost: f64,
+    bounds: &[(f64, f64)],
+    lambda: &mut f64,
+    options: &LmOptions,
+) -> Result<Option<(Vec<f64>, Vec<f64>, f64, f64)>> {
+    let n = u.len();
+    let a = jac.transpose() * jac;
+    let g = jac.transpose() * DVector::from_column_slice(r);
+    let dmax = (0..n).map(|i| a[(i, i)]).fold(0.0, f64::max);
+    while *lambda <= 1e12 {
+        let mut m = a.clone();
+        for i in 0..n {
+            m[(i, i)] += *lambda * a[(i, i)].max(1e-12 * dmax).max(1e-300);
+        }
+        let Some(chol) = m.cholesky() else {
+            *lambda *= 10.0;
+            continue;
+        };
+        let delta = chol.solve(&(-&g));
+        let trial: Vec<f64> = (0..n)
+            .map(|i| (u[i] + delta[i]).clamp(bounds[i].0, bounds[i].1))
+            .collect();
+        let step = (0..n).map(|i| (trial[i] - u[i]).abs()).fold(0.0, f64::max);
+        if step <= options.step_tolerance {
+            return Ok(Some((trial, r.to_vec(), cost, step)));
+        }
+        match counted.eval(&trial) {
+            Ok(rt) if chi2(&rt) < cost => {
+                let c = chi2(&rt);
+                *lambda = (*lambda / 10.0).max(1e-12);
+                return Ok(Some((trial, rt, c, step)));
+            }
+            Err(e @ crate::Error::Invalid(_)) => return Err(e),
+            Ok(_) | Err(_) => *lambda *= 10.0,
+        }
+    }
+    Ok(None)
+}
+
 /// Fits `params` of `model` (see the module docs). The start values and bounds must have been
 /// validated ([`FreeParameter::validate`]). An error of the model at the start is returned; at
 /// a trial point, an error is taken as a failed step (smaller steps are tried) unless it is
@@ -316,40 +364,7 @@ pub fn fit(model: &dyn Evaluate, params: &[FreeParameter], options: &LmOptions) 
         }
         iterations += 1;
         let jac = counted.jacobian(&u, &r, options.forward_step, false)?;
-        let a = jac.transpose() * &jac;
-        let g = jac.transpose() * DVector::from_column_slice(&r);
-        let dmax = (0..n).map(|i| a[(i, i)]).fold(0.0, f64::max);
-        let mut accepted = None;
-        while lambda <= 1e12 {
-            let mut m = a.clone();
-            for i in 0..n {
-                m[(i, i)] += lambda * a[(i, i)].max(1e-12 * dmax).max(1e-300);
-            }
-            let Some(chol) = m.cholesky() else {
-                lambda *= 10.0;
-                continue;
-            };
-            let delta = chol.solve(&(-&g));
-            let trial: Vec<f64> = (0..n)
-                .map(|i| (u[i] + delta[i]).clamp(bounds[i].0, bounds[i].1))
-                .collect();
-            let step = (0..n).map(|i| (trial[i] - u[i]).abs()).fold(0.0, f64::max);
-            if step <= options.step_tolerance {
-                accepted = Some((trial, r.clone(), cost, step));
-                break;
-            }
-            match counted.eval(&trial) {
-                Ok(rt) if chi2(&rt) < cost => {
-                    let c = chi2(&rt);
-                    accepted = Some((trial, rt, c, step));
-                    lambda = (lambda / 10.0).max(1e-12);
-                    break;
-                }
-                Ok(_) => lambda *= 10.0,
-                Err(e @ crate::Error::Invalid(_)) => return Err(e),
-                Err(_) => lambda *= 10.0,
-            }
-        }
+        let accepted = damped_step(&counted, &jac, &u, &r, cost, &bounds, &mut lambda, options)?;
         let Some((trial, rt, c, step)) = accepted else {
             stop = Stop::NoProgress;
             break;

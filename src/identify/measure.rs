@@ -110,103 +110,122 @@ fn find_mode(
     source: &str,
     at: &str,
 ) -> Result<(usize, Option<f64>)> {
-    let modes = model.modes();
     match mode {
-        ModeRef::Class { label, order } => {
-            let mut of_class = Vec::new();
-            for (k, m) in modes.iter().enumerate() {
-                let hit = match label.as_str() {
-                    "carbody symmetric" => is_carbody(&m.class) && symmetric(model, m)?,
-                    "carbody antisymmetric" => is_carbody(&m.class) && !symmetric(model, m)?,
-                    _ => m.class.label() == *label,
-                };
-                if hit {
-                    of_class.push(k);
-                }
-            }
-            if of_class.is_empty() {
-                let mut labels: Vec<String> = Vec::new();
-                for m in modes {
-                    let l = m.class.label();
-                    if !labels.contains(&l) {
-                        labels.push(l);
-                    }
-                }
-                return Err(Invalid::new(
-                    source,
-                    format!("{at}.mode"),
-                    format!("{label:?}"),
-                    format!(
-                        "names no mode of variant {}; its modes are: {} (or the families `carbody symmetric`, `carbody antisymmetric`)",
-                        model.variant(),
-                        labels.join(", ")
-                    ),
-                )
-                .into());
-            }
-            match of_class.get(order - 1) {
-                Some(&k) => Ok((k, None)),
-                None => Err(Invalid::new(
-                    source,
-                    format!("{at}.order"),
-                    order,
-                    format!(
-                        "variant {} has {} mode(s) labelled {label:?}",
-                        model.variant(),
-                        of_class.len()
-                    ),
-                )
-                .into()),
-            }
-        }
+        ModeRef::Class { label, order } => by_class(model, label, *order, source, at),
         ModeRef::Shape {
             sensors_m,
             shape,
             min_mac,
-        } => {
-            for (k, &x) in sensors_m.iter().enumerate() {
-                let l = model.length_m();
-                if !(0.0..=l).contains(&x) {
-                    return Err(Invalid::new(
-                        source,
-                        format!("{at}.sensors_m[{k}]"),
-                        x,
-                        format!("must lie on the carbody, 0 <= x <= L = {l} m"),
-                    )
-                    .into());
-                }
-            }
-            let a =
-                DVector::from_iterator(shape.len(), shape.iter().map(|v| Complex::new(*v, 0.0)));
-            let mut best = (0, -1.0);
-            for (k, m) in modes.iter().enumerate() {
-                let w: Vec<Complex<f64>> = sensors_m
-                    .iter()
-                    .map(|&x| displacement(model, m, x))
-                    .collect::<Result<_>>()?;
-                let w = DVector::from_vec(w);
-                let num = w.dotc(&a).norm_sqr();
-                let den = w.dotc(&w).re * a.dotc(&a).re;
-                let mac = if den > 0.0 { num / den } else { 0.0 };
-                if mac > best.1 {
-                    best = (k, mac);
-                }
-            }
-            if best.1 < *min_mac {
-                return Err(Invalid::new(
-                    source,
-                    format!("{at}.shape"),
-                    format!("best MAC {:.3}", best.1.max(0.0)),
-                    format!(
-                        "no mode of variant {} matches the shape to min_mac = {min_mac}",
-                        model.variant()
-                    ),
-                )
-                .into());
-            }
-            Ok((best.0, Some(best.1)))
+        } => by_shape(model, sensors_m, shape, *min_mac, source, at),
+    }
+}
+
+/// The `order`-th mode of class (or family) `label`.
+fn by_class(
+    model: &VehicleModel,
+    label: &str,
+    order: usize,
+    source: &str,
+    at: &str,
+) -> Result<(usize, Option<f64>)> {
+    let modes = model.modes();
+    let mut of_class = Vec::new();
+    for (k, m) in modes.iter().enumerate() {
+        let hit = match label {
+            "carbody symmetric" => is_carbody(&m.class) && symmetric(model, m)?,
+            "carbody antisymmetric" => is_carbody(&m.class) && !symmetric(model, m)?,
+            _ => m.class.label() == *label,
+        };
+        if hit {
+            of_class.push(k);
         }
     }
+    if of_class.is_empty() {
+        let mut labels: Vec<String> = Vec::new();
+        for m in modes {
+            let l = m.class.label();
+            if !labels.contains(&l) {
+                labels.push(l);
+            }
+        }
+        return Err(Invalid::new(
+            source,
+            format!("{at}.mode"),
+            format!("{label:?}"),
+            format!(
+                "names no mode of variant {}; its modes are: {} (or the families `carbody symmetric`, `carbody antisymmetric`)",
+                model.variant(),
+                labels.join(", ")
+            ),
+        )
+        .into());
+    }
+    match of_class.get(order - 1) {
+        Some(&k) => Ok((k, None)),
+        None => Err(Invalid::new(
+            source,
+            format!("{at}.order"),
+            order,
+            format!(
+                "variant {} has {} mode(s) labelled {label:?}",
+                model.variant(),
+                of_class.len()
+            ),
+        )
+        .into()),
+    }
+}
+
+/// The mode of largest MAC with `shape` at `sensors_m` (at least `min_mac`).
+fn by_shape(
+    model: &VehicleModel,
+    sensors_m: &[f64],
+    shape: &[f64],
+    min_mac: f64,
+    source: &str,
+    at: &str,
+) -> Result<(usize, Option<f64>)> {
+    let modes = model.modes();
+    for (k, &x) in sensors_m.iter().enumerate() {
+        let l = model.length_m();
+        if !(0.0..=l).contains(&x) {
+            return Err(Invalid::new(
+                source,
+                format!("{at}.sensors_m[{k}]"),
+                x,
+                format!("must lie on the carbody, 0 <= x <= L = {l} m"),
+            )
+            .into());
+        }
+    }
+    let a = DVector::from_iterator(shape.len(), shape.iter().map(|v| Complex::new(*v, 0.0)));
+    let mut best = (0, -1.0);
+    for (k, m) in modes.iter().enumerate() {
+        let w: Vec<Complex<f64>> = sensors_m
+            .iter()
+            .map(|&x| displacement(model, m, x))
+            .collect::<Result<_>>()?;
+        let w = DVector::from_vec(w);
+        let num = w.dotc(&a).norm_sqr();
+        let den = w.dotc(&w).re * a.dotc(&a).re;
+        let mac = if den > 0.0 { num / den } else { 0.0 };
+        if mac > best.1 {
+            best = (k, mac);
+        }
+    }
+    if best.1 < min_mac {
+        return Err(Invalid::new(
+            source,
+            format!("{at}.shape"),
+            format!("best MAC {:.3}", best.1.max(0.0)),
+            format!(
+                "no mode of variant {} matches the shape to min_mac = {min_mac}",
+                model.variant()
+            ),
+        )
+        .into());
+    }
+    Ok((best.0, Some(best.1)))
 }
 
 fn accelerance(
@@ -275,6 +294,15 @@ pub fn measure(model: &VehicleModel, target: &Target, source: &str) -> Result<Me
                 mac,
             })
         }
+        Quantity::FrfPeak { .. } | Quantity::FrfCurve { .. } => frf(model, target, source),
+    }
+}
+
+/// The model's side of an FRF target (peak or curve).
+fn frf(model: &VehicleModel, target: &Target, source: &str) -> Result<Measured> {
+    let at = target.field.as_str();
+    let mut values = Vec::new();
+    match &target.quantity {
         Quantity::FrfPeak {
             force_at_m,
             response_at_m,
@@ -299,45 +327,35 @@ pub fn measure(model: &VehicleModel, target: &Target, source: &str) -> Result<Me
                     ),
                 });
             };
-            Ok(Measured {
-                values: vec![
-                    value(
-                        "peak_frequency_hz",
-                        None,
-                        frequency_hz[0],
-                        p.frequency_hz,
-                        frequency_hz[1],
-                    ),
-                    value(
-                        "peak_magnitude",
-                        Some(p.frequency_hz),
-                        magnitude[0],
-                        p.magnitude,
-                        magnitude[1],
-                    ),
-                ],
-                mode: None,
-                mac: None,
-            })
+            let [f, sf] = *frequency_hz;
+            let [m, sm] = *magnitude;
+            values.push(value("peak_frequency_hz", None, f, p.frequency_hz, sf));
+            values.push(value(
+                "peak_magnitude",
+                Some(p.frequency_hz),
+                m,
+                p.magnitude,
+                sm,
+            ));
         }
         Quantity::FrfCurve {
             force_at_m,
             response_at_m,
             curve,
-            magnitude_relative_sigma,
+            magnitude_relative_sigma: rel,
             phase_sigma_deg,
             ..
         } => {
             let h = accelerance(model, *force_at_m, *response_at_m, at, source)?;
-            let mut values = Vec::with_capacity(curve.frequency_hz.len() * 2);
             for (i, &f) in curve.frequency_hz.iter().enumerate() {
                 let z = h(f);
+                let measured = curve.magnitude[i].ln();
                 values.push(value(
                     "ln_magnitude",
                     Some(f),
-                    curve.magnitude[i].ln(),
+                    measured,
                     z.norm().ln(),
-                    *magnitude_relative_sigma,
+                    *rel,
                 ));
                 if let (Some(s), Some(p)) = (phase_sigma_deg, &curve.phase_deg) {
                     let model_deg = z.arg().to_degrees();
@@ -346,11 +364,12 @@ pub fn measure(model: &VehicleModel, target: &Target, source: &str) -> Result<Me
                     values.push(value("phase_deg", Some(f), p[i], p[i] + d, *s));
                 }
             }
-            Ok(Measured {
-                values,
-                mode: None,
-                mac: None,
-            })
         }
+        Quantity::Frequency { .. } | Quantity::Damping { .. } => {}
     }
+    Ok(Measured {
+        values,
+        mode: None,
+        mac: None,
+    })
 }

@@ -277,7 +277,41 @@ pub fn identify_text(
     let fit = lm::fit(&problem, &params, options)?;
     let measured_end = problem.measure(&fit.x)?;
     let statistics = stats::statistics(&fit, &params);
-    let parameters = problem
+    let parameters = parameter_reports(&problem, &fit, &statistics);
+    let validation = match validate {
+        None => None,
+        Some(v) => Some(validation(text, vehicle, &problem, &fit, v)?),
+    };
+    let derived = derived(&problem, &start, &fit.x)?;
+    let report = Report {
+        derived,
+        vehicle: vehicle.display().to_string(),
+        targets_file: targets.source.clone(),
+        description: targets.description.clone(),
+        parameters,
+        targets: target_rows(&problem.targets, &measured_start, &measured_end),
+        statistics,
+        chi2_start: fit.chi2_start,
+        chi2: fit.chi2,
+        iterations: fit.iterations,
+        // The fit's, and the report's: the targets and the derived values before and after.
+        evaluations: fit.evaluations + 4,
+        stop: fit.stop,
+        validation,
+    };
+    Ok(Identified {
+        report,
+        problem,
+        fit,
+    })
+}
+
+fn parameter_reports(
+    problem: &Problem,
+    fit: &Fit,
+    statistics: &Statistics,
+) -> Vec<ParameterReport> {
+    problem
         .free
         .iter()
         .enumerate()
@@ -304,56 +338,66 @@ pub fn identify_text(
                     .collect(),
             }
         })
+        .collect()
+}
+
+/// The `--validate` targets `v` at the file's values and at the identified ones.
+fn validation(
+    text: String,
+    vehicle: &Path,
+    problem: &Problem,
+    fit: &Fit,
+    v: &Targets,
+) -> Result<Validation> {
+    let free: Vec<(FreeSpec, String, String)> = problem
+        .free
+        .iter()
+        .map(|f| {
+            (
+                FreeSpec {
+                    path: f.parameter.name.clone(),
+                    lo: None,
+                    hi: None,
+                    scale: None,
+                },
+                v.source.clone(),
+                "free".to_string(),
+            )
+        })
         .collect();
-    let validation = match validate {
-        None => None,
-        Some(v) => {
-            let free: Vec<(FreeSpec, String, String)> = problem
-                .free
-                .iter()
-                .map(|f| {
-                    (
-                        FreeSpec {
-                            path: f.parameter.name.clone(),
-                            lo: None,
-                            hi: None,
-                            scale: None,
-                        },
-                        v.source.clone(),
-                        "free".to_string(),
-                    )
-                })
-                .collect();
-            let other = Problem::new(text, vehicle, &v.source, v.targets.clone(), &free, false)?;
-            let value = |name: &str| {
-                problem
-                    .free
-                    .iter()
-                    .position(|f| f.parameter.name == name)
-                    .map(|k| fit.x[k])
-            };
-            let x_start: Vec<f64> = other.free.iter().map(|f| f.parameter.start).collect();
-            let x_end: Vec<f64> = other
-                .free
-                .iter()
-                .map(|f| value(&f.parameter.name).unwrap_or(f.parameter.start))
-                .collect();
-            let s = other.measure(&x_start)?;
-            let e = other.measure(&x_end)?;
-            let rows = target_rows(&other.targets, &s, &e);
-            let chi2 = rows.iter().map(|r| r.residual * r.residual).sum();
-            Some(Validation {
-                file: v.source.clone(),
-                targets: rows,
-                chi2,
-            })
-        }
+    let other = Problem::new(text, vehicle, &v.source, v.targets.clone(), &free, false)?;
+    let value = |name: &str| {
+        problem
+            .free
+            .iter()
+            .position(|f| f.parameter.name == name)
+            .map(|k| fit.x[k])
     };
+    let x_start: Vec<f64> = other.free.iter().map(|f| f.parameter.start).collect();
+    let x_end: Vec<f64> = other
+        .free
+        .iter()
+        .map(|f| value(&f.parameter.name).unwrap_or(f.parameter.start))
+        .collect();
+    let s = other.measure(&x_start)?;
+    let e = other.measure(&x_end)?;
+    let rows = target_rows(&other.targets, &s, &e);
+    let chi2 = rows.iter().map(|r| r.residual * r.residual).sum();
+    Ok(Validation {
+        file: v.source.clone(),
+        targets: rows,
+        chi2,
+    })
+}
+
+/// The bars' anchorage and effective stiffness in each variant, at `start` and at `x`, where
+/// they changed.
+fn derived(problem: &Problem, start: &[f64], x: &[f64]) -> Result<Vec<DerivedReport>> {
     let mut derived = Vec::new();
     for (k, (a, b)) in problem
-        .models(&start)?
+        .models(start)?
         .iter()
-        .zip(problem.models(&fit.x)?.iter())
+        .zip(problem.models(x)?.iter())
         .enumerate()
     {
         if let (Some(a), Some(b)) = (a.bars(), b.bars()) {
@@ -382,25 +426,5 @@ pub fn identify_text(
             }
         }
     }
-    let report = Report {
-        derived,
-        vehicle: vehicle.display().to_string(),
-        targets_file: targets.source.clone(),
-        description: targets.description.clone(),
-        parameters,
-        targets: target_rows(&problem.targets, &measured_start, &measured_end),
-        statistics,
-        chi2_start: fit.chi2_start,
-        chi2: fit.chi2,
-        iterations: fit.iterations,
-        // The fit's, and the report's: the targets and the derived values before and after.
-        evaluations: fit.evaluations + 4,
-        stop: fit.stop,
-        validation,
-    };
-    Ok(Identified {
-        report,
-        problem,
-        fit,
-    })
+    Ok(derived)
 }

@@ -107,74 +107,9 @@ impl Problem {
             .collect::<Result<Vec<_>>>()?;
         let mut resolved = Vec::new();
         for (f, from, field) in free {
-            let found: Vec<Option<&paths::Parameter>> = lists
-                .iter()
-                .map(|l| l.iter().find(|p| p.path == f.path))
-                .collect();
-            let Some(first) = found.iter().flatten().next() else {
-                if !strict {
-                    continue;
-                }
-                let mut all: Vec<&str> = lists.iter().flatten().map(|p| p.path.as_str()).collect();
-                all.sort_by_key(|p| (distance(p, &f.path), *p));
-                all.dedup();
-                return Err(Invalid::new(
-                    from,
-                    field,
-                    &f.path,
-                    format!(
-                        "is not a numeric parameter of {vehicle} in the targets' variants ({}); closest: {}",
-                        variants.iter().map(|v| v.as_deref().unwrap_or("base")).collect::<Vec<_>>().join(", "),
-                        all.iter().take(4).copied().collect::<Vec<_>>().join(", ")
-                    ),
-                )
-                .into());
-            };
-            if first.integer {
-                return Err(Invalid::new(
-                    from,
-                    field,
-                    &f.path,
-                    "is a count (a whole number): a fit varies its parameters continuously",
-                )
-                .into());
-            }
-            for (k, p) in found.iter().enumerate() {
-                if let Some(p) = p
-                    && strict
-                    && p.value != first.value
-                {
-                    return Err(Invalid::new(
-                        from,
-                        field,
-                        &f.path,
-                        format!(
-                            "has different values in the targets' variants ({} in {}, {} in {}): a shared free parameter must start from one value",
-                            first.value,
-                            variants[found.iter().position(Option::is_some).unwrap_or(0)].as_deref().unwrap_or("base"),
-                            p.value,
-                            variants[k].as_deref().unwrap_or("base"),
-                        ),
-                    )
-                    .into());
-                }
-            }
-            let (lo, hi) = f.bounds();
-            let parameter = FreeParameter {
-                name: f.path.clone(),
-                start: first.value,
-                lo,
-                hi,
-                scale: f.scale(),
-            };
-            if strict {
-                parameter.validate(from, field)?;
-            }
-            resolved.push(Free {
-                parameter,
-                unit: first.unit.to_string(),
-                variants: found.iter().map(Option::is_some).collect(),
-            });
+            resolved.extend(resolve_free(
+                f, from, field, &lists, &variants, &vehicle, strict,
+            )?);
         }
         Ok(Problem {
             text,
@@ -254,4 +189,85 @@ impl Evaluate for Problem {
             .flat_map(|m| m.values.iter().map(|v| v.residual))
             .collect())
     }
+}
+
+/// `f` (from `from` at `field`) on the parameter lists of the targets' `variants`; `None` when
+/// no variant has it and not `strict`.
+fn resolve_free(
+    f: &FreeSpec,
+    from: &str,
+    field: &str,
+    lists: &[Vec<paths::Parameter>],
+    variants: &[Option<String>],
+    vehicle: &str,
+    strict: bool,
+) -> Result<Option<Free>> {
+    let found: Vec<Option<&paths::Parameter>> = lists
+        .iter()
+        .map(|l| l.iter().find(|p| p.path == f.path))
+        .collect();
+    let Some(first) = found.iter().flatten().next() else {
+        if !strict {
+            return Ok(None);
+        }
+        let mut all: Vec<&str> = lists.iter().flatten().map(|p| p.path.as_str()).collect();
+        all.sort_by_key(|p| (distance(p, &f.path), *p));
+        all.dedup();
+        return Err(Invalid::new(
+            from,
+            field,
+            &f.path,
+            format!(
+                "is not a numeric parameter of {vehicle} in the targets' variants ({}); closest: {}",
+                variants.iter().map(|v| v.as_deref().unwrap_or("base")).collect::<Vec<_>>().join(", "),
+                all.iter().take(4).copied().collect::<Vec<_>>().join(", ")
+            ),
+        )
+        .into());
+    };
+    if first.integer {
+        return Err(Invalid::new(
+            from,
+            field,
+            &f.path,
+            "is a count (a whole number): a fit varies its parameters continuously",
+        )
+        .into());
+    }
+    for (k, p) in found.iter().enumerate() {
+        if let Some(p) = p
+            && strict
+            && p.value != first.value
+        {
+            return Err(Invalid::new(
+                from,
+                field,
+                &f.path,
+                format!(
+                    "has different values in the targets' variants ({} in {}, {} in {}): a shared free parameter must start from one value",
+                    first.value,
+                    variants[found.iter().position(Option::is_some).unwrap_or(0)].as_deref().unwrap_or("base"),
+                    p.value,
+                    variants[k].as_deref().unwrap_or("base"),
+                ),
+            )
+            .into());
+        }
+    }
+    let (lo, hi) = f.bounds();
+    let parameter = FreeParameter {
+        name: f.path.clone(),
+        start: first.value,
+        lo,
+        hi,
+        scale: f.scale(),
+    };
+    if strict {
+        parameter.validate(from, field)?;
+    }
+    Ok(Some(Free {
+        parameter,
+        unit: first.unit.to_string(),
+        variants: found.iter().map(Option::is_some).collect(),
+    }))
 }

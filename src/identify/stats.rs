@@ -117,33 +117,7 @@ pub fn statistics(fit: &Fit, params: &[FreeParameter]) -> Statistics {
     };
     let singular = rank < n || condition_number > CONDITION_LIMIT || !condition_number.is_finite();
     if singular && m >= n && n > 0 {
-        let combo = weakest
-            .map(|v| {
-                let mut terms: Vec<(f64, usize)> = v
-                    .iter()
-                    .copied()
-                    .zip(0..)
-                    .filter(|(c, _)| c.abs() > 0.05)
-                    .collect();
-                terms.sort_by(|a, b| b.0.abs().total_cmp(&a.0.abs()));
-                let sign = if terms.first().is_some_and(|t| t.0 < 0.0) {
-                    -1.0
-                } else {
-                    1.0
-                };
-                terms
-                    .iter()
-                    .map(|(c, k)| {
-                        let var = match params[*k].scale {
-                            Scale::Log => format!("ln({})", names[*k]),
-                            Scale::Linear => names[*k].to_string(),
-                        };
-                        format!("{:+.2}·{var}", sign * c)
-                    })
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            })
-            .unwrap_or_default();
+        let combo = weakest.map(|v| combination(&v, params)).unwrap_or_default();
         warnings.push(format!(
             "not identifiable: the normal matrix JᵀJ is near-singular (condition number {condition_number:.3e} > {CONDITION_LIMIT:e}, rank {rank} of {n}): the targets do not determine the combination {combo} (scaled); standard errors are not given"
         ));
@@ -161,44 +135,7 @@ pub fn statistics(fit: &Fit, params: &[FreeParameter]) -> Statistics {
         warnings,
     };
     if !singular && n > 0 {
-        let normal = scaled.transpose() * &scaled;
-        if let Some(inv) = normal.clone().try_inverse() {
-            // C_u = S⁻¹ (J_sᵀ J_s)⁻¹ S⁻¹.
-            let cov = DMatrix::from_fn(n, n, |a, b| inv[(a, b)] / (norms[a] * norms[b]));
-            let se_u: Vec<f64> = (0..n).map(|a| cov[(a, a)].max(0.0).sqrt()).collect();
-            let corr: Vec<Vec<f64>> = (0..n)
-                .map(|a| (0..n).map(|b| cov[(a, b)] / (se_u[a] * se_u[b])).collect())
-                .collect();
-            for a in 0..n {
-                for b in a + 1..n {
-                    if corr[a][b].abs() > CORRELATION_LIMIT {
-                        out.warnings.push(format!(
-                            "poorly identifiable: {} and {} are correlated {:+.4} (|ρ| > {CORRELATION_LIMIT}): the targets mostly determine a combination of them",
-                            names[a], names[b], corr[a][b]
-                        ));
-                    }
-                }
-            }
-            let se: Vec<f64> = (0..n)
-                .map(|a| match params[a].scale {
-                    Scale::Log => fit.x[a] * se_u[a],
-                    Scale::Linear => se_u[a],
-                })
-                .collect();
-            let interval: Vec<[f64; 2]> = (0..n)
-                .map(|a| {
-                    let p = &params[a];
-                    [
-                        p.to_x(fit.u[a] - Z95 * se_u[a]),
-                        p.to_x(fit.u[a] + Z95 * se_u[a]),
-                    ]
-                })
-                .collect();
-            out.standard_error = Some(se);
-            out.standard_error_u = Some(se_u);
-            out.interval95 = Some(interval);
-            out.correlation = Some(corr);
-        }
+        covariance(&mut out, fit, params, &scaled, &norms);
     }
     for (k, &b) in fit.at_bound.iter().enumerate() {
         if b {
@@ -226,4 +163,82 @@ pub fn statistics(fit: &Fit, params: &[FreeParameter]) -> Statistics {
         ));
     }
     out
+}
+
+/// The combination of fit variables a right singular vector `v` stands for, e.g.
+/// `+0.71·ln(k) +0.71·ln(m)` (components below 0.05 left out, the largest positive).
+fn combination(v: &[f64], params: &[FreeParameter]) -> String {
+    let mut terms: Vec<(f64, usize)> = v
+        .iter()
+        .copied()
+        .zip(0..)
+        .filter(|(c, _)| c.abs() > 0.05)
+        .collect();
+    terms.sort_by(|a, b| b.0.abs().total_cmp(&a.0.abs()));
+    let sign = if terms.first().is_some_and(|t| t.0 < 0.0) {
+        -1.0
+    } else {
+        1.0
+    };
+    terms
+        .iter()
+        .map(|(c, k)| {
+            let var = match params[*k].scale {
+                Scale::Log => format!("ln({})", params[*k].name),
+                Scale::Linear => params[*k].name.to_string(),
+            };
+            format!("{:+.2}·{var}", sign * c)
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Standard errors, intervals and correlations from the column-scaled Jacobian `scaled`
+/// (column norms `norms`), with the correlation warnings, into `out`.
+fn covariance(
+    out: &mut Statistics,
+    fit: &Fit,
+    params: &[FreeParameter],
+    scaled: &DMatrix<f64>,
+    norms: &[f64],
+) {
+    let n = params.len();
+    let normal = scaled.transpose() * scaled;
+    if let Some(inv) = normal.clone().try_inverse() {
+        // C_u = S⁻¹ (J_sᵀ J_s)⁻¹ S⁻¹.
+        let cov = DMatrix::from_fn(n, n, |a, b| inv[(a, b)] / (norms[a] * norms[b]));
+        let se_u: Vec<f64> = (0..n).map(|a| cov[(a, a)].max(0.0).sqrt()).collect();
+        let corr: Vec<Vec<f64>> = (0..n)
+            .map(|a| (0..n).map(|b| cov[(a, b)] / (se_u[a] * se_u[b])).collect())
+            .collect();
+        for a in 0..n {
+            for b in a + 1..n {
+                if corr[a][b].abs() > CORRELATION_LIMIT {
+                    out.warnings.push(format!(
+                        "poorly identifiable: {} and {} are correlated {:+.4} (|ρ| > {CORRELATION_LIMIT}): the targets mostly determine a combination of them",
+                        params[a].name, params[b].name, corr[a][b]
+                    ));
+                }
+            }
+        }
+        let se: Vec<f64> = (0..n)
+            .map(|a| match params[a].scale {
+                Scale::Log => fit.x[a] * se_u[a],
+                Scale::Linear => se_u[a],
+            })
+            .collect();
+        let interval: Vec<[f64; 2]> = (0..n)
+            .map(|a| {
+                let p = &params[a];
+                [
+                    p.to_x(fit.u[a] - Z95 * se_u[a]),
+                    p.to_x(fit.u[a] + Z95 * se_u[a]),
+                ]
+            })
+            .collect();
+        out.standard_error = Some(se);
+        out.standard_error_u = Some(se_u);
+        out.interval95 = Some(interval);
+        out.correlation = Some(corr);
+    }
 }

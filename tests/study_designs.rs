@@ -151,3 +151,40 @@ fn random_design_is_uniform() {
     let low = v.iter().filter(|&&u| u < 0.25).count() as f64 / v.len() as f64;
     assert!((low - 0.25).abs() < 4.0 * 0.00306, "{low}");
 }
+
+/// Random and Sobol' designs are prefix-stable (a study may grow its sample and keep its runs);
+/// a Latin hypercube is not, as its strata depend on n.
+#[test]
+fn random_and_sobol_designs_are_prefix_stable() {
+    for design in [Design::Random, Design::Sobol] {
+        let small = unit_points(design, 100, 6, 4).unwrap();
+        let large = unit_points(design, 1000, 6, 4).unwrap();
+        assert_eq!(small.values(), &large.values()[..600], "{design}");
+    }
+    let small = unit_points(Design::Lhs, 100, 6, 4).unwrap();
+    let large = unit_points(Design::Lhs, 1000, 6, 4).unwrap();
+    assert_ne!(small.values(), &large.values()[..600]);
+}
+
+/// The study layer has no knowledge of vehicles: its files import nothing of the crate but
+/// `error` and `numeric` (and each other), as the crate docs' layer table says.
+#[test]
+fn study_uses_only_error_and_numeric() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/study");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (k, _) in text.match_indices("crate::") {
+            let rest = &text[k + "crate::".len()..];
+            let allowed = [
+                "{Error", "{Invalid", "Error", "Invalid", "Result", "error", "numeric",
+            ];
+            assert!(
+                allowed.iter().any(|a| rest.starts_with(a)),
+                "{}: imports crate::{}",
+                path.display(),
+                &rest[..rest.len().min(30)]
+            );
+        }
+    }
+}

@@ -1,8 +1,9 @@
 //! Designs on the unit hypercube: independent random points, Latin hypercubes and Sobol' points,
 //! the same for a seed on every machine.
 //!
-//! A design's points lie strictly inside (0, 1)^d, so that every distribution's quantile of
-//! every coordinate is finite ([`super::Distribution::quantile`]).
+//! A design's coordinates lie in [2^-53, 1 − 2^-53], strictly inside (0, 1), so that every
+//! distribution's quantile of every coordinate is finite ([`super::Distribution::quantile`]
+//! checks its parameters at both ends).
 //!
 //! - [`random`]: independent uniform points (plain Monte Carlo), drawn row by row;
 //! - [`lhs`]: a Latin hypercube (McKay, Beckman & Conover 1979): in each dimension the `n`
@@ -12,13 +13,15 @@
 //! - [`sobol_scrambled`]: scrambled Sobol' points (see [`super::sobol_sequence`]), and
 //!   [`sobol`], the unscrambled sequence itself (from the origin, so on the boundary; not a
 //!   study design).
+//!
+//! **Sharding.** Generate the whole design once and split its rows: a point depends on its
+//! index, the seed and the dimensions, never on how the rows are shared out. The random and
+//! Sobol' designs are also prefix-stable (the first `n` points of a larger design are the design
+//! of `n` points); a Latin hypercube is not (its strata depend on `n`).
 
 use super::points::Points;
-use super::rng::{Stream, below, generator, open_unit};
+use super::rng::{Stream, UNIT_MAX, UNIT_MIN, below, generator, open_unit};
 use crate::{Invalid, Result};
-
-/// The largest `f64` below 1.
-const BELOW_ONE: f64 = 1.0 - f64::EPSILON / 2.0;
 
 pub use super::sobol_sequence::{MAX_DIMENSIONS, MAX_POINTS, sobol, sobol_scrambled};
 
@@ -118,8 +121,10 @@ pub fn lhs(n: usize, d: usize, seed: u64) -> Result<Points> {
             strata.swap(i, k);
         }
         for (i, &s) in strata.iter().enumerate() {
-            // (n − 1 + u)/n can round to 1 when u is within an ulp of 1: keep it inside.
-            values[i * d + j] = ((s as f64 + open_unit(&mut rng)) / n as f64).min(BELOW_ONE);
+            // (n − 1 + u)/n can round up and u/n fall below 2^-53: keep to the designs' range
+            // (inside the point's stratum either way).
+            let u = (s as f64 + open_unit(&mut rng)) / n as f64;
+            values[i * d + j] = u.clamp(UNIT_MIN, UNIT_MAX);
         }
     }
     Ok(Points::from_values(d, values))

@@ -6,6 +6,7 @@
 //! stratification in the parameters.
 
 use super::normal::inverse_normal;
+use super::rng::{UNIT_MAX, UNIT_MIN};
 use crate::{Invalid, Result};
 
 /// The probability distribution of one parameter.
@@ -52,7 +53,7 @@ const FORMS: &str =
 
 /// The smallest and largest unit values a design gives (2^-53 and 1 − 2^-53): the quantiles
 /// there must be finite.
-const U_EXTREMES: [f64; 2] = [1.0 / (1u64 << 53) as f64, 1.0 - 1.0 / (1u64 << 53) as f64];
+const U_EXTREMES: [f64; 2] = [UNIT_MIN, UNIT_MAX];
 
 impl Distribution {
     /// The distribution written `text` (spaces around the name and the numbers allowed), for

@@ -32,10 +32,21 @@ pub(crate) fn generator(seed: u64, stream: Stream) -> ChaCha12Rng {
     rng
 }
 
-/// A uniform number in the open interval (0, 1): the top 53 bits of the next `u64`, plus half
-/// a step (so neither 0 nor 1 is drawn, and every quantile is finite).
+/// The smallest unit value a design gives, 2^-53.
+pub(crate) const UNIT_MIN: f64 = 1.0 / (1u64 << 53) as f64;
+/// The largest unit value a design gives, 1 − 2^-53.
+pub(crate) const UNIT_MAX: f64 = 1.0 - UNIT_MIN;
+
+/// A uniform number in [2^-53, 1 − 2^-53], inside the open interval (0, 1) (so every quantile
+/// is finite): the centre of one of 2^52 equal cells, from the top 52 bits of the next `u64`.
 pub(crate) fn open_unit(rng: &mut ChaCha12Rng) -> f64 {
-    ((rng.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+    unit_from_bits(rng.next_u64())
+}
+
+/// `(⌊x / 2^12⌋ + ½)·2^-52`: exact in an `f64` (53 significant bits), so the largest is
+/// 1 − 2^-53, not rounded up to 1 (as the top 53 bits plus a half would be).
+fn unit_from_bits(x: u64) -> f64 {
+    ((x >> 12) as f64 + 0.5) * (1.0 / (1u64 << 52) as f64)
 }
 
 /// A uniform integer in `0..n` (`n ≥ 1`), without bias: rejection of the incomplete last
@@ -78,13 +89,16 @@ mod tests {
         }
     }
 
-    /// `open_unit` never returns 0 or 1.
+    /// The extreme bits map to exactly 2^-53 and 1 − 2^-53; draws stay inside.
     #[test]
     fn open_unit_is_open() {
+        assert_eq!(unit_from_bits(0), UNIT_MIN);
+        assert_eq!(unit_from_bits(u64::MAX), UNIT_MAX);
+        assert!(UNIT_MAX < 1.0);
         let mut rng = generator(3, Stream::Random);
         for _ in 0..10_000 {
             let u = open_unit(&mut rng);
-            assert!(u > 0.0 && u < 1.0);
+            assert!((UNIT_MIN..=UNIT_MAX).contains(&u));
         }
     }
 }

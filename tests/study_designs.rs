@@ -54,7 +54,8 @@ fn first_points_match_joe_kuo() {
 /// All 64 embedded dimensions against the published points, exactly: points 0–16 (the Gray-code
 /// walk) and points 2^k − 1 for k = 5…10, whose coordinates are the direction numbers `v_k`
 /// themselves (so the initial numbers of every dimension, degree up to 9, and the recurrence
-/// beyond them, are each checked).
+/// beyond them, are each checked). Checked once by hand beyond this test: the whole 1024 × 64
+/// matrix equals scipy 1.17.1's `qmc.Sobol(d=64, scramble=False).random(1024)` exactly.
 #[test]
 fn all_64_dimensions_match_joe_kuo() {
     let p = design::sobol(1024, 64).unwrap();

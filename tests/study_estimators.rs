@@ -312,3 +312,48 @@ fn summary_of_normal_draws() {
     assert!((s.fraction_positive - 0.691_462).abs() < 1e-3, "{s:?}");
     assert!((s.fraction_positive + s.fraction_negative - 1.0).abs() < 1e-12);
 }
+
+/// SALib itself on the same outputs: the Ishigami outputs of this crate's Saltelli sample
+/// (scrambled Sobol' base, N = 256, seed 7), written out and given to SALib 1.6.0's
+/// `sobol.analyze(calc_second_order=False)` (numpy 2.4.6) once, by hand; its point estimates
+/// are copied here. Ours agree to 1e-12 (the same sums in another order over 1280 O(1) terms,
+/// ~1e-14, and `sin` may differ by an ulp between machines). The intervals come from different
+/// random resamples, so they are compared in distribution: the mean of our half-widths over
+/// 200 bootstrap seeds is within 4 standard errors of the mean of SALib's over its seeds 1–200
+/// (each mean's sd is its seeds' sd/√200, ≈ 0.0006, so the tolerance is 4·√2·sd/√200).
+#[test]
+fn point_estimates_and_intervals_match_salib() {
+    let salib_s1 = [0.3140774724713695, 0.4262697951545456, 0.025068435705545247];
+    let salib_st = [0.5092894254346543, 0.44576997947606156, 0.24322300290166624];
+    let salib_conf_mean = [0.1173, 0.11401, 0.11169, 0.14347, 0.07571, 0.05698];
+    let salib_conf_sd = [0.00826, 0.00799, 0.00807, 0.01078, 0.00538, 0.00423];
+    let inputs = ishigami_inputs();
+    let unit = saltelli::sample(Design::Sobol, 256, 3, 7).unwrap();
+    let y: Vec<f64> = unit
+        .iter()
+        .map(|u| ishigami(&u.iter().map(|u| inputs[0].quantile(*u)).collect::<Vec<_>>()))
+        .collect();
+    let mut conf_sum = [0.0; 6];
+    for seed in 0..200 {
+        let s = saltelli::analyze(&y, 3, DEFAULT_RESAMPLES, seed).unwrap();
+        for i in 0..3 {
+            assert!((s.s1[i] - salib_s1[i]).abs() < 1e-12, "S1 {i}: {}", s.s1[i]);
+            assert!((s.st[i] - salib_st[i]).abs() < 1e-12, "ST {i}: {}", s.st[i]);
+            conf_sum[i] += s.s1_conf[i];
+            conf_sum[i + 3] += s.st_conf[i];
+        }
+    }
+    for k in 0..6 {
+        let ours = conf_sum[k] / 200.0;
+        eprintln!(
+            "half-width {k}: ours {ours:.5}, SALib {:.5}",
+            salib_conf_mean[k]
+        );
+        let tol = 4.0 * 2f64.sqrt() * salib_conf_sd[k] / 200f64.sqrt();
+        assert!(
+            (ours - salib_conf_mean[k]).abs() < tol,
+            "conf {k}: {ours} vs SALib {}",
+            salib_conf_mean[k]
+        );
+    }
+}

@@ -94,7 +94,7 @@ mod tests {
     fn open_unit_is_open() {
         assert_eq!(unit_from_bits(0), UNIT_MIN);
         assert_eq!(unit_from_bits(u64::MAX), UNIT_MAX);
-        assert!(UNIT_MAX < 1.0);
+        const { assert!(UNIT_MAX < 1.0) };
         let mut rng = generator(3, Stream::Random);
         for _ in 0..10_000 {
             let u = open_unit(&mut rng);

@@ -31,7 +31,7 @@ pub enum Distribution {
     /// the median is `e^mu`, and `lognormal(0, 0.35)` spans about a factor of two either side
     /// between P2.5 and P97.5 (`e^{±1.96·0.35}` = 0.50 and 1.99).
     Lognormal {
-        /// Mean of the logarithm of the value (the value's unit, logarithm taken in SI).
+        /// Mean of `ln(value)`, the value in the parameter's (SI) unit; `e^mu` is the median.
         mu: f64,
         /// Standard deviation of the logarithm (> 0), dimensionless.
         sigma: f64,

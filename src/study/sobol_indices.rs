@@ -6,7 +6,7 @@
 //! and with `f_A`, `f_B`, `f_ABi` the outputs of the rows of [`super::saltelli::sample`] and `V`
 //! the variance (divisor `2N`) of `[f_A; f_B]`:
 //!
-//! - first order, Saltelli et al. 2010 (their eq. (b) of table 2):
+//! - first order, Saltelli et al. 2010:
 //!   `S_i = mean(f_B · (f_ABi − f_A)) / V`;
 //! - total, Jansen 1999: `ST_i = mean((f_A − f_ABi)²) / (2V)`;
 //! - confidence: `num_resamples` bootstrap resamples of the base rows (with replacement, the

@@ -6,6 +6,7 @@
 //! stratification in the parameters.
 
 use super::normal::inverse_normal;
+use super::rng::{UNIT_MAX, UNIT_MIN};
 use crate::{Invalid, Result};
 
 /// The probability distribution of one parameter.
@@ -30,7 +31,7 @@ pub enum Distribution {
     /// the median is `e^mu`, and `lognormal(0, 0.35)` spans about a factor of two either side
     /// between P2.5 and P97.5 (`e^{±1.96·0.35}` = 0.50 and 1.99).
     Lognormal {
-        /// Mean of the logarithm of the value (the value's unit, logarithm taken in SI).
+        /// Mean of `ln(value)`, the value in the parameter's (SI) unit; `e^mu` is the median.
         mu: f64,
         /// Standard deviation of the logarithm (> 0), dimensionless.
         sigma: f64,
@@ -52,7 +53,7 @@ const FORMS: &str =
 
 /// The smallest and largest unit values a design gives (2^-53 and 1 − 2^-53): the quantiles
 /// there must be finite.
-const U_EXTREMES: [f64; 2] = [1.0 / (1u64 << 53) as f64, 1.0 - 1.0 / (1u64 << 53) as f64];
+const U_EXTREMES: [f64; 2] = [UNIT_MIN, UNIT_MAX];
 
 impl Distribution {
     /// The distribution written `text` (spaces around the name and the numbers allowed), for

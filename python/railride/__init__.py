@@ -34,6 +34,7 @@ from . import _railride
 from ._railride import __version__
 
 __all__ = [
+    "Parameter",
     "Vehicle",
     "Track",
     "Mode",
@@ -98,6 +99,24 @@ def _bool(name: str, value: Any) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name} must be True or False, not {type(value).__name__} {value!r}")
     return bool(value)
+
+
+def _params(name: str, value: Any) -> Optional[List[Tuple[str, float]]]:
+    """Parameter settings: a mapping of path strings to finite real numbers."""
+    if value is None:
+        return None
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{name} must be a mapping of parameter paths to numbers, not {type(value).__name__}")
+    return [(_str(f"{name} key", k), _real(f"{name}[{k!r}]", v)) for k, v in value.items()]
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A numeric parameter of a vehicle: its path, value and unit (empty: dimensionless)."""
+
+    path: str
+    value: float
+    unit: str
 
 
 def _path(name: str, value: Any) -> str:
@@ -838,11 +857,14 @@ class Vehicle:
         The vehicle file.
     variant : str, optional
         A ``[[variant]]`` of the file (None or ``"base"``: the base vehicle).
+    params : mapping of str to float, optional
+        Parameter settings, path → value, as ``--set PATH=VALUE`` on the command line (e.g.
+        ``{"carbody.mass_kg": 36000.0}``); ``parameters()`` lists the paths.
 
     Raises
     ------
     TypeError
-        ``path`` or ``variant`` of another type.
+        ``path``, ``variant`` or ``params`` of another type.
     ValueError
         The file is invalid or missing, or has no such variant (the message names the file,
         the field, the value and the rule).
@@ -856,8 +878,9 @@ class Vehicle:
 
     __slots__ = ("_core",)
 
-    def __init__(self, path, variant: Optional[str] = None):
-        self._core = _railride.Vehicle(_path("path", path), _opt_str("variant", variant))
+    def __init__(self, path, variant: Optional[str] = None, params: Optional[Mapping[str, float]] = None):
+        self._core = _railride.Vehicle(_path("path", path), _opt_str("variant", variant),
+                                       _params("params", params))
 
     @classmethod
     def _wrap(cls, core) -> "Vehicle":
@@ -866,7 +889,8 @@ class Vehicle:
         return v
 
     @classmethod
-    def from_toml(cls, text: str, name: str = "vehicle.toml", variant: Optional[str] = None) -> "Vehicle":
+    def from_toml(cls, text: str, name: str = "vehicle.toml", variant: Optional[str] = None,
+                  params: Optional[Mapping[str, float]] = None) -> "Vehicle":
         """A vehicle from the text of a vehicle file.
 
         Parameters
@@ -877,6 +901,8 @@ class Vehicle:
             Names it in errors; its stem is the vehicle's name.
         variant : str, optional
             The variant (None: base).
+        params : mapping of str to float, optional
+            Parameter settings, path → value (see ``Vehicle``).
 
         Returns
         -------
@@ -887,14 +913,30 @@ class Vehicle:
         TypeError
             An argument of another type.
         ValueError
-            Invalid text or unknown variant.
+            Invalid text, unknown variant, or a setting the file's rules refuse.
 
         Examples
         --------
         >>> v = railride.Vehicle.from_toml(open("vehicles/coach.toml").read(), "coach.toml")  # doctest: +SKIP
         """
         return cls._wrap(_railride.Vehicle.from_toml(_str("text", text), _str("name", name),
-                                                     _opt_str("variant", variant)))
+                                                     _opt_str("variant", variant),
+                                                     _params("params", params)))
+
+    def parameters(self) -> Tuple["Parameter", ...]:
+        """Every numeric parameter of this variant, with its path (for ``params=``, ``--set``
+        and studies), value and unit.
+
+        Returns
+        -------
+        tuple of Parameter
+
+        Examples
+        --------
+        >>> {p.path: p.value for p in coach.parameters()}["carbody.mass_kg"]  # doctest: +SKIP
+        34000.0
+        """
+        return tuple(Parameter(p, v, u) for p, v, u in self._core.parameters())
 
     def with_variant(self, variant: Optional[str] = None) -> "Vehicle":
         """The same file with another variant.

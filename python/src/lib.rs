@@ -21,6 +21,15 @@ use serde_json::Value;
 
 /// Invalid input → `ValueError` with the CLI's message (naming the field, which is the keyword
 /// argument, where the CLI names its flag); anything else → `RuntimeError`.
+/// Parameter settings from `[(path, value)]`.
+fn settings(params: Option<Vec<(String, f64)>>) -> Vec<api::Setting> {
+    params
+        .into_iter()
+        .flatten()
+        .map(|(p, v)| api::Setting::new(p, v))
+        .collect()
+}
+
 fn py_err(e: api::Error) -> PyErr {
     if e.is_invalid_input() {
         PyValueError::new_err(e.to_string())
@@ -101,29 +110,47 @@ struct Vehicle {
 
 #[pymethods]
 impl Vehicle {
-    /// Vehicle(path, variant=None): loads a vehicle file (`vehicles/*.toml`) with a variant
-    /// (None or "base": the base vehicle).
+    /// Vehicle(path, variant=None, params=None): loads a vehicle file (`vehicles/*.toml`) with
+    /// a variant (None or "base": the base vehicle) and parameter settings [(path, value)].
     #[new]
-    #[pyo3(signature = (path, variant=None))]
-    fn new(py: Python<'_>, path: PathBuf, variant: Option<String>) -> PyResult<Self> {
+    #[pyo3(signature = (path, variant=None, params=None))]
+    fn new(
+        py: Python<'_>,
+        path: PathBuf,
+        variant: Option<String>,
+        params: Option<Vec<(String, f64)>>,
+    ) -> PyResult<Self> {
+        let settings = settings(params);
         let inner = py
-            .detach(|| api::Vehicle::load(&path, variant.as_deref()))
+            .detach(|| api::Vehicle::load_set(&path, variant.as_deref(), &settings))
             .map_err(py_err)?;
         Ok(Vehicle { inner })
     }
 
+    /// Every numeric parameter: [(path, value, unit)].
+    fn parameters(&self) -> PyResult<Vec<(String, f64, String)>> {
+        let list = self.inner.parameters().map_err(py_err)?;
+        Ok(list
+            .into_iter()
+            .map(|p| (p.path, p.value, p.unit.to_string()))
+            .collect())
+    }
+
     /// Vehicle.from_toml(text, name="vehicle.toml", variant=None): a vehicle from file text.
     #[staticmethod]
-    #[pyo3(signature = (text, name="vehicle.toml".to_string(), variant=None))]
+    #[pyo3(signature = (text, name="vehicle.toml".to_string(), variant=None, params=None))]
     fn from_toml(
         py: Python<'_>,
         text: String,
         name: String,
         variant: Option<String>,
+        params: Option<Vec<(String, f64)>>,
     ) -> PyResult<Self> {
+        let settings = settings(params);
         let inner = py
             .detach(|| {
-                api::Vehicle::from_toml(text, std::path::Path::new(&name), variant.as_deref())
+                let name = std::path::Path::new(&name);
+                api::Vehicle::from_toml_set(text, name, variant.as_deref(), &settings)
             })
             .map_err(py_err)?;
         Ok(Vehicle { inner })

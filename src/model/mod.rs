@@ -26,7 +26,9 @@ pub mod system;
 mod vehicle;
 
 pub use design::{BarDesign, design_bars};
-pub use vehicle::{Parts, VehicleModel, build, expanded_toml, input_files, parse_spec, read_spec};
+pub use vehicle::{
+    Parts, VehicleFile, VehicleModel, build, expanded_toml, input_files, parse_spec, read_spec,
+};
 
 /// A named comfort position on the carbody.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,5 +8,6 @@ pub mod merge;
 pub mod run;
 pub mod spectral;
 mod stepping;
+pub mod study;
 pub mod sweep;
 pub mod trace;

@@ -689,7 +689,7 @@ pub fn compare(plan: &SweepPlan, runs: &[SweepRun]) -> Vec<Comparison> {
 
 /// The variants a sweep's `variants` option names (`default`, `all` or a comma list), each
 /// checked against the file.
-fn variant_list(vehicle_path: &std::path::Path, variants: &str) -> Result<Vec<String>> {
+pub(crate) fn variant_list(vehicle_path: &std::path::Path, variants: &str) -> Result<Vec<String>> {
     let available = VehicleModel::variant_names(vehicle_path)?;
     let names: Vec<String> = if variants.trim() == "all" {
         std::iter::once(BASE.to_string())

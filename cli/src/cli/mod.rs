@@ -11,6 +11,8 @@ mod modes;
 mod settings;
 mod simulate;
 mod spectrum;
+mod study;
+mod study_plot;
 mod sweep;
 mod sweep_mcap;
 mod sweep_plot;
@@ -57,7 +59,10 @@ pub enum Command {
     Comfort(comfort::Args),
     /// Speeds × variants × seeds, in parallel (one shard of them with --shard K/N).
     Sweep(sweep::Args),
-    /// Joins the outputs of sweep shards into the unsharded result.
+    /// Speeds × variants × parameter sets (grids, Monte-Carlo, Sobol'): tolerances and
+    /// sensitivities.
+    Study(Box<study::Args>),
+    /// Joins the outputs of sweep or study shards into the unsharded result.
     Merge(sweep::MergeArgs),
 }
 
@@ -85,6 +90,10 @@ pub fn main() -> ExitCode {
         Command::Spectrum(a) => spectrum::run(a, cli.json, &mut out),
         Command::Comfort(a) => comfort::run(a, cli.json, &mut out),
         Command::Sweep(a) => sweep::run(a, cli.json, &mut out),
+        Command::Study(a) => study::run(a, cli.json, &mut out),
+        Command::Merge(a) if a.files.first().is_some_and(|f| study::is_study(f)) => {
+            study::run_merge(a, cli.json, &mut out)
+        }
         Command::Merge(a) => sweep::run_merge(a, cli.json, &mut out),
     };
     let _ = out.flush();
@@ -187,6 +196,11 @@ pub const FLAGS: &[(&str, &str)] = &[
     ("fmax_hz", "--fmax"),
     ("points", "--points"),
     ("set", "--set"),
+    ("param", "--param"),
+    ("sample", "--sample"),
+    ("samples", "--samples"),
+    ("design", "--design"),
+    ("sobol", "--sobol"),
 ];
 
 /// Rewrites an invalid option as the user typed it: source `command line`, field its flag.

@@ -277,7 +277,7 @@ fn psd_plot_path(plot: &Path) -> PathBuf {
     plot.with_file_name(format!("{stem}-psd.svg"))
 }
 
-fn progress_bar(len: u64, quiet: bool) -> indicatif::ProgressBar {
+pub(super) fn progress_bar(len: u64, quiet: bool) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if quiet || !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();

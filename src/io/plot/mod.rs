@@ -23,6 +23,7 @@ pub(crate) fn write_svg(path: &Path, svg: &str) -> Result<()> {
 
 mod linear;
 mod psd;
+mod study;
 mod time;
 mod typeset;
 
@@ -31,6 +32,7 @@ pub use psd::{
     FrequencyAxis, LINEAR_FMAX_HZ, PSD_DECADES, PsdPanel, plot_psd_overlay, plot_psd_panels,
     segments_above,
 };
+pub use study::{Bar, plot_histogram, plot_scatter, plot_tornado};
 pub use time::{MAX_LINE_POINTS, plot_time_series, thin_envelope};
 pub use typeset::typeset;
 

@@ -126,6 +126,11 @@ pub fn apply(
     let mut fields = Vec::new();
     let mut skipped = Vec::new();
     for s in settings {
+        if !s.value.is_finite() {
+            return Err(
+                Invalid::new(settings_source(source), &s.path, s.value, "must be finite").into(),
+            );
+        }
         let Some((param, place)) = e.listing.iter().find(|(p, _)| p.path == s.path) else {
             skipped.push(s.clone());
             continue;

@@ -178,6 +178,45 @@ impl VehicleModel {
     }
 }
 
+/// A vehicle file read, parsed and validated once (every variant, as [`VehicleModel::load`]
+/// does), whose variants are then built with any settings: a study's parameter sets.
+pub struct VehicleFile {
+    file: File,
+    text: String,
+}
+
+impl VehicleFile {
+    /// Reads and validates the file at `path`; `built` are the variants that will be built
+    /// (their bar targets are checked when they are sized, not here).
+    pub fn read(path: &Path, built: &[Option<&str>]) -> Result<VehicleFile> {
+        let text = read_text(path)?;
+        let file = File::parse(&text, path, built, &[])?;
+        Ok(VehicleFile { file, text })
+    }
+
+    /// The file's text.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The parsed file.
+    pub fn spec(&self) -> &VehicleSpec {
+        &self.file.spec
+    }
+
+    /// Refuses a setting whose path none of `variants` has ([`paths::check_settings`]).
+    pub fn check_settings(&self, variants: &[Option<&str>], settings: &[Setting]) -> Result<()> {
+        paths::check_settings(&self.file.spec, variants, settings, &self.file.source)
+    }
+
+    /// Sizes and builds `variant` with `settings` (those whose path it has). Bar sizings are
+    /// not shared between calls with settings (each set is another model), so memory does not
+    /// grow with the number of calls.
+    pub fn model(&self, variant: Option<&str>, settings: &[Setting]) -> Result<VehicleModel> {
+        self.file.model(variant, self.text.clone(), settings)
+    }
+}
+
 /// The file's text, or an I/O error naming it.
 pub(super) fn read_text(path: &Path) -> Result<String> {
     crate::input::read_text(path, crate::input::limits::MAX_TOML_BYTES, "vehicle file")
@@ -325,13 +364,20 @@ impl File {
         settings: &[Setting],
     ) -> Result<VehicleModel> {
         let p = paths::resolve_with(&self.spec, variant, settings, &self.source)?;
+        let fresh;
+        let evaluations = if settings.is_empty() {
+            &self.evaluations
+        } else {
+            fresh = Evaluations::new();
+            &fresh
+        };
         let name = self
             .path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         VehicleModel::sized(
-            &self.evaluations,
+            evaluations,
             p,
             name,
             variant.unwrap_or("base"),

@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 
 mod load;
 
+pub use load::VehicleFile;
+
 use nalgebra::DVector;
 
 use super::Position;

@@ -53,6 +53,8 @@ __all__ = [
     "simulate",
     "spectrum",
     "sweep",
+    "study",
+    "StudyResult",
     "comfort",
     "comfort_xyz",
     "comfort_file",
@@ -1897,6 +1899,219 @@ def sweep(
         None if jobs is None else _int("jobs", jobs, minimum=1),
     )
     return SweepResult._from(out)
+
+
+@dataclass(frozen=True)
+class StudyResult(_Display):
+    """A parameter study (``railride study``): speeds × variants × parameter sets.
+
+    Attributes
+    ----------
+    vehicle, track, method : str
+    variants : tuple of str
+    speeds_kmh : ndarray
+    parameters : tuple of str
+        The parameters' paths, grid ones first: the columns of ``sets``.
+    sets : ndarray (sets + one-at-a-time sets, parameters)
+        Every set's values; the first ``n_sets`` are the population, the rest the
+        one-at-a-time sets (medians, then each sampled parameter at its P5 and P95).
+    n_sets : int
+    failed_runs : int
+        Runs whose set made the model invalid or that failed numerically.
+    plan : Mapping
+        The plan as ``railride study --output`` writes it.
+    results_sha256 : str
+
+    Examples
+    --------
+    >>> r = railride.study(coach, track, samples={"carbody.mass_kg": "normal(34000,1700)"}, n=64)  # doctest: +SKIP
+    >>> r.to_pandas("answers").query("index == 'n_mvz'")  # doctest: +SKIP
+    """
+
+    vehicle: str
+    track: str
+    method: str
+    variants: Tuple[str, ...]
+    speeds_kmh: np.ndarray
+    parameters: Tuple[str, ...]
+    sets: np.ndarray
+    n_sets: int
+    failed_runs: int
+    plan: Mapping[str, Any]
+    results_sha256: str
+    _runs: Tuple[Mapping[str, Any], ...] = field(default=(), compare=False)
+    _answers: Tuple[Mapping[str, Any], ...] = field(default=(), compare=False)
+
+    @classmethod
+    def _from(cls, out: Mapping[str, Any]) -> "StudyResult":
+        plan = out["plan"]
+        sets = np.array(out["sets"], dtype=float).reshape(len(out["sets"]), len(plan["parameters"]))
+        sets.setflags(write=False)
+        speeds = np.array(plan["speeds_kmh"], dtype=float)
+        speeds.setflags(write=False)
+        return cls(
+            vehicle=plan["vehicle"], track=plan["track"], method=plan["method"],
+            variants=tuple(plan["variants"]), speeds_kmh=speeds,
+            parameters=tuple(p["path"] for p in plan["parameters"]), sets=sets,
+            n_sets=plan["sets"], failed_runs=out["failed_runs"],
+            plan=MappingProxyType(plan), results_sha256=out["results_sha256"],
+            _runs=tuple(out["runs"]), _answers=tuple(out["answers"]),
+        )
+
+    def _title(self):
+        return (f"StudyResult({self.vehicle}: {len(self.variants)} variants × {len(self.speeds_kmh)} "
+                f"speeds × {self.n_sets} sets, {self.failed_runs} failed runs)")
+
+    def _rows(self):
+        return [("parameters", ", ".join(self.parameters)), ("method", self.method)]
+
+    def _table(self):
+        rows = [[a["variant"], a["speed_kmh"], a["position"],
+                 a["value"]["mean"] if a["value"] else float("nan"),
+                 a["benefit"]["mean"] if a["benefit"] else float("nan"),
+                 a["probability_better"] if a["probability_better"] is not None else float("nan")]
+                for a in self._answers if a["index"] == "n_mvz"]
+        return (["variant", "speed_kmh", "position", "n_mvz mean", "benefit mean", "P(better)"], rows)
+
+    def answers(self) -> Tuple[Mapping[str, Any], ...]:
+        """The answers as ``railride study --output`` writes them (one mapping per variant,
+        speed, position and index)."""
+        return self._answers
+
+    def to_pandas(self, what: str = "runs"):
+        """A tidy frame.
+
+        Parameters
+        ----------
+        what : {"runs", "answers", "sensitivity"}
+            ``runs``: one row per run and position, the set's parameters as columns.
+            ``answers``: one row per variant, speed, position and index (mean, std, P5, P50,
+            P95 of the index and of the benefit, probability better). ``sensitivity``: one row
+            per answer and parameter (SRC, S1, ST and their half-widths, of the index and of
+            the benefit).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        pd = _pandas()
+        if what == "runs":
+            rows = []
+            for r in self._runs:
+                values = dict(zip(self.parameters, self.sets[r["set"]].tolist()))
+                base = {"run": r["run"], "set": r["set"], "oat": r["set"] >= self.n_sets,
+                        "variant": r["variant"], "speed_kmh": r["speed_kmh"], "seed": r["seed"],
+                        **values, "error": r.get("error")}
+                if not r["positions"]:
+                    rows.append({**base, "position": None})
+                for p in r["positions"]:
+                    rows.append({**base, "position": p["name"],
+                                 **{k: v for k, v in p.items() if k != "name"}})
+            return pd.DataFrame(rows)
+        if what == "answers":
+            rows = []
+            for a in self._answers:
+                row = {k: a[k] for k in ("variant", "speed_kmh", "position", "index", "failed_sets",
+                                         "probability_better")}
+                for part in ("value", "benefit", "benefit_pct"):
+                    for k, v in (a[part] or {}).items():
+                        row[f"{part}_{k}"] = v
+                rows.append(row)
+            return pd.DataFrame(rows)
+        if what == "sensitivity":
+            rows = []
+            for a in self._answers:
+                for of in ("sensitivity", "benefit_sensitivity"):
+                    for q in a[of]:
+                        rows.append({"variant": a["variant"], "speed_kmh": a["speed_kmh"],
+                                     "position": a["position"], "index": a["index"],
+                                     "of": "index" if of == "sensitivity" else "benefit", **q})
+            return pd.DataFrame(rows)
+        raise ValueError(f"what must be 'runs', 'answers' or 'sensitivity', not {what!r}")
+
+
+def study(
+    vehicle: Vehicle,
+    track: Track,
+    speeds: Union[str, Sequence[float], np.ndarray] = "250",
+    variants: Union[None, str, Sequence[str]] = ("base", "bars-12hz"),
+    params: Optional[Mapping[str, str]] = None,
+    samples: Optional[Mapping[str, str]] = None,
+    n: int = 256,
+    design: str = "lhs",
+    sobol: bool = False,
+    seed: int = 1,
+    log: bool = False,
+    method: str = "spectral",
+    seeds: int = 1,
+    duration_s: float = 60.0,
+    sample_rate_hz: float = 1000.0,
+    jobs: Optional[int] = None,
+) -> StudyResult:
+    """A parameter study (``railride study``): grids and sampled distributions of parameter
+    paths (``Vehicle.parameters()``), speeds × variants × sets, in parallel.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Any variant of the vehicle file (read again from disk); its ``params`` apply to every
+        set.
+    track : Track
+    speeds : str or array_like, default "250"
+        ``"A:B:STEP"`` or one speed (km/h), or the speeds.
+    variants : str or sequence of str, default ("base", "bars-12hz")
+        As ``sweep``'s (``"default"``, ``"all"``, or names).
+    params : mapping of str to str, optional
+        Grid parameters, path → ``"A:B:N"`` or ``"a,b,c"`` (cartesian product).
+    samples : mapping of str to str, optional
+        Sampled parameters, path → ``"normal(μ,σ)"``, ``"uniform(a,b)"``,
+        ``"lognormal(μ,σ)"`` (of ln x) or ``"triangular(a,c,b)"``.
+    n : int, default 256
+        Draws (with ``sobol``: base rows, ``n·(d + 2)`` sets).
+    design : {"lhs", "sobol", "random"}
+    sobol : bool
+        A Saltelli design: Sobol' indices.
+    seed : int, default 1
+        The design's seed (and the first time-domain seed).
+    log : bool
+        Geometric ``A:B:N`` grids.
+    method : {"spectral", "time"}
+    seeds, duration_s, sample_rate_hz
+        Time method: seeds per run, duration, sample rate.
+    jobs : int, optional
+        Worker threads; the results do not depend on it.
+
+    Returns
+    -------
+    StudyResult
+
+    Raises
+    ------
+    TypeError
+        An argument of another type.
+    ValueError
+        An unknown path (the message names the closest), an invalid distribution or grid,
+        too many sets.
+    """
+    if variants is None:
+        variants = "default"
+    elif not isinstance(variants, str):
+        variants = ",".join(_strings("variants", variants))
+    for name, value in (("params", params), ("samples", samples)):
+        if value is not None and not isinstance(value, Mapping):
+            raise TypeError(f"{name} must be a mapping of paths to strings, not {type(value).__name__}")
+    grid = [f"{_str('params key', k)}={_str(f'params[{k!r}]', v)}" for k, v in (params or {}).items()]
+    sampled = [f"{_str('samples key', k)}~{_str(f'samples[{k!r}]', v)}" for k, v in (samples or {}).items()]
+    out = _railride._study(
+        _core("vehicle", vehicle, Vehicle), _core("track", track, Track),
+        _speeds(speeds), variants, grid, sampled,
+        _int("n", n, minimum=1), _str("design", design), _bool("sobol", sobol),
+        _int("seed", seed, minimum=0), _bool("log", log), _str("method", method),
+        _int("seeds", seeds, minimum=1), _real("duration_s", duration_s),
+        _real("sample_rate_hz", sample_rate_hz),
+        None if jobs is None else _int("jobs", jobs, minimum=1),
+    )
+    return StudyResult._from(out)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -297,3 +297,37 @@ def comfort_file(
     resample: bool = False,
     topic: Optional[str] = None,
 ) -> RecordComfort: ...
+
+class StudyResult:
+    vehicle: str
+    track: str
+    method: str
+    variants: Tuple[str, ...]
+    speeds_kmh: npt.NDArray[np.float64]
+    parameters: Tuple[str, ...]
+    sets: npt.NDArray[np.float64]
+    n_sets: int
+    failed_runs: int
+    plan: Mapping[str, Any]
+    results_sha256: str
+    def answers(self) -> Tuple[Mapping[str, Any], ...]: ...
+    def to_pandas(self, what: str = "runs") -> Any: ...
+
+def study(
+    vehicle: Vehicle,
+    track: Track,
+    speeds: Union[str, Sequence[float], npt.ArrayLike] = "250",
+    variants: Union[None, str, Sequence[str]] = ("base", "bars-12hz"),
+    params: Optional[Mapping[str, str]] = None,
+    samples: Optional[Mapping[str, str]] = None,
+    n: int = 256,
+    design: str = "lhs",
+    sobol: bool = False,
+    seed: int = 1,
+    log: bool = False,
+    method: str = "spectral",
+    seeds: int = 1,
+    duration_s: float = 60.0,
+    sample_rate_hz: float = 1000.0,
+    jobs: Optional[int] = None,
+) -> StudyResult: ...

@@ -487,6 +487,15 @@ fn _spectrum(
 /// The sweep's speed fields are its `speeds` argument.
 const SPEEDS: &[(&str, &str)] = &[("speeds_kmh", "speeds"), ("speed_kmh", "speeds")];
 
+/// Speeds from `A:B:STEP` text or a sequence of km/h.
+fn speeds_of(speeds: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(text) = speeds.extract::<String>() {
+        parse_speeds(&text).map_err(|e| py_err_as(e, SPEEDS))
+    } else {
+        Ok(speeds.extract::<Vec<f64>>()?)
+    }
+}
+
 /// _sweep(...) -> the dict of `railride sweep --output`.
 #[pyfunction]
 #[pyo3(signature = (vehicle, track, speeds, variants="default".to_string(), seeds=1, seed=1, method="time".to_string(), duration_s=300.0, sample_rate_hz=1000.0, jobs=None))]
@@ -504,11 +513,7 @@ fn _sweep(
     sample_rate_hz: f64,
     jobs: Option<usize>,
 ) -> PyResult<Py<PyAny>> {
-    let speeds_kmh: Vec<f64> = if let Ok(text) = speeds.extract::<String>() {
-        parse_speeds(&text).map_err(|e| py_err_as(e, SPEEDS))?
-    } else {
-        speeds.extract::<Vec<f64>>()?
-    };
+    let speeds_kmh = speeds_of(speeds)?;
     if seeds == 0 {
         return Err(invalid("seeds", 0, "must be ≥ 1"));
     }
@@ -524,6 +529,59 @@ fn _sweep(
     let out = py
         .detach(|| api::sweep(&vehicle.inner, &track.inner, &options))
         .map_err(|e| py_err_as(e, SPEEDS))?;
+    json_of(py, &out)
+}
+
+/// _study(...) -> the dict of `railride study --output`.
+#[pyfunction]
+#[pyo3(signature = (vehicle, track, speeds, variants, grid, sampled, samples, design, sobol, seed, log, method, seeds, duration_s, sample_rate_hz, jobs))]
+#[allow(clippy::too_many_arguments)]
+fn _study(
+    py: Python<'_>,
+    vehicle: &Vehicle,
+    track: &Track,
+    speeds: &Bound<'_, PyAny>,
+    variants: String,
+    grid: Vec<String>,
+    sampled: Vec<String>,
+    samples: usize,
+    design: String,
+    sobol: bool,
+    seed: u64,
+    log: bool,
+    method: String,
+    seeds: u64,
+    duration_s: f64,
+    sample_rate_hz: f64,
+    jobs: Option<usize>,
+) -> PyResult<Py<PyAny>> {
+    let names = [("param", "params"), ("sample", "samples"), ("samples", "n")];
+    let options = api::StudyOptions {
+        variants,
+        speeds_kmh: speeds_of(speeds)?,
+        method: Method::parse(&method).map_err(py_err)?,
+        seeds: (0..seeds).map(|i| seed + i).collect(),
+        duration_s,
+        sample_rate_hz,
+        grid: grid
+            .iter()
+            .map(|g| api::GridParam::parse(g, log, "param"))
+            .collect::<Result<_, _>>()
+            .map_err(|e| py_err_as(e, &names))?,
+        sampled: sampled
+            .iter()
+            .map(|g| api::SampledParam::parse(g, "sample"))
+            .collect::<Result<_, _>>()
+            .map_err(|e| py_err_as(e, &names))?,
+        samples,
+        design: api::Design::parse(&design, "design").map_err(py_err)?,
+        sobol,
+        seed,
+        settings: Vec::new(),
+    };
+    let out = py
+        .detach(|| api::study(&vehicle.inner, &track.inner, options, jobs))
+        .map_err(|e| py_err_as(e, &names))?;
     json_of(py, &out)
 }
 
@@ -626,6 +684,7 @@ fn _railride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(_study, m)?)?;
     m.add_function(wrap_pyfunction!(_comfort, m)?)?;
     m.add_function(wrap_pyfunction!(_comfort_file, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

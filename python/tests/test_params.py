@@ -39,3 +39,35 @@ def test_bad_params_raise(coach_path):
         railride.Vehicle(coach_path, params={"carbody.mas_kg": 1.0})
     with pytest.raises(ValueError, match="must be finite"):
         railride.Vehicle(coach_path, params={"carbody.mass_kg": float("nan")})
+
+
+def test_study_equals_the_cli(cli, coach_path, track_path):
+    coach = railride.Vehicle(coach_path)
+    track = railride.Track(track_path)
+    mine = railride.study(coach, track, speeds="200", samples={"carbody.mass_kg": "uniform(33000,35000)"},
+                          n=6, jobs=1)
+    doc = cli.json("study", coach_path, track_path, "--speeds", "200", "--sample",
+                   "carbody.mass_kg~uniform(33000,35000)", "--samples", "6", "--quiet")
+    assert mine.results_sha256 == doc["results_sha256"]
+    assert list(mine.answers()) == doc["answers"]
+    runs = mine.to_pandas("runs")
+    assert set(runs["variant"]) == {"base", "bars-12hz"}
+    assert "carbody.mass_kg" in runs.columns and len(runs) == len(doc["runs"]) * 3
+    sens = mine.to_pandas("sensitivity")
+    assert set(sens["path"]) == {"carbody.mass_kg"}
+    answers = mine.to_pandas("answers")
+    centre = answers.query("variant == 'bars-12hz' and position == 'centre' and index == 'n_mvz'")
+    assert centre["probability_better"].iloc[0] == 1.0
+
+
+def test_study_params_of_the_vehicle_apply_to_every_set(coach_path, track_path):
+    track = railride.Track(track_path)
+    heavy = railride.Vehicle(coach_path, params={"bogies.secondary_damping_n_s_m": 30000.0})
+    r = railride.study(heavy, track, speeds=[200.0], variants="base",
+                       params={"carbody.mass_kg": "34000,35000"})
+    assert r.plan["settings"] == ["bogies.secondary_damping_n_s_m=30000"]
+    assert r.sets.shape == (2, 1)
+    with pytest.raises(ValueError, match="closest"):
+        railride.study(heavy, track, samples={"carbody.mas_kg": "normal(1,1)"}, n=4)
+    with pytest.raises(TypeError, match="samples"):
+        railride.study(heavy, track, samples=["carbody.mass_kg"])

@@ -20,7 +20,7 @@ pub use frf::{FREQUENCY_RANGE_HZ, FrfInput, FrfOptions, FrfResult, frf};
 pub use matrices::{Matrix, StateSpaceMatrices, SystemMatrices, matrices, rest_state, state_space};
 pub use run::{
     Simulation, SweepOptions, TrackProfile, comfort_signal, comfort_signals, simulate, spectrum,
-    spectrum_with, sweep, track_profile,
+    spectrum_with, study, sweep, track_profile,
 };
 
 // The option and result types an embedding needs beside the functions above, so that it can
@@ -31,7 +31,9 @@ pub use crate::integrate::IntegratorKind;
 pub use crate::io::record::{RecordOptions, STANDARD_GRAVITY_M_S2, TimeSource, evaluate_file};
 pub use crate::model::paths::{Parameter, Setting};
 pub use crate::sim::run::RunOptions;
+pub use crate::sim::study::{GridParam, SampledParam, StudyOptions, StudyOutput};
 pub use crate::sim::sweep::{Method, parse_speeds};
+pub use crate::study::Design;
 
 use crate::error::Result;
 use crate::linear::modes::SystemMode;

@@ -302,3 +302,38 @@ pub fn comfort_signals(
     }
     eval.finish()
 }
+
+/// A parameter study of the vehicle's file (as `railride study --output`), on a pool of its
+/// own (`jobs` threads; None: every core). The vehicle's own settings apply to every set
+/// (before the study's); its file is read again, so it must exist on disk.
+pub fn study(
+    vehicle: &Vehicle,
+    track: &Track,
+    mut options: crate::sim::study::StudyOptions,
+    jobs: Option<usize>,
+) -> Result<crate::sim::study::StudyOutput> {
+    if jobs == Some(0) {
+        return Err(Invalid::option("jobs", 0, "must be ≥ 1").into());
+    }
+    let mut settings = vehicle.settings().to_vec();
+    settings.append(&mut options.settings);
+    options.settings = settings;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| {
+            Invalid::option(
+                "jobs",
+                jobs.unwrap_or(0),
+                format!("cannot start the threads: {e}"),
+            )
+        })?;
+    pool.install(|| {
+        let study = crate::sim::study::Study::new(
+            vehicle.model().source_path(),
+            track.model().clone(),
+            options,
+        )?;
+        study.run(None, &|| {})
+    })
+}

@@ -21,6 +21,15 @@ use serde_json::Value;
 
 /// Invalid input → `ValueError` with the CLI's message (naming the field, which is the keyword
 /// argument, where the CLI names its flag); anything else → `RuntimeError`.
+/// Parameter settings from `[(path, value)]`.
+fn settings(params: Option<Vec<(String, f64)>>) -> Vec<api::Setting> {
+    params
+        .into_iter()
+        .flatten()
+        .map(|(p, v)| api::Setting::new(p, v))
+        .collect()
+}
+
 fn py_err(e: api::Error) -> PyErr {
     if e.is_invalid_input() {
         PyValueError::new_err(e.to_string())
@@ -101,29 +110,47 @@ struct Vehicle {
 
 #[pymethods]
 impl Vehicle {
-    /// Vehicle(path, variant=None): loads a vehicle file (`vehicles/*.toml`) with a variant
-    /// (None or "base": the base vehicle).
+    /// Vehicle(path, variant=None, params=None): loads a vehicle file (`vehicles/*.toml`) with
+    /// a variant (None or "base": the base vehicle) and parameter settings [(path, value)].
     #[new]
-    #[pyo3(signature = (path, variant=None))]
-    fn new(py: Python<'_>, path: PathBuf, variant: Option<String>) -> PyResult<Self> {
+    #[pyo3(signature = (path, variant=None, params=None))]
+    fn new(
+        py: Python<'_>,
+        path: PathBuf,
+        variant: Option<String>,
+        params: Option<Vec<(String, f64)>>,
+    ) -> PyResult<Self> {
+        let settings = settings(params);
         let inner = py
-            .detach(|| api::Vehicle::load(&path, variant.as_deref()))
+            .detach(|| api::Vehicle::load_set(&path, variant.as_deref(), &settings))
             .map_err(py_err)?;
         Ok(Vehicle { inner })
     }
 
+    /// Every numeric parameter: [(path, value, unit)].
+    fn parameters(&self) -> PyResult<Vec<(String, f64, String)>> {
+        let list = self.inner.parameters().map_err(py_err)?;
+        Ok(list
+            .into_iter()
+            .map(|p| (p.path, p.value, p.unit.to_string()))
+            .collect())
+    }
+
     /// Vehicle.from_toml(text, name="vehicle.toml", variant=None): a vehicle from file text.
     #[staticmethod]
-    #[pyo3(signature = (text, name="vehicle.toml".to_string(), variant=None))]
+    #[pyo3(signature = (text, name="vehicle.toml".to_string(), variant=None, params=None))]
     fn from_toml(
         py: Python<'_>,
         text: String,
         name: String,
         variant: Option<String>,
+        params: Option<Vec<(String, f64)>>,
     ) -> PyResult<Self> {
+        let settings = settings(params);
         let inner = py
             .detach(|| {
-                api::Vehicle::from_toml(text, std::path::Path::new(&name), variant.as_deref())
+                let name = std::path::Path::new(&name);
+                api::Vehicle::from_toml_set(text, name, variant.as_deref(), &settings)
             })
             .map_err(py_err)?;
         Ok(Vehicle { inner })
@@ -460,6 +487,15 @@ fn _spectrum(
 /// The sweep's speed fields are its `speeds` argument.
 const SPEEDS: &[(&str, &str)] = &[("speeds_kmh", "speeds"), ("speed_kmh", "speeds")];
 
+/// Speeds from `A:B:STEP` text or a sequence of km/h.
+fn speeds_of(speeds: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(text) = speeds.extract::<String>() {
+        parse_speeds(&text).map_err(|e| py_err_as(e, SPEEDS))
+    } else {
+        Ok(speeds.extract::<Vec<f64>>()?)
+    }
+}
+
 /// _sweep(...) -> the dict of `railride sweep --output`.
 #[pyfunction]
 #[pyo3(signature = (vehicle, track, speeds, variants="default".to_string(), seeds=1, seed=1, method="time".to_string(), duration_s=300.0, sample_rate_hz=1000.0, jobs=None))]
@@ -477,11 +513,7 @@ fn _sweep(
     sample_rate_hz: f64,
     jobs: Option<usize>,
 ) -> PyResult<Py<PyAny>> {
-    let speeds_kmh: Vec<f64> = if let Ok(text) = speeds.extract::<String>() {
-        parse_speeds(&text).map_err(|e| py_err_as(e, SPEEDS))?
-    } else {
-        speeds.extract::<Vec<f64>>()?
-    };
+    let speeds_kmh = speeds_of(speeds)?;
     if seeds == 0 {
         return Err(invalid("seeds", 0, "must be ≥ 1"));
     }
@@ -497,6 +529,59 @@ fn _sweep(
     let out = py
         .detach(|| api::sweep(&vehicle.inner, &track.inner, &options))
         .map_err(|e| py_err_as(e, SPEEDS))?;
+    json_of(py, &out)
+}
+
+/// _study(...) -> the dict of `railride study --output`.
+#[pyfunction]
+#[pyo3(signature = (vehicle, track, speeds, variants, grid, sampled, samples, design, sobol, seed, log, method, seeds, duration_s, sample_rate_hz, jobs))]
+#[allow(clippy::too_many_arguments)]
+fn _study(
+    py: Python<'_>,
+    vehicle: &Vehicle,
+    track: &Track,
+    speeds: &Bound<'_, PyAny>,
+    variants: String,
+    grid: Vec<String>,
+    sampled: Vec<String>,
+    samples: usize,
+    design: String,
+    sobol: bool,
+    seed: u64,
+    log: bool,
+    method: String,
+    seeds: u64,
+    duration_s: f64,
+    sample_rate_hz: f64,
+    jobs: Option<usize>,
+) -> PyResult<Py<PyAny>> {
+    let names = [("param", "params"), ("sample", "samples"), ("samples", "n")];
+    let options = api::StudyOptions {
+        variants,
+        speeds_kmh: speeds_of(speeds)?,
+        method: Method::parse(&method).map_err(py_err)?,
+        seeds: (0..seeds).map(|i| seed + i).collect(),
+        duration_s,
+        sample_rate_hz,
+        grid: grid
+            .iter()
+            .map(|g| api::GridParam::parse(g, log, "param"))
+            .collect::<Result<_, _>>()
+            .map_err(|e| py_err_as(e, &names))?,
+        sampled: sampled
+            .iter()
+            .map(|g| api::SampledParam::parse(g, "sample"))
+            .collect::<Result<_, _>>()
+            .map_err(|e| py_err_as(e, &names))?,
+        samples,
+        design: api::Design::parse(&design, "design").map_err(py_err)?,
+        sobol,
+        seed,
+        settings: Vec::new(),
+    };
+    let out = py
+        .detach(|| api::study(&vehicle.inner, &track.inner, options, jobs))
+        .map_err(|e| py_err_as(e, &names))?;
     json_of(py, &out)
 }
 
@@ -599,6 +684,7 @@ fn _railride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(_study, m)?)?;
     m.add_function(wrap_pyfunction!(_comfort, m)?)?;
     m.add_function(wrap_pyfunction!(_comfort_file, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

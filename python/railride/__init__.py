@@ -54,6 +54,8 @@ __all__ = [
     "spectrum",
     "sweep",
     "study",
+    "identify",
+    "IdentifyResult",
     "StudyResult",
     "comfort",
     "comfort_xyz",
@@ -2112,6 +2114,119 @@ def study(
         None if jobs is None else _int("jobs", jobs, minimum=1),
     )
     return StudyResult._from(out)
+
+
+@dataclass(frozen=True)
+class IdentifyResult(_Display):
+    """Model updating from a test (``railride identify``): the report.
+
+    Attributes
+    ----------
+    vehicle, targets_file : str
+    parameters : tuple of Mapping
+        Each free parameter: ``path``, ``unit``, ``start``, ``value``, ``change_percent``,
+        ``standard_error``, bounds, ``at_bound``.
+    targets : tuple of Mapping
+        Each target: measured, sigma, model value at the start and at the optimum, normalised
+        residuals, the matched mode.
+    correlation : ndarray (parameters, parameters)
+        Correlation matrix of the identified parameters (NaN where undetermined).
+    warnings : tuple of str
+        Identifiability warnings (none: the targets determine the parameters).
+    evaluations : int
+        Model evaluations of the fit.
+    report : Mapping
+        The whole report, as ``railride identify --json`` writes it.
+    """
+
+    vehicle: str
+    targets_file: str
+    parameters: Tuple[Mapping[str, Any], ...]
+    targets: Tuple[Mapping[str, Any], ...]
+    correlation: np.ndarray
+    warnings: Tuple[str, ...]
+    evaluations: int
+    report: Mapping[str, Any]
+
+    @classmethod
+    def _from(cls, out: Mapping[str, Any]) -> "IdentifyResult":
+        st = out.get("statistics") or {}
+        corr = st.get("correlation") or []
+        n = len(out["parameters"])
+        c = np.array([[np.nan if v is None else v for v in row] for row in corr], dtype=float).reshape(n, n) \
+            if corr else np.full((n, n), np.nan)
+        c.setflags(write=False)
+        return cls(
+            vehicle=out["vehicle"], targets_file=out["targets_file"],
+            parameters=tuple(MappingProxyType(p) for p in out["parameters"]),
+            targets=tuple(MappingProxyType(t) for t in out["targets"]),
+            correlation=c, warnings=tuple(str(w) for w in st.get("warnings", [])),
+            evaluations=out["evaluations"], report=MappingProxyType(out),
+        )
+
+    def _title(self):
+        return f"IdentifyResult({self.vehicle} from {self.targets_file}: {len(self.parameters)} parameters)"
+
+    def _rows(self):
+        return [("evaluations", self.evaluations), ("warnings", "; ".join(self.warnings) or "none")]
+
+    def _table(self):
+        return (["path", "start", "value", "change_%", "std_error"],
+                [[p["path"], p["start"], p["value"], p["change_percent"], p["standard_error"]]
+                 for p in self.parameters])
+
+    def to_pandas(self, what: str = "parameters"):
+        """``parameters`` (one row per free parameter) or ``targets`` (one row per target).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        if what not in ("parameters", "targets"):
+            raise ValueError(f"what must be 'parameters' or 'targets', not {what!r}")
+        return _pandas().DataFrame([dict(r) for r in getattr(self, what)])
+
+
+def identify(vehicle, targets, free: Sequence[str] = (), validate=None, output=None) -> IdentifyResult:
+    """Identifies parameters of a vehicle file from measured targets (``railride identify``).
+
+    Parameters
+    ----------
+    vehicle : str or os.PathLike
+        The vehicle file.
+    targets : str or os.PathLike
+        The targets file (measured frequencies, damping ratios, FRF peaks or curves, and the
+        free parameters).
+    free : sequence of str, optional
+        ``PATH[=LO:HI]`` free parameters, added to or replacing the file's ``[[free]]``.
+    validate : str or os.PathLike, optional
+        Targets not fitted, evaluated on the updated model.
+    output : str or os.PathLike, optional
+        Write the updated vehicle file here.
+
+    Returns
+    -------
+    IdentifyResult
+
+    Raises
+    ------
+    TypeError
+        An argument of another type.
+    ValueError
+        Invalid targets or vehicle file, an unknown path, bounds excluding the start (the
+        message names the file, the field and the rule).
+
+    Examples
+    --------
+    >>> r = railride.identify("vehicles/demonstrator.toml", "examples/demonstrator-test.toml")  # doctest: +SKIP
+    >>> r.to_pandas()  # doctest: +SKIP
+    """
+    out = _railride._identify(
+        _path("vehicle", vehicle), _path("targets", targets), _strings("free", list(free)),
+        None if validate is None else _path("validate", validate),
+        None if output is None else _path("output", output),
+    )
+    return IdentifyResult._from(out)
 
 
 # ---------------------------------------------------------------------------------------------

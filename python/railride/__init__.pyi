@@ -331,3 +331,16 @@ def study(
     sample_rate_hz: float = 1000.0,
     jobs: Optional[int] = None,
 ) -> StudyResult: ...
+
+class IdentifyResult:
+    vehicle: str
+    targets_file: str
+    parameters: Tuple[Mapping[str, Any], ...]
+    targets: Tuple[Mapping[str, Any], ...]
+    correlation: npt.NDArray[np.float64]
+    warnings: Tuple[str, ...]
+    evaluations: int
+    report: Mapping[str, Any]
+    def to_pandas(self, what: str = "parameters") -> Any: ...
+
+def identify(vehicle: Any, targets: Any, free: Sequence[str] = (), validate: Any = None, output: Any = None) -> IdentifyResult: ...

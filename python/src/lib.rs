@@ -585,6 +585,31 @@ fn _study(
     json_of(py, &out)
 }
 
+/// _identify(vehicle, targets, free, validate, output) -> the dict of `railride identify --json`.
+#[pyfunction]
+#[pyo3(signature = (vehicle, targets, free, validate=None, output=None))]
+fn _identify(
+    py: Python<'_>,
+    vehicle: PathBuf,
+    targets: PathBuf,
+    free: Vec<String>,
+    validate: Option<PathBuf>,
+    output: Option<PathBuf>,
+) -> PyResult<Py<PyAny>> {
+    let report = py
+        .detach(|| {
+            api::identify(
+                &vehicle,
+                &targets,
+                &free,
+                validate.as_deref(),
+                output.as_deref(),
+            )
+        })
+        .map_err(py_err)?;
+    json_of(py, &report)
+}
+
 fn axis(name: &str) -> PyResult<Axis> {
     Axis::parse(name, "axis").map_err(py_err)
 }
@@ -685,6 +710,7 @@ fn _railride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(_study, m)?)?;
+    m.add_function(wrap_pyfunction!(_identify, m)?)?;
     m.add_function(wrap_pyfunction!(_comfort, m)?)?;
     m.add_function(wrap_pyfunction!(_comfort_file, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

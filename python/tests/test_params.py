@@ -71,3 +71,23 @@ def test_study_params_of_the_vehicle_apply_to_every_set(coach_path, track_path):
         railride.study(heavy, track, samples={"carbody.mas_kg": "normal(1,1)"}, n=4)
     with pytest.raises(TypeError, match="samples"):
         railride.study(heavy, track, samples=["carbody.mass_kg"])
+
+
+def test_identify_equals_the_cli(cli, tmp_path):
+    from conftest import ROOT
+    vehicle = str(ROOT / "vehicles" / "demonstrator.toml")
+    targets = str(ROOT / "examples" / "demonstrator-test.toml")
+    out = tmp_path / "updated.toml"
+    mine = railride.identify(vehicle, targets, output=out)
+    doc = cli.json("identify", vehicle, targets)
+    assert dict(mine.report)["parameters"] == doc["parameters"]
+    assert [p["value"] for p in mine.parameters] == [p["value"] for p in doc["parameters"]]
+    assert mine.correlation.shape == (2, 2) and mine.warnings == ()
+    updated = railride.Vehicle(out, variant="bars")
+    assert abs(updated.first_bending_hz - 13.44) < 0.01
+    frame = mine.to_pandas("targets")
+    assert len(frame) == 2
+    with pytest.raises(ValueError, match="closest"):
+        railride.identify(vehicle, targets, free=["carbody.bending_stifness_n_m2"])
+    with pytest.raises(ValueError):
+        railride.identify(vehicle, targets, output=vehicle)

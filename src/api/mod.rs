@@ -27,6 +27,7 @@ pub use run::{
 // be written against this module alone (the Python extension is).
 pub use crate::comfort::record::Axis;
 pub use crate::error::{Error, Invalid};
+pub use crate::identify::{Report as IdentifyReport, output::updated_vehicle};
 pub use crate::integrate::IntegratorKind;
 pub use crate::io::record::{RecordOptions, STANDARD_GRAVITY_M_S2, TimeSource, evaluate_file};
 pub use crate::model::paths::{Parameter, Setting};
@@ -240,4 +241,43 @@ impl Track {
     pub fn model(&self) -> &TrackModel {
         &self.model
     }
+}
+
+/// Model updating ([`crate::identify`], `railride identify`): the free parameters (`free`:
+/// `PATH[=LO:HI]`, added to or replacing the targets file's `[[free]]`) of the vehicle file at
+/// `vehicle` fitted to the targets file at `targets`, `validate`'s targets evaluated on the
+/// updated model; with `output`, the updated vehicle file written there (atomically).
+pub fn identify(
+    vehicle: &Path,
+    targets: &Path,
+    free: &[String],
+    validate: Option<&Path>,
+    output: Option<&Path>,
+) -> Result<IdentifyReport> {
+    use crate::identify::targets::{FreeSpec, Targets};
+    let flags = free
+        .iter()
+        .map(|f| FreeSpec::parse_flag(f))
+        .collect::<Result<Vec<_>>>()?;
+    // The output must be none of the inputs (the vehicle file and the FE files it reads, the
+    // targets files).
+    let mut inputs = crate::model::input_files(vehicle).unwrap_or_else(|_| vec![vehicle.into()]);
+    inputs.push(targets.into());
+    inputs.extend(validate.map(Path::to_path_buf));
+    let inputs: Vec<&Path> = inputs.iter().map(|p| p.as_path()).collect();
+    crate::io::atomic::check_outputs(&[("output", output)], &inputs)?;
+    let targets = Targets::read(targets)?;
+    let validate = validate.map(Targets::read).transpose()?;
+    let id = crate::identify::identify(
+        vehicle,
+        &targets,
+        &flags,
+        validate.as_ref(),
+        &crate::identify::lm::LmOptions::default(),
+    )?;
+    if let Some(path) = output {
+        let text = updated_vehicle(&id)?;
+        crate::io::atomic::write_atomic(path, text.as_bytes())?;
+    }
+    Ok(id.report)
 }

@@ -1,9 +1,9 @@
 //! Model updating on the shipped demonstrator (`railride identify`'s library side): targets
 //! generated from the demonstrator with known parameters changed (EI +20 %, the anchorage's
 //! support modulus −20 %) and 0.5 % noise are fitted back. What is checked: recovery within two
-//! standard errors; the 95 % intervals' coverage over repetitions (15 on the vehicle — each fit
-//! is a few dozen model builds; the 100-repetition coverage of the same fit and statistics
-//! code runs on closed-form models in `tests/identify_fit.rs`); non-identifiable cases (mass
+//! standard errors; the 95 % intervals' coverage over 100 repetitions (each fit is a few dozen
+//! model builds of the demonstrator, milliseconds each; the same fit and statistics code is
+//! also checked on closed-form models in `tests/identify_fit.rs`); non-identifiable cases (mass
 //! and stiffness from one frequency; two anchorage terms in series); a measured FRF curve
 //! recovering a modal damping ratio within its standard error; the updated vehicle file.
 
@@ -78,9 +78,9 @@ fn fit(targets_text: &str, frees: &[&str]) -> Identified {
 const FOUR: [(&str, usize); 4] = [("base", 1), ("base", 2), ("bars", 1), ("bars", 2)];
 
 /// EI and the support modulus, changed by +20 % and −20 %, are recovered from four noisy
-/// symmetric frequencies (two per variant) within two standard errors, and 95 % intervals
-/// over 15 noisy repetitions cover the truth at least 25 times in 30 (binomial with p = 0.95:
-/// fewer than 25 has probability 0.6 %).
+/// symmetric frequencies (two per variant) within two standard errors, and the 95 % intervals
+/// over 100 noisy repetitions cover the truth 90–99 % of the time (the band: 180 to 198
+/// of 200; binomial with p = 0.95 falls outside it with probability ≈ 0.6 %).
 #[test]
 fn synthetic_recovery_and_coverage() {
     let truth = [(EI, 1.2 * EI0), (ES, 0.8 * ES0)];
@@ -88,7 +88,7 @@ fn synthetic_recovery_and_coverage() {
     let rel = 0.005;
     let mut rng = ChaCha8Rng::seed_from_u64(27);
     let mut covered = 0;
-    let reps = 15;
+    let reps = 100;
     for rep in 0..reps {
         let noisy: Vec<f64> = exact
             .iter()
@@ -128,7 +128,7 @@ fn synthetic_recovery_and_coverage() {
         "demonstrator: 95 % intervals covered the truth {covered} of {} times",
         2 * reps
     );
-    assert!(covered >= 25, "coverage {covered}/30");
+    assert!((180..=198).contains(&covered), "coverage {covered}/200");
 }
 
 /// Mass and bending stiffness from one frequency: warned (more parameters than targets), no

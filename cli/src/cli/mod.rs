@@ -340,6 +340,35 @@ pub fn resolve_data_file(given: Option<&Path>, default: &str) -> PathBuf {
     if built.exists() { built } else { local }
 }
 
+/// Reads shard outputs of `railride COMMAND --shard K/N --output FILE` (`command`: `sweep` or
+/// `study`), each with its file's name; a file that is not one names itself, the line and
+/// column.
+pub fn read_shards<T: serde::de::DeserializeOwned>(
+    files: &[PathBuf],
+    command: &str,
+) -> Result<Vec<(String, T)>> {
+    let mut parts = Vec::new();
+    for f in files {
+        let text = railride::input::read_text(
+            f,
+            railride::input::limits::MAX_SHARD_BYTES,
+            "shard output",
+        )?;
+        let part: T = serde_json::from_str(&text).map_err(|e| {
+            railride::Invalid::new(
+                f.display().to_string(),
+                "document",
+                format!("line {} column {}", e.line(), e.column()),
+                format!(
+                    "must be the JSON output of `railride {command} --shard K/N --output FILE` ({e})"
+                ),
+            )
+        })?;
+        parts.push((f.display().to_string(), part));
+    }
+    Ok(parts)
+}
+
 /// The default vehicle file.
 pub const DEFAULT_VEHICLE: &str = "vehicles/coach.toml";
 /// The default track file.

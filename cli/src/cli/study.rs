@@ -152,25 +152,7 @@ pub fn run_merge(args: &super::sweep::MergeArgs, json: bool, out: Out<'_>) -> Re
         |p: Option<&Path>, flag: &str| output_option(p.map(AtomicFile::create).transpose(), flag);
     let output = create(args.out.output.as_deref(), "--output")?;
     let csv = create(args.out.csv.as_deref(), "--csv")?;
-    let mut parts = Vec::new();
-    for f in &args.files {
-        let text = railride::input::read_text(
-            f,
-            railride::input::limits::MAX_SHARD_BYTES,
-            "shard output",
-        )?;
-        let part: StudyOutput = serde_json::from_str(&text).map_err(|e| {
-            Invalid::new(
-                f.display().to_string(),
-                "document",
-                format!("line {} column {}", e.line(), e.column()),
-                format!(
-                    "must be the JSON output of `railride study --shard K/N --output FILE` ({e})"
-                ),
-            )
-        })?;
-        parts.push((f.display().to_string(), part));
-    }
+    let parts = super::read_shards::<StudyOutput>(&args.files, "study")?;
     let merged = merge(parts)?;
     finish(&merged, output, csv, None)?;
     report(&merged, json, out)

@@ -221,25 +221,7 @@ pub fn run_merge(args: &MergeArgs, json: bool, out: Out<'_>) -> Result<()> {
     let inputs: Vec<&Path> = args.files.iter().map(PathBuf::as_path).collect();
     super::check_paths(&args.out.flags(), &inputs)?;
     let files = args.out.open()?;
-    let mut parts = Vec::new();
-    for f in &args.files {
-        let text = railride::input::read_text(
-            f,
-            railride::input::limits::MAX_SHARD_BYTES,
-            "shard output",
-        )?;
-        let part: SweepOutput = serde_json::from_str(&text).map_err(|e| {
-            Invalid::new(
-                f.display().to_string(),
-                "document",
-                format!("line {} column {}", e.line(), e.column()),
-                format!(
-                    "must be the JSON output of `railride sweep --shard K/N --output FILE` ({e})"
-                ),
-            )
-        })?;
-        parts.push((f.display().to_string(), part));
-    }
+    let parts = super::read_shards::<SweepOutput>(&args.files, "sweep")?;
     let merged = merge(parts)?;
     finish_outputs(&merged, files)?;
     report(&merged, json, out)

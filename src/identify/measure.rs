@@ -22,7 +22,6 @@ use crate::error::{Invalid, Result};
 use crate::linear::frf::{force_response, log_grid, peaks};
 use crate::linear::modes::SystemMode;
 use crate::model::VehicleModel;
-use crate::model::system::ModeClass;
 
 /// Grid points of a peak search: over a band of a factor 3 the spacing is 0.18 %, below the
 /// half-power width `2ζ` of any mode damped more than 0.1 %; golden section then refines it.
@@ -74,16 +73,6 @@ fn value(
     }
 }
 
-fn is_carbody(class: &ModeClass) -> bool {
-    matches!(
-        class,
-        ModeClass::CarbodyBounce
-            | ModeClass::CarbodyPitch
-            | ModeClass::CarbodyBending { .. }
-            | ModeClass::CarbodyLocal { .. }
-    )
-}
-
 /// The carbody's vertical displacement of mode `m` at `x`.
 fn displacement(model: &VehicleModel, m: &SystemMode, x: f64) -> Result<Complex<f64>> {
     let row = model.point_force_input(x, "x")?;
@@ -132,8 +121,8 @@ fn by_class(
     let mut of_class = Vec::new();
     for (k, m) in modes.iter().enumerate() {
         let hit = match label {
-            "carbody symmetric" => is_carbody(&m.class) && symmetric(model, m)?,
-            "carbody antisymmetric" => is_carbody(&m.class) && !symmetric(model, m)?,
+            "carbody symmetric" => m.class.is_carbody() && symmetric(model, m)?,
+            "carbody antisymmetric" => m.class.is_carbody() && !symmetric(model, m)?,
             _ => m.class.label() == *label,
         };
         if hit {

@@ -276,6 +276,18 @@ pub enum ModeClass {
 }
 
 impl ModeClass {
+    /// A class of the carbody's own motion: its rigid bounce and pitch, its bending and local
+    /// modes (the families `[system_damping]` and `railride identify` match modes in).
+    pub fn is_carbody(&self) -> bool {
+        matches!(
+            self,
+            ModeClass::CarbodyBounce
+                | ModeClass::CarbodyPitch
+                | ModeClass::CarbodyBending { .. }
+                | ModeClass::CarbodyLocal { .. }
+        )
+    }
+
     /// The label at the interface (`modes` JSON): `carbody bounce`, `carbody bending 1
     /// (symmetric)`, `bar`, `bogie pitch`, `wheelset`, `equipment NAME bounce`, ….
     pub fn label(&self) -> String {

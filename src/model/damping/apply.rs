@@ -93,16 +93,6 @@ pub const SYMMETRIC_FAMILY: &str = "carbody symmetric";
 /// See [`SYMMETRIC_FAMILY`].
 pub const ANTISYMMETRIC_FAMILY: &str = "carbody antisymmetric";
 
-fn is_carbody(class: &ModeClass) -> bool {
-    matches!(
-        class,
-        ModeClass::CarbodyBounce
-            | ModeClass::CarbodyPitch
-            | ModeClass::CarbodyBending { .. }
-            | ModeClass::CarbodyLocal { .. }
-    )
-}
-
 /// Whether the carbody displacement `w(x)` of mode `phi` is closer to `w(L − x)` than to
 /// `−w(L − x)` (21 points along the carbody).
 fn symmetric_motion(
@@ -227,7 +217,7 @@ fn resolve_names(p: &SystemDampingParams, b: &Basis) -> Result<Vec<usize>> {
         let k = match m {
             NamedMode::Class { label, order, .. } => {
                 let family = |k: usize, symmetric: bool| {
-                    is_carbody(&b.classes[k]) && b.symmetric[k] == symmetric
+                    b.classes[k].is_carbody() && b.symmetric[k] == symmetric
                 };
                 let of_class: Vec<usize> = positive
                     .iter()
